@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.20)
+project(mrfmesh VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MRFMESH_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(CGAL REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# The library: everything but the command line.
+add_library(mrfmesh_lib
+  src/mesh/topology.cpp
+  src/mesh/geometry.cpp
+  src/io/atomic_file.cpp
+  src/io/polygon_soup.cpp
+  src/io/read_obj.cpp
+  src/io/read_off.cpp
+  src/io/read_ply.cpp
+  src/io/read_stl.cpp
+  src/io/write_mesh.cpp
+  src/io/validate.cpp
+  src/io/mesh_io.cpp
+  src/io/edge_labels.cpp
+  src/eval/noise.cpp
+  src/eval/point_triangle.cpp
+  src/eval/distance.cpp
+  src/eval/normal_error.cpp
+  src/eval/shapes.cpp
+)
+set_target_properties(mrfmesh_lib PROPERTIES OUTPUT_NAME mrfmesh POSITION_INDEPENDENT_CODE ON)
+target_include_directories(mrfmesh_lib
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(mrfmesh_lib PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+# CGAL is used only by src/eval/distance.cpp (AABB tree); keep it private.
+target_link_libraries(mrfmesh_lib PRIVATE CGAL::CGAL)
+target_compile_options(mrfmesh_lib PRIVATE -Wall -Wextra)
+
+add_executable(mrfmesh
+  src/cli/main.cpp
+  src/cli/common.cpp
+  src/cli/report.cpp
+  src/cli/cmd_noise.cpp
+  src/cli/cmd_compare.cpp
+  src/cli/cmd_generate.cpp
+  src/cli/cmd_convert.cpp
+  src/cli/cmd_demo.cpp
+)
+target_include_directories(mrfmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(mrfmesh PRIVATE MRFMESH_VERSION="${PROJECT_VERSION}")
+target_compile_options(mrfmesh PRIVATE -Wall -Wextra)
+
+if(MRFMESH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

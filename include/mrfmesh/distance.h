@@ -1,0 +1,35 @@
+#pragma once
+// Mesh distances of thesis Appendix B and the normal error.
+
+#include <optional>
+
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh {
+
+/// Vertex-to-surface distances from the vertices of one mesh to the surface of another.
+struct OneSidedDistance {
+  double hausdorff = 0;  ///< max over vertices v of d(v, S')
+  double mean = 0;       ///< mean of d(v, S')
+  double rms = 0;        ///< sqrt of the mean of d(v, S')^2
+};
+
+/// \brief Vertex-to-surface Hausdorff, mean and RMS distance, App. B: each vertex of `from`
+/// to its closest point on the triangles of `to` (exact, AABB tree).
+OneSidedDistance vertex_to_surface(const Mesh& from, const Mesh& to);
+
+struct Comparison {
+  OneSidedDistance result_to_reference;
+  OneSidedDistance reference_to_result;
+  OneSidedDistance symmetric;          ///< each value the max of the two directions (App. B)
+  double reference_mean_edge = 0;      ///< l of the reference, the unit of the *_l values
+  std::optional<double> normal_error_deg;  ///< when both share F: mean angle between face normals
+};
+
+/// \brief Compares a result with a reference mesh (distances both ways, normal error).
+Comparison compare_meshes(const Mesh& reference, const Mesh& result);
+
+/// Mean angle in degrees between corresponding face normals of two meshes with the same F.
+double mean_normal_error_deg(const Positions& V_a, const Positions& V_b, const Triangles& F);
+
+}  // namespace mrfmesh

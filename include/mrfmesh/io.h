@@ -1,0 +1,33 @@
+#pragma once
+// Reading and writing meshes: OBJ, OFF, PLY (ASCII and binary), STL (ASCII and binary).
+// The format comes from the file extension (case-insensitive).
+
+#include <string>
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh {
+
+/// What reading a mesh changed, in words a user can act on. Empty when the
+/// file was used as it is (then the vertex order is the file's order).
+struct ReadReport {
+  std::vector<std::string> repairs;  ///< e.g. "reoriented 12 faces", "removed 3 unreferenced vertices"
+  bool vertices_renumbered = false;  ///< true when a vertex was removed, merged or split
+};
+
+/// \brief Reads and validates a triangle mesh (polygons are triangulated).
+/// Unrepairable input throws InputError with a message naming the file and the problem;
+/// repairs made are listed in `report` (never silently). See docs/input.md for the rules.
+Mesh read_mesh(const std::string& path, ReadReport* report = nullptr);
+
+enum class Encoding { Default, Ascii, Binary };
+
+/// \brief Writes a mesh, the format from the extension. Written to a temporary file in the
+/// same directory and renamed, so a failure leaves no partial file and the old file intact.
+/// Default encoding: binary for PLY (float64, exact) and STL (float32 by definition of the
+/// format); OBJ and OFF are text. Text coordinates are written in the shortest form that
+/// reads back to the same double (exact round trip). Throws InputError on failure.
+void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding = Encoding::Default);
+
+}  // namespace mrfmesh

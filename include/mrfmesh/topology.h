@@ -1,0 +1,63 @@
+#pragma once
+// Mesh connectivity, built once, as flat arrays (CSR for variable-length lists), so that
+// parallel sweeps can share it read-only and a GPU port can copy it as it is.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh {
+
+/// Compressed rows: row i is indices[offsets[i] .. offsets[i+1]).
+struct Csr {
+  std::vector<int> offsets{0};
+  std::vector<int> indices;
+
+  int rows() const { return static_cast<int>(offsets.size()) - 1; }
+  std::span<const int> row(int i) const {
+    return {indices.data() + offsets[i], static_cast<size_t>(offsets[i + 1] - offsets[i])};
+  }
+  int row_size(int i) const { return offsets[i + 1] - offsets[i]; }
+};
+
+/// Connectivity of an edge-manifold, consistently oriented triangle mesh.
+///
+/// Edge e = (v2, v3) with its 4-clique (thesis Fig. 6.3): face 0 = (v1, v2, v3) and
+/// face 1 = (v2, v4, v3) in their stored orientation, i.e. face 0 runs v2 -> v3 and
+/// face 1 runs v3 -> v2. On a boundary edge face 1 and v4 are -1.
+struct Topology {
+  int num_vertices = 0;
+  int num_faces = 0;
+  int num_edges = 0;
+
+  std::vector<std::array<int, 2>> edge_vertices;  ///< (v2, v3), oriented as in face 0
+  std::vector<std::array<int, 2>> edge_faces;     ///< (face 0, face 1 or -1)
+  std::vector<std::array<int, 2>> edge_opposite;  ///< (v1, v4 or -1): corners facing the edge
+  std::vector<std::uint8_t> edge_boundary;        ///< 1 when the edge has one face
+  std::vector<std::array<int, 3>> face_edges;     ///< edge of corner pair (0,1), (1,2), (2,0)
+  std::vector<std::uint8_t> vertex_boundary;      ///< 1 when the vertex lies on a boundary edge
+
+  Csr vertex_faces;    ///< faces incident to each vertex
+  Csr vertex_edges;    ///< edges incident to each vertex (valence = row size)
+  Csr vertex_stencil;  ///< edges whose dihedral angle moves with the vertex: incident + opposite (Fig. 6.2)
+  Csr edge_neighbors;  ///< edges sharing a vertex with each edge (Fig. 8.3)
+
+  bool is_boundary_edge(int e) const { return edge_boundary[e] != 0; }
+};
+
+/// \brief Builds the connectivity of F over `num_vertices` vertices.
+/// Requires what read_mesh guarantees (edge-manifold, consistently oriented, indices in
+/// range, no repeated corner); throws InputError naming the first edge that violates it.
+Topology build_topology(const Triangles& F, int num_vertices);
+
+/// Every undirected edge of F once, as (lo, hi) with lo < hi, sorted. Works on any
+/// triangle list, manifold or not.
+std::vector<std::array<int, 2>> unique_edges(const Triangles& F);
+
+/// Edges of a topology whose dihedral angle exceeds `min_angle` radians (sorted).
+std::vector<int> edges_sharper_than(const Topology& topo, const Positions& V, double min_angle);
+
+}  // namespace mrfmesh

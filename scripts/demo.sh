@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Builds mrfmesh (installing what is missing) and runs the demo on the built-in cube.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+build/mrfmesh demo -o mrfmesh-demo "$@"

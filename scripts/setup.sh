@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages mrfmesh needs (only those missing), then configures and
+# builds it in ./build. Non-interactive and idempotent: a second run installs nothing and
+# rebuilds only what changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libcli11-dev librandom123-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j"$(nproc)"

@@ -1,0 +1,19 @@
+// mrfmesh convert: read, validate and repair a mesh, and write it in another format.
+#include "cli/commands.h"
+
+namespace mrfmesh::cli {
+
+void add_convert(CLI::App& root, Globals& g) {
+  struct Opts {
+    std::string input, output, encoding;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand("convert", "Validate (and repair) a mesh and write it in the format of OUT's extension");
+  cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
+  cmd->add_option("-o,--output", o->output, "Output mesh")->required();
+  add_encoding_flags(*cmd, o->encoding);
+  add_quiet_flag(*cmd, g);
+  cmd->callback([o, &g] { save_mesh(o->output, load_mesh(o->input, g), o->encoding); });
+}
+
+}  // namespace mrfmesh::cli

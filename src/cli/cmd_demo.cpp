@@ -1,0 +1,47 @@
+// mrfmesh demo: the main job on an embedded default, needing no input file.
+// Generates the thesis's 10x10x10 cube (Fig. 7.1), corrupts it with Gaussian noise of
+// 0.3 mean edge lengths, writes both, and prints their distances.
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli/commands.h"
+#include "cli/report.h"
+#include "mrfmesh/edge_labels.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/shapes.h"
+
+namespace mrfmesh::cli {
+
+void add_demo(CLI::App& root, Globals& g) {
+  struct Opts {
+    std::string dir = "mrfmesh-demo";
+    double sigma = 0.3;
+    std::uint64_t seed = 1;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = root.add_subcommand("demo", "Run the thesis's cube experiment on built-in data (no input needed)");
+  cmd->add_option("-o,--output", o->dir, "Directory for the demo's files")->capture_default_str();
+  cmd->add_option("--sigma", o->sigma, "Noise in mean edge lengths")->check(finite_at_least(0))->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  add_quiet_flag(*cmd, g);
+  cmd->callback([o, &g] {
+    std::error_code ec;
+    std::filesystem::create_directories(o->dir, ec);
+    if (ec) throw InputError(o->dir + ": cannot create directory: " + ec.message());
+    const Shape cube = make_cube(10);
+    Mesh noisy = cube.mesh;
+    noisy.V = add_gaussian_noise(cube.mesh, o->sigma, o->seed);
+    const auto path = [&](const char* name) { return (std::filesystem::path(o->dir) / name).string(); };
+    save_mesh(path("cube.off"), cube.mesh, "");
+    write_edge_labels(path("cube_ridges.csv"), ridge_truth(cube));
+    save_mesh(path("cube_noisy.off"), noisy, "");
+    info(g, fmt::format("wrote {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off")));
+    std::cout << fmt::format("noisy cube (sigma = {} mean edge lengths, seed {}) against the clean cube:\n",
+                             o->sigma, o->seed)
+              << comparison_table(compare_meshes(cube.mesh, noisy));
+  });
+}
+
+}  // namespace mrfmesh::cli

@@ -1,0 +1,42 @@
+#pragma once
+// Shared pieces of the subcommands: global flags, reading with reported repairs,
+// validators for numeric options, and output helpers.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "mrfmesh/io.h"
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh::cli {
+
+/// Flags every subcommand understands.
+struct Globals {
+  bool quiet = false;
+};
+
+/// Adds -q/--quiet to a subcommand.
+void add_quiet_flag(CLI::App& cmd, Globals& g);
+
+/// Reads a mesh and prints each repair as a warning on stderr (unless quiet).
+Mesh load_mesh(const std::string& path, const Globals& g);
+
+/// Writes a mesh atomically (see write_mesh).
+void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding);
+
+/// Adds --ascii/--binary for the encoding of PLY and STL output; returns the chosen name.
+void add_encoding_flags(CLI::App& cmd, std::string& encoding);
+
+/// Message on stderr unless quiet.
+void info(const Globals& g, const std::string& message);
+
+/// Validators that, unlike CLI11's ranges, also reject NaN and infinity.
+CLI::Validator finite_at_least(double lo);
+CLI::Validator finite_positive();
+
+/// Input file must exist (as CLI::ExistingFile, with our wording).
+CLI::Validator existing_file();
+
+}  // namespace mrfmesh::cli

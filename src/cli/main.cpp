@@ -1,0 +1,49 @@
+// mrfmesh: feature-preserving mesh smoothing and ridge detection with Markov Random Fields.
+// Exit codes: 0 success, 1 bad input or failed output, 2 usage error.
+#include <iostream>
+
+#include "cli/commands.h"
+#include "mrfmesh/errors.h"
+
+int main(int argc, char** argv) {
+  using namespace mrfmesh;
+  CLI::App app{"mrfmesh " MRFMESH_VERSION
+               " - denoise triangle meshes while keeping their sharp features, and detect ridges,\n"
+               "with the Markov Random Field model of V. Andersen (2007).\n"
+               "Run 'mrfmesh COMMAND --help' for the options of a command.",
+               "mrfmesh"};
+  app.set_version_flag("--version", MRFMESH_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+  cli::Globals g;
+  cli::add_generate(app, g);
+  cli::add_noise(app, g);
+  cli::add_compare(app, g);
+  cli::add_convert(app, g);
+  cli::add_demo(app, g);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the message and the usage line
+    return 2;
+  } catch (const UsageError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,159 @@
+// Object File Format: optional "OFF" header, "nv nf [ne]", nv vertex lines, nf face lines
+// "n i0 ... i(n-1) [colour]". Read line by line so that per-vertex extras (colours,
+// normals of COFF/NOFF) and per-face colours can simply be ignored.
+
+#include <climits>
+
+#include <fmt/format.h>
+
+#include "io/io_common.h"
+#include "io/polygon_soup.h"
+
+namespace mrfmesh::io {
+
+namespace {
+
+// Shortest possible lines, to bound the counts a file of a given size can hold.
+constexpr std::uint64_t kMinVertexLineBytes = 6;  // "0 0 0\n"
+constexpr std::uint64_t kMinFaceLineBytes = 8;    // "3 0 1 2\n"
+
+// "OFF" and the variants that only add per-vertex columns: [ST][C][N]OFF. The 4OFF and
+// nOFF variants change the number of coordinates and are not supported.
+bool is_off_keyword(std::string_view token) {
+  if (token.size() < 3 || token.substr(token.size() - 3) != "OFF") return false;
+  for (char c : token.substr(0, token.size() - 3))
+    if (c != 'S' && c != 'T' && c != 'C' && c != 'N') return false;
+  return true;
+}
+
+class OffParser {
+ public:
+  OffParser(const std::string& path, std::string_view text) : path_(path), text_(text), lines_(text) {}
+
+  PolygonSoup parse() {
+    read_header();
+    for (std::uint64_t v = 0; v < num_vertices_; ++v) {
+      if (!next_content_line()) truncated(num_vertices_, v, "vertices");
+      read_vertex(v);
+    }
+    for (std::uint64_t f = 0; f < num_faces_; ++f) {
+      if (!next_content_line()) truncated(num_faces_, f, "faces");
+      read_face();
+    }
+    // Anything after the faces (edges of some writers) is not needed.
+    return std::move(soup_);
+  }
+
+ private:
+  [[noreturn]] void fail_here(std::string_view problem) const {
+    if (lines_.unterminated())
+      fail_at_line(path_, lines_.number(), fmt::format("{} (the file may be truncated)", problem));
+    fail_at_line(path_, lines_.number(), problem);
+  }
+
+  [[noreturn]] void truncated(std::uint64_t announced, std::uint64_t found, const char* what) const {
+    fail(path_, fmt::format("truncated: header announces {} {}, found {}", announced, what, found));
+  }
+
+  // Skips blank and comment lines; false at the end of the file.
+  bool next_content_line() {
+    while (lines_.next()) {
+      split_tokens(lines_.line(), tokens_, /*hash_comments=*/true);
+      if (!tokens_.empty()) return true;
+    }
+    return false;
+  }
+
+  void read_header() {
+    if (!next_content_line()) fail(path_, "the file has no OFF header");
+    std::size_t first = 0;
+    if (is_off_keyword(tokens_[0])) {
+      if (tokens_.size() > 1 && tokens_[1] == "BINARY") fail_here("binary OFF is not supported");
+      first = 1;
+      // The counts may follow on the same line ("OFF 8 6 0") or on the next.
+      if (tokens_.size() == 1 && !next_content_line()) fail(path_, "truncated: the OFF header has no counts");
+    } else if (tokens_[0].find("OFF") != std::string_view::npos) {
+      fail_here(fmt::format("unsupported OFF variant '{}'", tokens_[0].substr(0, 20)));
+    }
+    // The header keyword is optional: a file may start with the counts.
+    if (tokens_.size() < first + 2) fail_here("expected the counts 'vertices faces [edges]'");
+    num_vertices_ = read_count(tokens_[first], "vertex");
+    num_faces_ = read_count(tokens_[first + 1], "face");
+    check_counts_fit();
+  }
+
+  std::uint64_t read_count(std::string_view token, const char* what) const {
+    std::int64_t n = 0;
+    if (!parse_int64(token, n) || n < 0)
+      fail_here(fmt::format("cannot read '{}' as a {} count", token.substr(0, 40), what));
+    return static_cast<std::uint64_t>(n);
+  }
+
+  // Counts come from the file and cannot be trusted: refuse what the remaining bytes could
+  // not hold before anything is allocated for it.
+  void check_counts_fit() {
+    const std::uint64_t remaining = text_.size() - lines_.end_offset() + 1;  // + 1: no final '\n'
+    if (num_vertices_ > remaining / kMinVertexLineBytes || num_vertices_ > INT_MAX)
+      fail(path_, fmt::format("header announces {} vertices, more than the remaining {} can hold",
+                              num_vertices_, count_of(remaining - 1, "byte", "bytes")));
+    if (num_faces_ > remaining / kMinFaceLineBytes)
+      fail(path_, fmt::format("header announces {} faces, more than the remaining {} can hold", num_faces_,
+                              count_of(remaining - 1, "byte", "bytes")));
+    soup_.points.reserve(num_vertices_);
+    soup_.polygon_offsets.reserve(num_faces_ + 1);
+    soup_.indices.reserve(3 * num_faces_);
+  }
+
+  void read_vertex(std::uint64_t v) {
+    if (tokens_.size() < 3)
+      fail_here(fmt::format("vertex {} has {} (3 needed)", v, count_of(tokens_.size(), "coordinate", "coordinates")));
+    std::array<double, 3> p{};
+    for (int k = 0; k < 3; ++k) {
+      const NumberParse status = parse_double(tokens_[k], p[k]);
+      if (status != NumberParse::Ok) fail_here(number_problem(tokens_[k], status));
+    }
+    if (const char* problem = nonfinite_problem(p)) fail_here(fmt::format("vertex {} has {}", v, problem));
+    soup_.points.push_back(p);
+  }
+
+  void read_face() {
+    std::int64_t n = 0;
+    if (!parse_int64(tokens_[0], n) || n < 0)
+      fail_here(fmt::format("cannot read '{}' as a corner count", tokens_[0].substr(0, 40)));
+    if (n < 3) fail_here(fmt::format("face has {} (at least 3 needed)", count_of(n, "corner", "corners")));
+    if (static_cast<std::uint64_t>(n) > tokens_.size() - 1)
+      fail_here(fmt::format("face announces {} corners but lists {}", n, tokens_.size() - 1));
+    if (soup_.indices.size() + n > static_cast<std::size_t>(INT_MAX)) fail_here("too many face corners");
+    corners_.clear();
+    for (std::int64_t k = 1; k <= n; ++k) {
+      std::int64_t index = 0;
+      if (!parse_int64(tokens_[k], index))
+        fail_here(fmt::format("cannot read '{}' as a vertex index", tokens_[k].substr(0, 40)));
+      if (index < 0 || static_cast<std::uint64_t>(index) >= num_vertices_)
+        fail_here(fmt::format("face refers to vertex {} but the file has {}", index,
+                              count_of(num_vertices_, "vertex", "vertices")));
+      corners_.push_back(static_cast<int>(index));
+    }
+    // Tokens after the corners are a colour.
+    soup_.add_polygon(corners_.data(), static_cast<int>(n));
+  }
+
+  const std::string& path_;
+  std::string_view text_;
+  LineReader lines_;
+  std::vector<std::string_view> tokens_;
+  std::vector<int> corners_;
+  std::uint64_t num_vertices_ = 0;
+  std::uint64_t num_faces_ = 0;
+  PolygonSoup soup_;
+};
+
+}  // namespace
+
+PolygonSoup parse_off(const std::string& path, const std::string& bytes) {
+  const std::string_view text = skip_bom(bytes);
+  require_text(path, text);
+  return OffParser(path, text).parse();
+}
+
+}  // namespace mrfmesh::io

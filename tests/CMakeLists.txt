@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Every tests/test_*.cpp goes into one test binary; each TEST is its own CTest case.
+file(GLOB MRFMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(mrfmesh_tests ${MRFMESH_TEST_SOURCES})
+target_include_directories(mrfmesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(mrfmesh_tests PRIVATE mrfmesh_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(mrfmesh_tests PRIVATE
+  MRFMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MRFMESH_EXE="$<TARGET_FILE:mrfmesh>")
+add_dependencies(mrfmesh_tests mrfmesh)
+gtest_discover_tests(mrfmesh_tests DISCOVERY_TIMEOUT 60)
