@@ -32,6 +32,13 @@ add_library(mrfmesh_lib
   src/io/validate.cpp
   src/io/mesh_io.cpp
   src/io/edge_labels.cpp
+  src/io/trace_csv.cpp
+  src/model/energy.cpp
+  src/sample/local_energy.cpp
+  src/sample/proposal.cpp
+  src/sample/coloring.cpp
+  src/sample/vertex_sweep.cpp
+  src/solve/smooth.cpp
   src/eval/noise.cpp
   src/eval/point_triangle.cpp
   src/eval/distance.cpp
@@ -56,6 +63,7 @@ add_executable(mrfmesh
   src/cli/cmd_generate.cpp
   src/cli/cmd_convert.cpp
   src/cli/cmd_demo.cpp
+  src/cli/cmd_smooth.cpp
 )
 target_include_directories(mrfmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
@@ -66,3 +74,7 @@ if(MRFMESH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Benchmarks and experiment tables (not tests): bench/README.md says how to run them.
+add_executable(vertex_experiments bench/vertex_experiments.cpp)
+target_link_libraries(vertex_experiments PRIVATE mrfmesh_lib)

@@ -16,6 +16,8 @@ struct OneSidedDistance {
 
 /// \brief Vertex-to-surface Hausdorff, mean and RMS distance, App. B: each vertex of `from`
 /// to its closest point on the triangles of `to` (exact, AABB tree).
+/// Every row of from.V counts. Zero-area faces of `to` count as the segment or point they
+/// cover. All zeros when `from` has no vertices; throws InputError when `to` has no faces.
 OneSidedDistance vertex_to_surface(const Mesh& from, const Mesh& to);
 
 struct Comparison {
@@ -27,9 +29,12 @@ struct Comparison {
 };
 
 /// \brief Compares a result with a reference mesh (distances both ways, normal error).
+/// normal_error_deg is set when both have the same vertex count and identical F.
 Comparison compare_meshes(const Mesh& reference, const Mesh& result);
 
 /// Mean angle in degrees between corresponding face normals of two meshes with the same F.
+/// A face of zero area in either mesh counts with angle 0 (it has no normal); 0 when F is
+/// empty; throws InputError when V_a and V_b differ in size.
 double mean_normal_error_deg(const Positions& V_a, const Positions& V_b, const Triangles& F);
 
 }  // namespace mrfmesh

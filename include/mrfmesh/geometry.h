@@ -3,6 +3,7 @@
 // Degenerate input (zero-area faces, zero-length edges) never produces NaN: the
 // conventions are stated per function.
 
+#include <cmath>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
@@ -15,12 +16,21 @@ inline Vec3 triangle_area_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
   return (b - a).cross(c - a);
 }
 
-/// Unit normal of a triangle, or the zero vector when its area is zero (thesis 6.3.1).
-Vec3 triangle_unit_normal(const Vec3& a, const Vec3& b, const Vec3& c);
+/// Unit normal of a triangle, or the zero vector when its area is zero (thesis 6.3.1):
+/// a zero-area face has no direction, and zero says so without producing NaN.
+inline Vec3 triangle_unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = triangle_area_normal(a, b, c);
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
 
-/// Angle in [0, pi] between two vectors, accurate near 0 and pi (atan2 of |a x b| and a.b),
-/// and 0 when either is the zero vector.
-double angle_between(const Vec3& a, const Vec3& b);
+/// Angle in [0, pi] between two vectors, and 0 when either is the zero vector.
+/// atan2(|a x b|, a.b) keeps full precision near 0 and pi, where acos(a.b) loses half the
+/// digits, and needs no normalisation.
+inline double angle_between(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+
+/// Corner angle at p of the triangle (p, q, r), in [0, pi]; 0 when degenerate.
+inline double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) { return angle_between(q - p, r - p); }
 
 /// N: #F by 3 unit face normals (zero rows for zero-area faces).
 Positions face_normals(const Positions& V, const Triangles& F);

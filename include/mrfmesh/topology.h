@@ -23,6 +23,21 @@ struct Csr {
   int row_size(int i) const { return offsets[i + 1] - offsets[i]; }
 };
 
+/// Builds a CSR from (row, value) pairs produced by `for_each(emit)`, which calls
+/// emit(row, value) for every item and must produce the same items when called twice.
+/// Counting sort: values keep the order of emission within each row.
+template <class ForEach>
+Csr build_csr(int rows, ForEach&& for_each) {
+  Csr csr;
+  csr.offsets.assign(rows + 1, 0);
+  for_each([&](int row, int) { ++csr.offsets[row + 1]; });
+  for (int r = 0; r < rows; ++r) csr.offsets[r + 1] += csr.offsets[r];
+  csr.indices.resize(csr.offsets[rows]);
+  std::vector<int> fill(csr.offsets.begin(), csr.offsets.end() - 1);
+  for_each([&](int row, int value) { csr.indices[fill[row]++] = value; });
+  return csr;
+}
+
 /// Connectivity of an edge-manifold, consistently oriented triangle mesh.
 ///
 /// Edge e = (v2, v3) with its 4-clique (thesis Fig. 6.3): face 0 = (v1, v2, v3) and

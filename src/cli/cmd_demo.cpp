@@ -9,6 +9,7 @@
 #include "cli/commands.h"
 #include "cli/report.h"
 #include "mrfmesh/edge_labels.h"
+#include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/shapes.h"
 

@@ -10,5 +10,6 @@ void add_noise(CLI::App& root, Globals& g);
 void add_compare(CLI::App& root, Globals& g);
 void add_convert(CLI::App& root, Globals& g);
 void add_demo(CLI::App& root, Globals& g);
+void add_smooth(CLI::App& root, Globals& g);
 
 }  // namespace mrfmesh::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   cli::Globals g;
+  cli::add_smooth(app, g);
   cli::add_generate(app, g);
   cli::add_noise(app, g);
   cli::add_compare(app, g);

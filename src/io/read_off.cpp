@@ -33,11 +33,11 @@ class OffParser {
   PolygonSoup parse() {
     read_header();
     for (std::uint64_t v = 0; v < num_vertices_; ++v) {
-      if (!next_content_line()) truncated(num_vertices_, v, "vertices");
+      if (!next_content_line()) truncated(num_vertices_, v, "vertex", "vertices");
       read_vertex(v);
     }
     for (std::uint64_t f = 0; f < num_faces_; ++f) {
-      if (!next_content_line()) truncated(num_faces_, f, "faces");
+      if (!next_content_line()) truncated(num_faces_, f, "face", "faces");
       read_face();
     }
     // Anything after the faces (edges of some writers) is not needed.
@@ -51,8 +51,9 @@ class OffParser {
     fail_at_line(path_, lines_.number(), problem);
   }
 
-  [[noreturn]] void truncated(std::uint64_t announced, std::uint64_t found, const char* what) const {
-    fail(path_, fmt::format("truncated: header announces {} {}, found {}", announced, what, found));
+  [[noreturn]] void truncated(std::uint64_t announced, std::uint64_t found, std::string_view singular,
+                              std::string_view plural) const {
+    fail(path_, fmt::format("truncated: header announces {}, found {}", count_of(announced, singular, plural), found));
   }
 
   // Skips blank and comment lines; false at the end of the file.
@@ -69,9 +70,12 @@ class OffParser {
     std::size_t first = 0;
     if (is_off_keyword(tokens_[0])) {
       if (tokens_.size() > 1 && tokens_[1] == "BINARY") fail_here("binary OFF is not supported");
-      first = 1;
       // The counts may follow on the same line ("OFF 8 6 0") or on the next.
-      if (tokens_.size() == 1 && !next_content_line()) fail(path_, "truncated: the OFF header has no counts");
+      if (tokens_.size() > 1) {
+        first = 1;
+      } else if (!next_content_line()) {
+        fail(path_, "truncated: the OFF header has no counts");
+      }
     } else if (tokens_[0].find("OFF") != std::string_view::npos) {
       fail_here(fmt::format("unsupported OFF variant '{}'", tokens_[0].substr(0, 20)));
     }
@@ -94,11 +98,11 @@ class OffParser {
   void check_counts_fit() {
     const std::uint64_t remaining = text_.size() - lines_.end_offset() + 1;  // + 1: no final '\n'
     if (num_vertices_ > remaining / kMinVertexLineBytes || num_vertices_ > INT_MAX)
-      fail(path_, fmt::format("header announces {} vertices, more than the remaining {} can hold",
-                              num_vertices_, count_of(remaining - 1, "byte", "bytes")));
+      fail(path_, fmt::format("header announces {}, more than the remaining {} can hold",
+                              count_of(num_vertices_, "vertex", "vertices"), count_of(remaining - 1, "byte", "bytes")));
     if (num_faces_ > remaining / kMinFaceLineBytes)
-      fail(path_, fmt::format("header announces {} faces, more than the remaining {} can hold", num_faces_,
-                              count_of(remaining - 1, "byte", "bytes")));
+      fail(path_, fmt::format("header announces {}, more than the remaining {} can hold",
+                              count_of(num_faces_, "face", "faces"), count_of(remaining - 1, "byte", "bytes")));
     soup_.points.reserve(num_vertices_);
     soup_.polygon_offsets.reserve(num_faces_ + 1);
     soup_.indices.reserve(3 * num_faces_);

@@ -83,11 +83,11 @@ struct Header {
   int data_line = 1;            ///< line number of that byte (ASCII messages)
 };
 
-// "vertices", "faces", or "'edge' elements", for messages about counts.
-std::string element_noun(const Element& e) {
-  if (e.name == "vertex") return "vertices";
-  if (e.name == "face") return "faces";
-  return fmt::format("'{}' elements", e.name);
+// "12 vertices", "1 face", or "3 'edge' elements", for messages about counts.
+std::string count_of_element(std::uint64_t n, const Element& e) {
+  if (e.name == "vertex") return count_of(n, "vertex", "vertices");
+  if (e.name == "face") return count_of(n, "face", "faces");
+  return count_of(n, fmt::format("'{}' element", e.name), fmt::format("'{}' elements", e.name));
 }
 
 // ---- header -------------------------------------------------------------------------
@@ -206,7 +206,6 @@ class HeaderParser {
         if (roles.xyz[k] < 0) fail(path_, fmt::format("the vertex element has no '{}' property", kAxes[k]));
         if (vertex.properties[roles.xyz[k]].is_list) fail(path_, fmt::format("vertex property '{}' is a list", kAxes[k]));
       }
-      if (vertex.count > INT_MAX) fail(path_, fmt::format("header announces {} vertices, more than mrfmesh supports", vertex.count));
     }
     if (roles.face_element >= 0) {
       const Element& face = header_.elements[roles.face_element];
@@ -383,7 +382,7 @@ class BodyReader {
         }
       }
     } catch (const Truncated&) {
-      fail(path_, fmt::format("truncated: header announces {} {}, found {}", element.count, element_noun(element), r));
+      fail(path_, fmt::format("truncated: header announces {}, found {}", count_of_element(element.count, element), r));
     }
   }
 
@@ -466,7 +465,7 @@ void check_counts_fit(const std::string& path, const Header& header, std::uint64
     const std::uint64_t each = min_record_bytes(e, header.encoding);
     if (each == 0) continue;
     if (e.count > budget / each)
-      fail(path, fmt::format("header announces {} {}, more than the {} of data can hold", e.count, element_noun(e),
+      fail(path, fmt::format("header announces {}, more than the {} of data can hold", count_of_element(e.count, e),
                              count_of(data_size, "byte", "bytes")));
     budget -= e.count * each;
   }
@@ -478,6 +477,10 @@ PolygonSoup parse_ply(const std::string& path, const std::string& bytes) {
   const Header header = HeaderParser(path, bytes).parse();
   const std::string_view data = std::string_view(bytes).substr(header.data_offset);
   check_counts_fit(path, header, data.size());
+  const Roles& roles = header.roles;
+  if (roles.vertex_element >= 0 && header.elements[roles.vertex_element].count > INT_MAX)
+    fail(path, fmt::format("header announces {} vertices, more than mrfmesh supports",
+                           header.elements[roles.vertex_element].count));
   PolygonSoup soup;
   if (header.encoding == Encoding::Ascii) {
     require_text(path, data, header.data_line);

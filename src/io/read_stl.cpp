@@ -178,8 +178,8 @@ PolygonSoup parse_stl(const std::string& path, const std::string& bytes) {
     const std::uint64_t count = load_u32_le(bytes.data() + kHeaderBytes);
     if (kPrefixBytes + kRecordBytes * count == bytes.size()) return parse_binary(path, bytes);
   }
-  if (looks_ascii(bytes)) {
-    const std::string_view text = skip_bom(bytes);
+  const std::string_view text = skip_bom(bytes);
+  if (looks_ascii(text)) {
     require_text(path, text);
     return AsciiStlParser(path, text).parse();
   }

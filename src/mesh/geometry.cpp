@@ -5,19 +5,6 @@
 
 namespace mrfmesh {
 
-Vec3 triangle_unit_normal(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 n = triangle_area_normal(a, b, c);
-  const double len = n.norm();
-  // A zero-area face has no direction: say so with a zero vector rather than NaN.
-  return len > 0 ? Vec3(n / len) : Vec3::Zero();
-}
-
-double angle_between(const Vec3& a, const Vec3& b) {
-  // atan2 keeps full precision near 0 and pi where acos(a.b) loses half the digits,
-  // and needs no normalisation; atan2(0, 0) = 0 gives the zero-vector convention.
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
 Positions face_normals(const Positions& V, const Triangles& F) {
   Positions N(F.rows(), 3);
   for (Eigen::Index f = 0; f < F.rows(); ++f)
@@ -33,7 +20,7 @@ Positions vertex_normals(const Positions& V, const Triangles& F) {
       const Vec3 p = V.row(F(f, k));
       const Vec3 q = V.row(F(f, (k + 1) % 3));
       const Vec3 r = V.row(F(f, (k + 2) % 3));
-      N.row(F(f, k)) += angle_between(q - p, r - p) * n.transpose();  // weight phi_f (6.7.1)
+      N.row(F(f, k)) += corner_angle(p, q, r) * n.transpose();  // weight phi_f (6.7.1)
     }
   }
   // The thesis divides by sum phi_f; normalising to unit length gives the same direction

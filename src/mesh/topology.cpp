@@ -24,20 +24,6 @@ struct HalfEdge {
   int corner;
 };
 
-// Builds a CSR from (row, value) pairs given as a callback over all items; counting sort,
-// so values keep the order in which `emit` produced them within each row.
-template <class ForEach>
-Csr make_csr(int rows, ForEach&& for_each) {
-  Csr csr;
-  csr.offsets.assign(rows + 1, 0);
-  for_each([&](int row, int) { ++csr.offsets[row + 1]; });
-  for (int r = 0; r < rows; ++r) csr.offsets[r + 1] += csr.offsets[r];
-  csr.indices.resize(csr.offsets[rows]);
-  std::vector<int> fill(csr.offsets.begin(), csr.offsets.end() - 1);
-  for_each([&](int row, int value) { csr.indices[fill[row]++] = value; });
-  return csr;
-}
-
 std::string edge_name(std::uint64_t key) {
   return "(" + std::to_string(key >> 32) + ", " + std::to_string(key & 0xffffffffu) + ")";
 }
@@ -117,11 +103,11 @@ Topology build_topology(const Triangles& F, int num_vertices) {
   for (int e = 0; e < t.num_edges; ++e)
     if (t.edge_boundary[e]) t.vertex_boundary[t.edge_vertices[e][0]] = t.vertex_boundary[t.edge_vertices[e][1]] = 1;
 
-  t.vertex_faces = make_csr(num_vertices, [&](auto&& emit) {
+  t.vertex_faces = build_csr(num_vertices, [&](auto&& emit) {
     for (int f = 0; f < t.num_faces; ++f)
       for (int k = 0; k < 3; ++k) emit(F(f, k), f);
   });
-  t.vertex_edges = make_csr(num_vertices, [&](auto&& emit) {
+  t.vertex_edges = build_csr(num_vertices, [&](auto&& emit) {
     for (int e = 0; e < t.num_edges; ++e) {
       emit(t.edge_vertices[e][0], e);
       emit(t.edge_vertices[e][1], e);
@@ -129,7 +115,7 @@ Topology build_topology(const Triangles& F, int num_vertices) {
   });
   // Fig. 6.2: moving v changes the normals of its faces, hence the dihedral angle of every
   // edge of those faces: the incident edges, then the edge of each face opposite to v.
-  t.vertex_stencil = make_csr(num_vertices, [&](auto&& emit) {
+  t.vertex_stencil = build_csr(num_vertices, [&](auto&& emit) {
     for (int v = 0; v < num_vertices; ++v) {
       for (int e : t.vertex_edges.row(v)) emit(v, e);
       for (int f : t.vertex_faces.row(v))
@@ -138,7 +124,7 @@ Topology build_topology(const Triangles& F, int num_vertices) {
     }
   });
   // Fig. 8.3: the neighbours of an edge are the other edges at either endpoint.
-  t.edge_neighbors = make_csr(t.num_edges, [&](auto&& emit) {
+  t.edge_neighbors = build_csr(t.num_edges, [&](auto&& emit) {
     for (int e = 0; e < t.num_edges; ++e)
       for (int v : t.edge_vertices[e])
         for (int n : t.vertex_edges.row(v))

@@ -14,7 +14,14 @@
 namespace mrfmesh {
 
 /// What a stream is used for; distinct purposes never share numbers.
-enum class Purpose : std::uint64_t { Noise = 1, VertexProposal = 2, VertexAccept = 3, EdgeProposal = 4, EdgeAccept = 5 };
+enum class Purpose : std::uint64_t {
+  Noise = 1,
+  VertexProposal = 2,
+  VertexAccept = 3,
+  EdgeProposal = 4,
+  EdgeAccept = 5,
+  SweepOrder = 6,
+};
 
 class RandomStream {
  public:

@@ -1,0 +1,99 @@
+#pragma once
+// The vertex process: MAP-MRF mesh smoothing (thesis ch. 6), Metropolis sampling with
+// simulated annealing.
+
+#include <cstdint>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh {
+
+/// Smoothness prior f(e) of an interior edge (thesis 6.3, 6.4).
+enum class Prior {
+  Curvature,    ///< |phi_e| |e|, integral absolute mean curvature (6.3); shrinks
+  Angle,        ///< |phi_e| (6.4, f1); scale-free
+  Quadratic,    ///< |n123 - n243|^2 (6.4.1, f2); over-smooths, rounds ridges
+  Sqrt,         ///< |n123 - n243| (6.4.1, f3); feature preserving
+  Thresholded,  ///< min(|phi_e|, phi_0) |e| (6.4.2, f4, erratum 1); stops smoothing above phi_0
+};
+
+struct PriorParams {
+  Prior prior = Prior::Curvature;
+  double phi0 = 60.0 * std::numbers::pi / 180.0;  ///< radians; used by Thresholded only
+};
+
+/// How a candidate position v' = v + s is drawn (thesis 6.7.1).
+enum class Proposal {
+  Isotropic,  ///< s ~ N(0, sigma_n^2 I)
+  Normal,     ///< s ~ N(0, R diag(sigma_n^2, sigma_t^2, sigma_t^2) R^T), first axis on the vertex normal
+  Face,       ///< s = sum_f s_f phi_f n_f / sum_f phi_f, s_f ~ N(0, sigma_n^2) (Fig. 6.8)
+};
+
+/// Order of the updates within a sweep (thesis 6.7.1, DESIGN.md erratum 7).
+enum class SweepOrder {
+  Colored,      ///< exact: vertices with disjoint energy stencils move together, colour by colour
+  Synchronous,  ///< the thesis's: every proposal scored against the previous sweep's positions
+};
+
+/// Parameters of `smooth`. Lengths are in mean edge lengths l of the input and alpha is
+/// defined on the mesh scaled to l = 1, so the values transfer between meshes of any size.
+/// Defaults: the "typical smoothing" of thesis 7.1 / Fig. 7.2.
+struct SmoothOptions {
+  PriorParams prior;
+  double alpha = 0.5;              ///< data weight (Fig. 7.2 caption; the 7.1 text says 0.1)
+  int iterations = 100;            ///< sweeps at most (Fig. 7.2 shows convergence by 100)
+  double k = 0.9;                  ///< annealing constant, T_i = k T_{i-1} (6.7.2)
+  std::optional<double> t0;        ///< initial temperature; empty: estimate with p0 (6.7.2)
+  double p0 = 0.5;                 ///< acceptance probability of the worst dummy move (7.1)
+  double sigma_n = 0.1;            ///< step along the normal (7.1: sigma_N = 2 sigma_T = 0.1 l)
+  double sigma_t = 0.05;           ///< step in the tangent plane
+  Proposal proposal = Proposal::Normal;
+  SweepOrder sweep = SweepOrder::Colored;
+  double stop_fraction = 0.01;     ///< stop when a sweep accepts fewer moves than this fraction (6.7.2)
+  std::uint64_t seed = 1;
+  std::vector<double> edge_weights;  ///< eps_e per topology edge in [0, 1]; empty = all 1 (no edge process)
+  std::vector<int> pinned;           ///< vertices that never move
+};
+
+/// Energies of one state, on the mesh scaled to l = 1 (thesis 6.6).
+struct EnergyTerms {
+  double likelihood = 0;  ///< U_L = alpha sum |v0 - v|^2
+  double smoothness = 0;  ///< U_V = sum eps_e f(e)
+  double total() const { return likelihood + smoothness; }
+};
+
+/// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
+struct SweepRecord {
+  int sweep = 0;
+  double temperature = 0;
+  EnergyTerms energy;
+  int accepted = 0;
+  double accepted_fraction = 0;
+};
+
+struct SmoothResult {
+  Positions V;                     ///< smoothed positions, same vertex order as the input
+  std::vector<SweepRecord> trace;  ///< input state and one row per sweep
+  double t0 = 0;                   ///< initial temperature used
+  bool stopped_early = false;      ///< the accepted fraction fell below stop_fraction
+};
+
+/// \brief Smooths a mesh with the vertex process of thesis ch. 6.
+/// Same input, options and seed give the same output. Throws UsageError for options
+/// outside their domain (checked by validate_options).
+SmoothResult smooth(const Mesh& mesh, const SmoothOptions& options);
+SmoothResult smooth(const Mesh& mesh, const Topology& topology, const SmoothOptions& options);
+
+/// Throws UsageError naming the first option outside its domain.
+void validate_options(const SmoothOptions& options, int num_vertices, int num_edges);
+
+/// Energy terms of positions V against data V0 (full evaluation, for tests and traces),
+/// for a mesh already scaled to l = 1.
+EnergyTerms vertex_energy(const Topology& topology, const Triangles& F, const Positions& V0, const Positions& V,
+                          const PriorParams& prior, double alpha, const std::vector<double>& edge_weights);
+
+}  // namespace mrfmesh

@@ -1,0 +1,47 @@
+// read_mesh: format from the extension, parse, then validate and repair.
+
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "io/io_common.h"
+#include "io/mesh_format.h"
+#include "io/polygon_soup.h"
+#include "io/validate.h"
+#include "mrfmesh/io.h"
+
+namespace mrfmesh {
+
+namespace io {
+
+MeshFormat mesh_format_of(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (iequals(ext, ".obj")) return MeshFormat::Obj;
+  if (iequals(ext, ".off")) return MeshFormat::Off;
+  if (iequals(ext, ".ply")) return MeshFormat::Ply;
+  if (iequals(ext, ".stl")) return MeshFormat::Stl;
+  if (ext.empty()) fail(path, "no file extension to tell the mesh format (use .obj, .off, .ply or .stl)");
+  fail(path, fmt::format("unknown mesh format '{}' (use .obj, .off, .ply or .stl)", ext));
+}
+
+}  // namespace io
+
+Mesh read_mesh(const std::string& path, ReadReport* report) {
+  using namespace io;
+  // The extension is checked before touching the file: a typo fails without I/O.
+  const MeshFormat format = mesh_format_of(path);
+  if (report) *report = ReadReport{};
+  const std::string bytes = read_file_bytes(path);
+  if (bytes.empty()) fail(path, "the file is empty");
+  PolygonSoup soup;
+  switch (format) {
+    case MeshFormat::Obj: soup = parse_obj(path, bytes); break;
+    case MeshFormat::Off: soup = parse_off(path, bytes); break;
+    case MeshFormat::Ply: soup = parse_ply(path, bytes); break;
+    case MeshFormat::Stl: soup = parse_stl(path, bytes); break;
+  }
+  // OBJ counts vertices from 1; messages about vertices follow the file's convention.
+  return soup_to_mesh(std::move(soup), path, format == MeshFormat::Obj ? 1 : 0, report);
+}
+
+}  // namespace mrfmesh

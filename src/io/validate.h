@@ -1,0 +1,21 @@
+#pragma once
+// From the raw content of a file to a mesh the rest of mrfmesh can rely on (what
+// build_topology requires): triangles only, no repeated corner, no duplicate face,
+// edge- and vertex-manifold, consistently oriented, every vertex used.
+// The rules (repair or reject) are listed for users in docs/input.md.
+
+#include <string>
+
+#include "io/polygon_soup.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh::io {
+
+/// \brief Repairs what can be repaired and rejects the rest with InputError("<path>: ...").
+/// `vertex_base` is how the file numbers its vertices (1 for OBJ, 0 otherwise), so that
+/// vertex numbers in messages match what the user sees in the file. Repairs made are
+/// appended to report->repairs (report may be null: the repairs still happen).
+Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, ReadReport* report);
+
+}  // namespace mrfmesh::io

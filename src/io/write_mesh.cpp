@@ -1,0 +1,217 @@
+// Mesh writers: OBJ, OFF, PLY (ASCII / binary little endian), STL (ASCII / binary).
+// Text numbers use std::to_chars' shortest round-trip form; binary values are assembled
+// byte by byte in little-endian order, so the output is the same on any host.
+
+#include <bit>
+#include <cfloat>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "io/atomic_file.h"
+#include "io/io_common.h"
+#include "io/mesh_format.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/io.h"
+
+namespace mrfmesh {
+
+namespace io {
+
+namespace {
+
+// Output assembled in a string and handed to the stream in large blocks: much faster than
+// many small stream insertions, and independent of the stream's locale and flags.
+class Out {
+ public:
+  explicit Out(std::ostream& os) : os_(os) { buffer_.reserve(kBlock + 4096); }
+
+  Out& text(std::string_view s) {
+    buffer_.append(s);
+    return *this;
+  }
+  Out& number(double x) {
+    char tmp[32];
+    buffer_.append(tmp, std::to_chars(tmp, tmp + sizeof tmp, x).ptr);
+    return *this;
+  }
+  Out& number(std::int64_t i) {
+    char tmp[24];
+    buffer_.append(tmp, std::to_chars(tmp, tmp + sizeof tmp, i).ptr);
+    return *this;
+  }
+  Out& point(const Vec3& p) { return number(p.x()).text(" ").number(p.y()).text(" ").number(p.z()); }
+
+  template <class UInt>
+  Out& little_endian(UInt bits) {
+    for (std::size_t i = 0; i < sizeof(UInt); ++i) buffer_.push_back(static_cast<char>((bits >> (8 * i)) & 0xFF));
+    return *this;
+  }
+  Out& f64(double x) { return little_endian(std::bit_cast<std::uint64_t>(x)); }
+  Out& f32(float x) { return little_endian(std::bit_cast<std::uint32_t>(x)); }
+  Out& i32(std::int32_t x) { return little_endian(static_cast<std::uint32_t>(x)); }
+
+  /// Call after each record: hands full blocks to the stream.
+  void end_record() {
+    if (buffer_.size() >= kBlock) flush();
+  }
+  void flush() {
+    os_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    buffer_.clear();
+  }
+
+ private:
+  static constexpr std::size_t kBlock = 1 << 20;
+  std::ostream& os_;
+  std::string buffer_;
+};
+
+// ---- formats --------------------------------------------------------------------------
+
+void write_obj(Out& out, const Mesh& mesh) {
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    out.text("v ").point(mesh.vertex(v)).text("\n");
+    out.end_record();
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    out.text("f");
+    for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)} + 1);  // OBJ counts from 1
+    out.text("\n");
+    out.end_record();
+  }
+}
+
+void write_off(Out& out, const Mesh& mesh) {
+  out.text("OFF\n").number(std::int64_t{mesh.num_vertices()}).text(" ").number(std::int64_t{mesh.num_faces()}).text(" 0\n");
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    out.point(mesh.vertex(v)).text("\n");
+    out.end_record();
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    out.text("3");
+    for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
+    out.text("\n");
+    out.end_record();
+  }
+}
+
+void write_ply(Out& out, const Mesh& mesh, bool binary) {
+  out.text("ply\n")
+      .text(binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n")
+      .text("comment written by mrfmesh\n")
+      .text("element vertex ")
+      .number(std::int64_t{mesh.num_vertices()})
+      .text("\nproperty double x\nproperty double y\nproperty double z\n")
+      .text("element face ")
+      .number(std::int64_t{mesh.num_faces()})
+      .text("\nproperty list uchar int vertex_indices\nend_header\n");
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    if (binary) {
+      for (int k = 0; k < 3; ++k) out.f64(mesh.V(v, k));
+    } else {
+      out.point(mesh.vertex(v)).text("\n");
+    }
+    out.end_record();
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    if (binary) {
+      out.little_endian(std::uint8_t{3});
+      for (int k = 0; k < 3; ++k) out.i32(mesh.F(f, k));
+    } else {
+      out.text("3");
+      for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
+      out.text("\n");
+    }
+    out.end_record();
+  }
+}
+
+Vec3 unit_normal(const Mesh& mesh, int f) {
+  const Vec3 a = mesh.vertex(mesh.F(f, 0)), b = mesh.vertex(mesh.F(f, 1)), c = mesh.vertex(mesh.F(f, 2));
+  const Vec3 n = (b - a).cross(c - a);
+  const double length = n.norm();
+  // Zero-area faces get the zero normal, as STL readers expect; never NaN.
+  return length > 0 && std::isfinite(length) ? Vec3(n / length) : Vec3::Zero();
+}
+
+void write_stl_ascii(Out& out, const Mesh& mesh) {
+  out.text("solid mrfmesh\n");
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    out.text("  facet normal ").point(unit_normal(mesh, f)).text("\n    outer loop\n");
+    for (int k = 0; k < 3; ++k) out.text("      vertex ").point(mesh.vertex(mesh.F(f, k))).text("\n");
+    out.text("    endloop\n  endfacet\n");
+    out.end_record();
+  }
+  out.text("endsolid mrfmesh\n");
+}
+
+void write_stl_binary(Out& out, const Mesh& mesh) {
+  // The header must not start with "solid": some readers would take the file for ASCII.
+  char header[80] = {};
+  const char text[] = "binary STL written by mrfmesh";
+  std::memcpy(header, text, sizeof text - 1);
+  out.text(std::string_view(header, sizeof header));
+  out.little_endian(static_cast<std::uint32_t>(mesh.num_faces()));
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Vec3 n = unit_normal(mesh, f);
+    for (int k = 0; k < 3; ++k) out.f32(static_cast<float>(n[k]));
+    // Rounded to the nearest float32: binary STL holds nothing else (checked in range).
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < 3; ++k) out.f32(static_cast<float>(mesh.V(mesh.F(f, c), k)));
+    out.little_endian(std::uint16_t{0});  // attribute byte count
+    out.end_record();
+  }
+}
+
+// ---- checks -----------------------------------------------------------------------------
+
+// A file that the readers would reject is not written: better to fail now than later.
+void check_writable(const std::string& path, const Mesh& mesh, bool float32) {
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = mesh.V(v, k);
+      if (std::isnan(x)) fail(path, fmt::format("cannot write: vertex {} has a NaN coordinate", v));
+      if (std::isinf(x)) fail(path, fmt::format("cannot write: vertex {} has an infinite coordinate", v));
+      // Beyond FLT_MAX the conversion to float is undefined behaviour, not just inf.
+      if (float32 && std::abs(x) > static_cast<double>(FLT_MAX))
+        fail(path, fmt::format("cannot write binary STL: vertex {} has the coordinate {}, outside the float32 "
+                               "range (use PLY to keep doubles)",
+                               v, format_double(x)));
+    }
+  }
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.F(f, k) < 0 || mesh.F(f, k) >= mesh.num_vertices())
+        fail(path, fmt::format("cannot write: face {} refers to vertex {} but the mesh has {}", f, mesh.F(f, k),
+                               count_of(mesh.num_vertices(), "vertex", "vertices")));
+}
+
+}  // namespace
+
+}  // namespace io
+
+void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding) {
+  using namespace io;
+  const MeshFormat format = mesh_format_of(path);
+  const bool text_only = format == MeshFormat::Obj || format == MeshFormat::Off;
+  if (text_only && encoding == Encoding::Binary)
+    throw UsageError(fmt::format("{}: {} has no binary encoding", path, format == MeshFormat::Obj ? "OBJ" : "OFF"));
+  // Default: binary where the format has it (PLY keeps doubles exactly, STL is float32 anyway).
+  const bool binary = !text_only && encoding != Encoding::Ascii;
+  check_writable(path, mesh, binary && format == MeshFormat::Stl);
+
+  write_file_atomically(path, [&](std::ostream& os) {
+    Out out(os);
+    switch (format) {
+      case MeshFormat::Obj: write_obj(out, mesh); break;
+      case MeshFormat::Off: write_off(out, mesh); break;
+      case MeshFormat::Ply: write_ply(out, mesh, binary); break;
+      case MeshFormat::Stl: binary ? write_stl_binary(out, mesh) : write_stl_ascii(out, mesh); break;
+    }
+    out.flush();
+  });
+}
+
+}  // namespace mrfmesh
