@@ -1,6 +1,7 @@
 // mrfmesh demo: the main job on an embedded default, needing no input file.
 // Generates the thesis's 10x10x10 cube (Fig. 7.1), corrupts it with Gaussian noise of
-// 0.3 mean edge lengths, writes both, and prints their distances.
+// 0.3 mean edge lengths, smooths it with the vertex process, writes all three, and prints
+// the distances of the noisy and the smoothed cube to the clean one.
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +13,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/shapes.h"
+#include "mrfmesh/smooth.h"
 
 namespace mrfmesh::cli {
 
@@ -38,10 +40,18 @@ void add_demo(CLI::App& root, Globals& g) {
     save_mesh(path("cube.off"), cube.mesh, "");
     write_edge_labels(path("cube_ridges.csv"), ridge_truth(cube));
     save_mesh(path("cube_noisy.off"), noisy, "");
-    info(g, fmt::format("wrote {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off")));
+    SmoothOptions so;
+    so.seed = o->seed;
+    Mesh smoothed = noisy;
+    smoothed.V = smooth(noisy, so).V;
+    save_mesh(path("cube_smoothed.off"), smoothed, "");
+    info(g, fmt::format("wrote {}, {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off"),
+                        path("cube_smoothed.off")));
     std::cout << fmt::format("noisy cube (sigma = {} mean edge lengths, seed {}) against the clean cube:\n",
                              o->sigma, o->seed)
-              << comparison_table(compare_meshes(cube.mesh, noisy));
+              << comparison_table(compare_meshes(cube.mesh, noisy))
+              << "\nsmoothed cube (mrfmesh smooth, thesis 7.1 typical parameters) against the clean cube:\n"
+              << comparison_table(compare_meshes(cube.mesh, smoothed));
   });
 }
 
