@@ -16,6 +16,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(OpenMP REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 # The library: everything but the command line.
@@ -39,6 +40,11 @@ add_library(mrfmesh_lib
   src/sample/coloring.cpp
   src/sample/vertex_sweep.cpp
   src/solve/smooth.cpp
+  src/sample/edge_coloring.cpp
+  src/sample/edge_sweep.cpp
+  src/solve/ridges.cpp
+  src/io/ridge_output.cpp
+  src/eval/ridge_metrics.cpp
   src/eval/noise.cpp
   src/eval/point_triangle.cpp
   src/eval/distance.cpp
@@ -49,7 +55,7 @@ set_target_properties(mrfmesh_lib PROPERTIES OUTPUT_NAME mrfmesh POSITION_INDEPE
 target_include_directories(mrfmesh_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(mrfmesh_lib PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(mrfmesh_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
 # CGAL is used only by src/eval/distance.cpp (AABB tree); keep it private.
 target_link_libraries(mrfmesh_lib PRIVATE CGAL::CGAL)
 target_compile_options(mrfmesh_lib PRIVATE -Wall -Wextra)
@@ -64,6 +70,7 @@ add_executable(mrfmesh
   src/cli/cmd_convert.cpp
   src/cli/cmd_demo.cpp
   src/cli/cmd_smooth.cpp
+  src/cli/cmd_ridges.cpp
 )
 target_include_directories(mrfmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
@@ -78,3 +85,6 @@ endif()
 # Benchmarks and experiment tables (not tests): bench/README.md says how to run them.
 add_executable(vertex_experiments bench/vertex_experiments.cpp)
 target_link_libraries(vertex_experiments PRIVATE mrfmesh_lib)
+
+add_executable(edge_experiments bench/edge_experiments.cpp)
+target_link_libraries(edge_experiments PRIVATE mrfmesh_lib)

@@ -90,6 +90,23 @@ TEST(Smooth, SameSeedSameOutput) {
   }
 }
 
+// Counter-based random numbers and colour classes: the thread count does not change a bit.
+TEST(Smooth, OneAndTwoThreadsGiveIdenticalResults) {
+  Shape s = make_cube(30);  // 5402 vertices: large enough for the parallel loops to split
+  s.mesh.V = add_gaussian_noise(s.mesh, 0.2, 9);
+  for (SweepOrder order : {SweepOrder::Colored, SweepOrder::Synchronous}) {
+    SmoothOptions o;
+    o.sweep = order;
+    o.iterations = 15;
+    o.threads = 1;
+    const SmoothResult one = smooth(s.mesh, o);
+    o.threads = 2;
+    const SmoothResult two = smooth(s.mesh, o);
+    EXPECT_TRUE(one.V == two.V);
+    EXPECT_EQ(one.trace.back().energy.total(), two.trace.back().energy.total());
+  }
+}
+
 // Thesis 7.1/7.2: the typical smoothing denoises the cube. With annealing from the
 // dummy-sweep temperature the hot sweeps add noise back (7.2.1), so the zero-temperature
 // run (Fig. 7.5) gets closer; with the per-face proposal of Fig. 6.8 it halves the distance.

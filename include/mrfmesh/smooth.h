@@ -55,6 +55,7 @@ struct SmoothOptions {
   SweepOrder sweep = SweepOrder::Colored;
   double stop_fraction = 0.01;     ///< stop when a sweep accepts fewer moves than this fraction (6.7.2)
   std::uint64_t seed = 1;
+  int threads = 0;                   ///< 0 = all cores; the result does not depend on it
   std::vector<double> edge_weights;  ///< eps_e per topology edge in [0, 1]; empty = all 1 (no edge process)
   std::vector<int> pinned;           ///< vertices that never move
 };

@@ -73,6 +73,9 @@ void add_smooth(CLI::App& root, Globals& g) {
       ->capture_default_str();
   cmd->add_flag("--no-early-stop", o->no_early_stop, "Run exactly --iterations sweeps");
   cmd->add_option("--seed", o->s.seed, "Random seed; the same seed gives the same output")->capture_default_str();
+  cmd->add_option("--threads", o->s.threads, "Threads (0 = all cores); the output does not depend on it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--trace", o->trace, "Write per-sweep energies and accepted moves as CSV");
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);

@@ -4,10 +4,11 @@
 #include <numeric>
 
 #include "sample/metropolis.h"
+#include "sample/threads.h"
 
 namespace mrfmesh::sample {
 
-int VertexSampler::colored_sweep(std::uint64_t sweep, double T, Scratch& s) {
+int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   // A random order of the colour classes per sweep, so that no direction of propagation is
   // preferred (6.7.1: "not in some given order"). Fisher-Yates from counter-based draws.
   std::vector<int> order(colors.rows());
@@ -17,9 +18,16 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T, Scratch& s) {
     std::swap(order[i], order[std::min(i, static_cast<int>(u * (i + 1)))]);
   }
   int accepted = 0;
-  for (int c : order)
-    for (int v : colors.row(c)) {
+  for (int c : order) {
+    const auto members = colors.row(c);
+    const int n = static_cast<int>(members.size());
+    // Vertices of one colour have disjoint stencils: their deltas and commits touch disjoint
+    // caches, so they run in parallel and give the same result for any number of threads.
+#pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > 256)
+    for (int i = 0; i < n; ++i) {
+      const int v = members[i];
       if (!movable[v]) continue;
+      Scratch& s = scratch[thread_index()];
       const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
       const double dU = energy.delta(v, p, V, s);
       if (metropolis_accept(dU, T, accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0])) {
@@ -27,14 +35,18 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T, Scratch& s) {
         ++accepted;
       }
     }
+  }
   return accepted;
 }
 
-int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Scratch& s, Positions& next) {
+int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& next) {
   next = V;
   int accepted = 0;
-  for (int v = 0; v < V.rows(); ++v) {
+  const int n = static_cast<int>(V.rows());
+#pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > 256)
+  for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
+    Scratch& s = scratch[thread_index()];
     const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
     const double dU = energy.delta(v, p, V, s);
     if (metropolis_accept(dU, T, accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0])) {
@@ -47,10 +59,13 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Scratch& s, 
   return accepted;
 }
 
-double VertexSampler::max_dummy_increase(std::uint64_t sweep, Scratch& s) const {
+double VertexSampler::max_dummy_increase(std::uint64_t sweep) {
   double worst = 0;
-  for (int v = 0; v < V.rows(); ++v) {
+  const int n = static_cast<int>(V.rows());
+#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (n > 256)
+  for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
+    Scratch& s = scratch[thread_index()];
     const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
     worst = std::max(worst, energy.delta(v, p, V, s));
   }

@@ -19,19 +19,21 @@ struct VertexSampler {
   RandomStream order_rng;
   const Csr& colors;                   ///< colour classes (coloring.h); used by the coloured sweep
   const std::vector<std::uint8_t>& movable;  ///< 1 for vertices that may move
+  int threads;                    ///< OpenMP threads for a sweep
+  std::vector<Scratch> scratch;   ///< one work space per thread
 
   /// Exact sweep: colour classes in an order drawn for this sweep; within a class every
   /// vertex moves against the current state (their stencils are disjoint). Returns the
   /// number of accepted moves.
-  int colored_sweep(std::uint64_t sweep, double T, Scratch& s);
+  int colored_sweep(std::uint64_t sweep, double T);
 
   /// Thesis sweep: every proposal is scored against the state at the start of the sweep,
   /// and the accepted ones are applied together at the end. `next` is work space (#V x 3).
-  int synchronous_sweep(std::uint64_t sweep, double T, Scratch& s, Positions& next);
+  int synchronous_sweep(std::uint64_t sweep, double T, Positions& next);
 
   /// Largest energy increase over one proposal per movable vertex against the current state
   /// (the dummy sweep of thesis 6.7.2); the state is not changed.
-  double max_dummy_increase(std::uint64_t sweep, Scratch& s) const;
+  double max_dummy_increase(std::uint64_t sweep);
 };
 
 }  // namespace mrfmesh::sample

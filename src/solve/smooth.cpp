@@ -6,6 +6,7 @@
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/smooth.h"
 #include "sample/coloring.h"
+#include "sample/threads.h"
 #include "sample/vertex_sweep.h"
 
 namespace mrfmesh {
@@ -33,6 +34,7 @@ void validate_options(const SmoothOptions& o, int num_vertices, int num_edges) {
   require(o.edge_weights.empty() || static_cast<int>(o.edge_weights.size()) == num_edges,
           "edge weights must have one value per edge");
   for (double w : o.edge_weights) require(finite(w) && w >= 0 && w <= 1, "edge weights must be in [0, 1]");
+  require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
@@ -68,19 +70,21 @@ SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions&
                                 RandomStream(o.seed, Purpose::VertexAccept),
                                 RandomStream(o.seed, Purpose::SweepOrder),
                                 colors,
-                                movable};
-  sample::Scratch scratch = energy.make_scratch();
+                                movable,
+                                sample::resolve_threads(o.threads),
+                                {}};
+  sampler.scratch.assign(sampler.threads, energy.make_scratch());
   Positions next;
 
   SmoothResult r;
   // Thesis 6.7.2: T0 such that the worst move of a dummy sweep (sweep index 0) is accepted
   // with probability p0.
-  r.t0 = o.t0 ? *o.t0 : -sampler.max_dummy_increase(0, scratch) / std::log(o.p0);
+  r.t0 = o.t0 ? *o.t0 : -sampler.max_dummy_increase(0) / std::log(o.p0);
   r.trace.push_back({0, r.t0, energy.cached_energy(W), 0, 0.0});
   double T = r.t0;
   for (int i = 1; i <= o.iterations; ++i) {
-    const int accepted = o.sweep == SweepOrder::Colored ? sampler.colored_sweep(i, T, scratch)
-                                                        : sampler.synchronous_sweep(i, T, scratch, next);
+    const int accepted = o.sweep == SweepOrder::Colored ? sampler.colored_sweep(i, T)
+                                                        : sampler.synchronous_sweep(i, T, next);
     const double fraction = num_movable ? static_cast<double>(accepted) / num_movable : 0.0;
     r.trace.push_back({i, T, energy.cached_energy(W), accepted, fraction});
     T *= o.k;

@@ -1,0 +1,175 @@
+#include "sample/edge_sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "sample/metropolis.h"
+
+namespace mrfmesh::sample {
+
+using model::is_detected;
+
+EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
+    : eps(topo.num_edges, 1.0),
+      topo_(topo),
+      model_(model),
+      sharp_(topo.num_edges, {0.0, 1.0}),
+      theta_(topo.edge_neighbors.indices.size(), 0.0) {}
+
+void EdgeField::set_geometry(const Positions& V) {
+  const Csr& nb = topo_.edge_neighbors;
+  for (int e = 0; e < topo_.num_edges; ++e) {
+    const auto [a, b] = topo_.edge_vertices[e];
+    double phi = 0;  // boundary edges are flat (thesis 6.3)
+    if (!topo_.is_boundary_edge(e)) {
+      const auto [v1, v4] = topo_.edge_opposite[e];
+      phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+    }
+    sharp_[e] = {phi, model::cutoff_h(phi, model_.phi0, model_.s)};
+    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
+      const auto [c, d] = topo_.edge_vertices[nb.indices[k]];
+      // The shared vertex v, e's other end p and the neighbour's other end q.
+      const bool at_a = c == a || d == a;
+      const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
+      theta_[k] = model::support_angle(V.row(p), V.row(v), V.row(q));
+    }
+  }
+}
+
+template <Support K>
+double EdgeField::support_delta(int e, double from, double to) const {
+  const Csr& nb = topo_.edge_neighbors;
+  double sum = 0;
+  for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
+    const double other = eps[nb.indices[k]];
+    sum += model::support(K, theta_[k], model_.theta0, to, other) - model::support(K, theta_[k], model_.theta0, from, other);
+  }
+  return sum;
+}
+
+EdgeEnergy EdgeField::local_delta(int e, double from, double to) const {
+  EdgeEnergy d;
+  d.sharpness = model::sharpness(model_.sharpness, sharp_[e], model_.phi0, to) -
+                model::sharpness(model_.sharpness, sharp_[e], model_.phi0, from);
+  // Dispatch once per edge so that the neighbour loop is specialised for the potential.
+  switch (model_.support) {
+    case Support::None:
+      break;
+    case Support::Linear:
+      d.support = model_.beta * support_delta<Support::Linear>(e, from, to);
+      break;
+    case Support::Difference:
+      d.support = model_.beta * support_delta<Support::Difference>(e, from, to);
+      break;
+  }
+  return d;
+}
+
+EdgeEnergy EdgeField::full_energy() const {
+  const Csr& nb = topo_.edge_neighbors;
+  EdgeEnergy u;
+  double support = 0;
+  for (int e = 0; e < topo_.num_edges; ++e) {
+    u.sharpness += model::sharpness(model_.sharpness, sharp_[e], model_.phi0, eps[e]);
+    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
+      const int n = nb.indices[k];
+      if (n > e) support += model::support(model_.support, theta_[k], model_.theta0, eps[e], eps[n]);
+    }
+  }
+  u.support = model_.beta * support;
+  return u;
+}
+
+namespace {
+
+// Bookkeeping of one accepted label change.
+void record(SweepCounts& c, double from, double to, const EdgeEnergy& d) {
+  ++c.changed;
+  c.delta.sharpness += d.sharpness;
+  c.delta.support += d.support;
+  if (is_detected(from) != is_detected(to)) {
+    ++c.flipped;
+    c.detected_change += is_detected(to) ? 1 : -1;
+  }
+}
+
+}  // namespace
+
+EdgeSampler::EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step)
+    : field_(field),
+      colors_(colors),
+      proposal_rng_(seed, Purpose::EdgeProposal),
+      accept_rng_(seed, Purpose::EdgeAccept),
+      order_rng_(seed, Purpose::SweepOrder),
+      step_(step),
+      order_(colors.rows()) {}
+
+void EdgeSampler::draw_color_order(std::uint64_t sweep) {
+  // A random order of the colour classes per sweep, so that no direction of propagation is
+  // preferred (as the vertex sweep, 6.7.1). Block 1 keeps these draws apart from the vertex
+  // sweep's colour order, which uses the same purpose.
+  std::iota(order_.begin(), order_.end(), 0);
+  for (int i = static_cast<int>(order_.size()) - 1; i > 0; --i) {
+    const double u = order_rng_.uniforms(sweep, static_cast<std::uint64_t>(i), 1)[0];
+    std::swap(order_[i], order_[std::min(i, static_cast<int>(u * (i + 1)))]);
+  }
+}
+
+SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
+  draw_color_order(sweep);
+  SweepCounts c;
+  std::vector<double>& eps = field_.eps;
+  for (int color : order_)
+    for (int e : colors_.row(color)) {
+      const EdgeEnergy gap = field_.local_delta(e, 1.0, 0.0);  // U(0) - U(1)
+      const double dU = gap.total();
+      double to = eps[e];
+      if (T > 0)
+        to = accept_rng_.uniforms(sweep, static_cast<std::uint64_t>(e))[0] < model::gibbs_p0(dU, T) ? 0.0 : 1.0;
+      else if (dU != 0)
+        to = dU < 0 ? 0.0 : 1.0;
+      if (to == eps[e]) continue;
+      const double sign = to == 0.0 ? 1.0 : -1.0;  // gap is the change 1 -> 0
+      record(c, eps[e], to, {sign * gap.sharpness, sign * gap.support});
+      eps[e] = to;
+    }
+  return c;
+}
+
+SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
+  draw_color_order(sweep);
+  SweepCounts c;
+  std::vector<double>& eps = field_.eps;
+  for (int color : order_)
+    for (int e : colors_.row(color)) {
+      const auto site = static_cast<std::uint64_t>(e);
+      const double to = model::reflect_unit(eps[e] + step_ * proposal_rng_.normals(sweep, site)[0]);
+      if (to == eps[e]) continue;
+      const EdgeEnergy d = field_.local_delta(e, eps[e], to);
+      if (!metropolis_accept(d.total(), T, accept_rng_.uniforms(sweep, site)[0])) continue;
+      record(c, eps[e], to, d);
+      eps[e] = to;
+    }
+  return c;
+}
+
+SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next, double& max_change) {
+  SweepCounts c;
+  max_change = 0;
+  const int n = field.topology().num_edges;
+  for (int e = 0; e < n; ++e) next[e] = model::support_g(field.label_gap(e), gamma);  // thesis 8.6
+  for (int e = 0; e < n; ++e) {
+    const double change = std::fabs(next[e] - field.eps[e]);
+    max_change = std::max(max_change, change);
+    if (change > 1e-9) ++c.changed;
+    if (is_detected(next[e]) != is_detected(field.eps[e])) {
+      ++c.flipped;
+      c.detected_change += is_detected(next[e]) ? 1 : -1;
+    }
+  }
+  field.eps.swap(next);
+  return c;
+}
+
+}  // namespace mrfmesh::sample

@@ -1,0 +1,105 @@
+#pragma once
+// The edge process on flat arrays (thesis 8.5, 8.6): geometry (phi_e, h(phi_e), theta per
+// neighbour pair), labels, local and full energies, and one sweep of each solver.
+// Nothing here allocates after construction (set_geometry and the sweeps reuse their arrays).
+
+#include <cstdint>
+#include <vector>
+
+#include "model/edge_potentials.h"
+#include "mrfmesh/ridges.h"
+#include "sample/random.h"
+
+namespace mrfmesh::sample {
+
+/// What the potentials read: the energy of a formulation (thesis 8.5).
+struct EdgeModel {
+  Sharpness sharpness = Sharpness::Linear;
+  Support support = Support::Linear;
+  double phi0 = 0, theta0 = 0, beta = 0, s = 0;
+
+  static EdgeModel from(const EdgeOptions& o) {
+    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.theta0, o.beta, o.s};
+  }
+};
+
+/// Labels and geometry of the edge process on one topology.
+class EdgeField {
+ public:
+  EdgeField(const Topology& topo, const EdgeModel& model);
+
+  /// Recomputes phi_e and h(phi_e) per edge and theta per entry of topo.edge_neighbors
+  /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
+  void set_geometry(const Positions& V);
+
+  /// Change of U_E, split into its two parts, when eps_e goes from `from` to `to` with every
+  /// other label as it is: the sharpness term of e and its 2-cliques with its neighbours
+  /// (eq. 8.1 generalised to every formulation).
+  EdgeEnergy local_delta(int e, double from, double to) const;
+
+  /// U_E(0) - U_E(1) for edge e: the bracket of eq. 8.1 under linear potentials, whose sign
+  /// decides the best label (thesis 8.5, 8.6).
+  double label_gap(int e) const {
+    const EdgeEnergy d = local_delta(e, 1.0, 0.0);
+    return d.total();
+  }
+
+  /// Full U_E: every edge's sharpness plus beta times every unordered 2-clique once (8.5).
+  EdgeEnergy full_energy() const;
+
+  const Topology& topology() const { return topo_; }
+  const EdgeModel& model() const { return model_; }
+  const std::vector<model::EdgeSharpness>& sharpness() const { return sharp_; }
+  const std::vector<double>& theta() const { return theta_; }
+
+  std::vector<double> eps;  ///< labels, one per edge
+
+ private:
+  template <Support K>
+  double support_delta(int e, double from, double to) const;
+
+  const Topology& topo_;
+  EdgeModel model_;
+  std::vector<model::EdgeSharpness> sharp_;  ///< per edge
+  std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
+};
+
+/// What one sweep did.
+struct SweepCounts {
+  int changed = 0;    ///< labels that changed value
+  int flipped = 0;    ///< labels that crossed 0.5 (signed count in `detected_change`)
+  int detected_change = 0;
+  EdgeEnergy delta;   ///< change of the energy parts (stochastic sweeps only)
+};
+
+/// The exact stochastic sweeps (thesis 8.5.1): colour classes in an order drawn per sweep;
+/// the edges of a class have disjoint local energies and update against the current state.
+class EdgeSampler {
+ public:
+  EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step);
+
+  /// Binary labels: each edge set to 0 with probability 1 / (1 + exp((U(0) - U(1)) / T))
+  /// (erratum 2); at T = 0 to the better label, keeping the current one on a tie.
+  SweepCounts gibbs_sweep(std::uint64_t sweep, double T);
+
+  /// Continuous labels: propose eps' = reflect(eps + step z), z ~ N(0, 1), accept with
+  /// min(1, exp(-dU/T)) (thesis 4.1); at T = 0 only strict improvements.
+  SweepCounts metropolis_sweep(std::uint64_t sweep, double T);
+
+ private:
+  void draw_color_order(std::uint64_t sweep);
+
+  EdgeField& field_;
+  const Csr& colors_;
+  RandomStream proposal_rng_, accept_rng_, order_rng_;
+  double step_;
+  std::vector<int> order_;  ///< colour order of the current sweep
+};
+
+/// Deterministic labeling with support (thesis 8.6): one synchronous (Jacobi) step
+/// eps_e <- g(U(0) - U(1)) for every edge against the previous labels. `next` is work space
+/// of one label per edge. Counts labels that moved by more than 1e-9; `max_change` receives
+/// the largest move.
+SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next, double& max_change);
+
+}  // namespace mrfmesh::sample

@@ -1,0 +1,257 @@
+// Driver of the edge process: method names, options, the stateful EdgeProcess used by the
+// coupled model, and ridge detection on a fixed mesh (thesis chs. 8-9).
+#include "mrfmesh/ridges.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mrfmesh/errors.h"
+#include "sample/edge_coloring.h"
+#include "sample/edge_sweep.h"
+
+namespace mrfmesh {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw UsageError(what);
+}
+
+bool finite(double x) { return std::isfinite(x); }
+
+struct NamedMethod {
+  std::string name;
+  EdgeFormulation formulation;
+};
+
+// Canonical names, then the aliases of thesis 8.7 (the first match is the canonical name).
+const std::vector<NamedMethod>& method_table() {
+  static const std::vector<NamedMethod> table = [] {
+    std::vector<NamedMethod> t = {
+        {"threshold", {EdgeSolver::Threshold, LabelKind::Binary, Sharpness::Linear, Support::None}},
+        {"cutoff", {EdgeSolver::Cutoff, LabelKind::Continuous, Sharpness::Quadratic, Support::None}},
+        {"support", {EdgeSolver::Support, LabelKind::Continuous, Sharpness::Linear, Support::Linear}},
+    };
+    const std::pair<const char*, Sharpness> sharpness[] = {{"linear", Sharpness::Linear},
+                                                           {"quadratic", Sharpness::Quadratic}};
+    const std::pair<const char*, Support> support[] = {
+        {"linear", Support::Linear}, {"none", Support::None}, {"difference", Support::Difference}};
+    for (const auto& [sn, sk] : sharpness)
+      for (const auto& [pn, pk] : support)
+        for (const auto kind : {LabelKind::Continuous, LabelKind::Binary})
+          t.push_back({std::string(sn) + "-" + pn + (kind == LabelKind::Binary ? "-binary" : ""),
+                       {EdgeSolver::Stochastic, kind, sk, pk}});
+    t.push_back({"linear", {EdgeSolver::Stochastic, LabelKind::Continuous, Sharpness::Linear, Support::Linear}});
+    t.push_back({"quadratic", {EdgeSolver::Stochastic, LabelKind::Continuous, Sharpness::Quadratic, Support::None}});
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace
+
+EdgeFormulation parse_edge_method(const std::string& name) {
+  for (const auto& m : method_table())
+    if (m.name == name) return m.formulation;
+  throw UsageError("unknown edge method '" + name + "' (e.g. threshold, cutoff, support, linear, linear-binary, "
+                   "quadratic, linear-difference; see --help)");
+}
+
+const std::vector<std::string>& edge_method_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& m : method_table()) n.push_back(m.name);
+    return n;
+  }();
+  return names;
+}
+
+std::string edge_method_name(const EdgeFormulation& f) {
+  for (const auto& m : method_table())
+    if (m.formulation == f) return m.name;
+  throw UsageError("edge formulation without a name");
+}
+
+void validate_edge_options(const EdgeOptions& o) {
+  edge_method_name(o.formulation);  // only named formulations exist
+  require(finite(o.phi0) && o.phi0 > 0 && o.phi0 <= std::numbers::pi, "phi0 must be in (0, 180] degrees");
+  require(finite(o.theta0) && o.theta0 >= 0 && o.theta0 <= std::numbers::pi, "theta0 must be in [0, 180] degrees");
+  require(finite(o.beta) && o.beta >= 0, "beta must be a finite number >= 0");
+  require(finite(o.s) && o.s > 0, "s must be a finite number > 0");
+  require(finite(o.gamma) && o.gamma > 0, "gamma must be a finite number > 0");
+  require(finite(o.temperature) && o.temperature >= 0, "the temperature must be a finite number >= 0");
+  require(finite(o.k) && o.k > 0 && o.k <= 1, "the cooling constant k must be in (0, 1]");
+  require(o.iterations >= 0, "iterations must be >= 0");
+  require(finite(o.step) && o.step > 0, "step must be a finite number > 0");
+}
+
+struct EdgeProcess::State {
+  State(const Topology& t, const EdgeOptions& o)
+      : topo(t),
+        options(o),
+        field(t, sample::EdgeModel::from(o)),
+        colors(sample::color_edges(t)),
+        sampler(field, colors, o.seed, o.step),
+        next(t.num_edges) {}
+
+  void recount() {
+    detected = 0;
+    for (double x : field.eps) detected += model::is_detected(x);
+    energy = field.full_energy();
+  }
+
+  EdgeSweepStats stats(int sweep, double T, const sample::SweepCounts& c) const {
+    return {sweep, T, energy, c.changed, c.flipped, detected};
+  }
+
+  const Topology& topo;
+  EdgeOptions options;
+  sample::EdgeField field;
+  Csr colors;
+  sample::EdgeSampler sampler;  // refers to field and colors
+  std::vector<double> next;     // Jacobi work space
+  EdgeEnergy energy;            // of the current labels and geometry
+  int detected = 0;
+  bool has_geometry = false;
+};
+
+EdgeProcess::EdgeProcess(const Topology& topology, const EdgeOptions& options) {
+  validate_edge_options(options);
+  state_ = std::make_unique<State>(topology, options);
+}
+
+EdgeProcess::~EdgeProcess() = default;
+EdgeProcess::EdgeProcess(EdgeProcess&&) noexcept = default;
+EdgeProcess& EdgeProcess::operator=(EdgeProcess&&) noexcept = default;
+
+void EdgeProcess::set_geometry(const Positions& V) {
+  State& s = *state_;
+  if (V.rows() != s.topo.num_vertices)
+    throw InputError("the positions have " + std::to_string(V.rows()) + " vertices, the topology " +
+                     std::to_string(s.topo.num_vertices));
+  s.field.set_geometry(V);
+  s.has_geometry = true;
+  s.energy = s.field.full_energy();
+}
+
+EdgeSweepStats EdgeProcess::init(const Positions& V) {
+  set_geometry(V);
+  State& s = *state_;
+  const auto& sharp = s.field.sharpness();
+  for (int e = 0; e < s.topo.num_edges; ++e)
+    s.field.eps[e] = s.options.formulation.solver == EdgeSolver::Cutoff ? sharp[e].h  // thesis 8.3
+                                                                        : model::threshold_label(sharp[e].phi, s.options.phi0);
+  s.recount();
+  return s.stats(0, s.options.temperature, {});
+}
+
+EdgeSweepStats EdgeProcess::sweep(std::uint64_t sweep_index, double T) {
+  State& s = *state_;
+  if (!s.has_geometry) throw std::logic_error("EdgeProcess::sweep before init or set_geometry");
+  require(finite(T) && T >= 0, "the edge temperature must be a finite number >= 0");
+  sample::SweepCounts c;
+  switch (s.options.formulation.solver) {
+    case EdgeSolver::Threshold:
+    case EdgeSolver::Cutoff:
+      break;  // a function of phi_e alone: init() already set it
+    case EdgeSolver::Support: {
+      double max_change = 0;
+      c = sample::support_jacobi_sweep(s.field, s.options.gamma, s.next, max_change);
+      s.energy = s.field.full_energy();  // every label moved at once
+      break;
+    }
+    case EdgeSolver::Stochastic:
+      c = s.options.formulation.labels == LabelKind::Binary ? s.sampler.gibbs_sweep(sweep_index, T)
+                                                            : s.sampler.metropolis_sweep(sweep_index, T);
+      s.energy.sharpness += c.delta.sharpness;
+      s.energy.support += c.delta.support;
+      break;
+  }
+  s.detected += c.detected_change;
+  return s.stats(static_cast<int>(sweep_index), T, c);
+}
+
+EdgeSweepStats EdgeProcess::sweep(const Positions& V, std::uint64_t sweep_index, double T) {
+  set_geometry(V);
+  return sweep(sweep_index, T);
+}
+
+const std::vector<double>& EdgeProcess::labels() const { return state_->field.eps; }
+
+void EdgeProcess::set_labels(const std::vector<double>& labels) {
+  State& s = *state_;
+  if (static_cast<int>(labels.size()) != s.topo.num_edges)
+    throw UsageError("edge labels must have one value per edge (" + std::to_string(s.topo.num_edges) + ")");
+  const bool binary = s.options.formulation.labels == LabelKind::Binary;
+  for (double x : labels) {
+    require(finite(x) && x >= 0 && x <= 1, "edge labels must be in [0, 1]");
+    require(!binary || x == 0 || x == 1, "binary edge labels must be 0 or 1");
+  }
+  s.field.eps = labels;
+  s.recount();
+}
+
+std::vector<double> EdgeProcess::dihedral_angles() const {
+  std::vector<double> phi;
+  phi.reserve(state_->topo.num_edges);
+  for (const auto& e : state_->field.sharpness()) phi.push_back(e.phi);
+  return phi;
+}
+
+EdgeEnergy EdgeProcess::energy() const { return state_->field.full_energy(); }
+int EdgeProcess::detected() const { return state_->detected; }
+const EdgeOptions& EdgeProcess::options() const { return state_->options; }
+
+EdgeLabels to_edge_labels(const Topology& topo, const std::vector<double>& labels) {
+  EdgeLabels l;
+  l.edges.reserve(topo.num_edges);
+  for (const auto& [a, b] : topo.edge_vertices) l.edges.push_back({std::min(a, b), std::max(a, b)});
+  l.labels = labels;
+  return l;
+}
+
+RidgeResult detect_ridges(const Mesh& mesh, const EdgeOptions& options) {
+  validate_edge_options(options);
+  return detect_ridges(mesh, build_topology(mesh.F, mesh.num_vertices()), options);
+}
+
+RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOptions& o) {
+  EdgeProcess process(topo, o);
+  RidgeResult r;
+  r.trace.push_back(process.init(mesh.V));
+  const EdgeSolver solver = o.formulation.solver;
+  if (solver == EdgeSolver::Threshold || solver == EdgeSolver::Cutoff) {
+    r.converged = true;  // nothing to iterate
+  } else {
+    // Thesis 9.2: the deterministic labeling with support may alternate between two
+    // configurations; compare the detected sets of the last three states to say so.
+    std::vector<std::uint8_t> now, one_ago, two_ago;
+    auto detected_set = [&](std::vector<std::uint8_t>& out) {
+      out.resize(topo.num_edges);
+      for (int e = 0; e < topo.num_edges; ++e) out[e] = model::is_detected(process.labels()[e]);
+    };
+    detected_set(now);
+    double T = o.temperature;
+    for (int i = 1; i <= o.iterations; ++i) {
+      const EdgeSweepStats st = process.sweep(static_cast<std::uint64_t>(i), T);
+      r.trace.push_back(st);
+      if (solver == EdgeSolver::Support) {
+        two_ago.swap(one_ago);
+        one_ago.swap(now);
+        detected_set(now);
+        r.flickering = i >= 2 && now == two_ago && now != one_ago;
+      }
+      // A Jacobi step that changes nothing is a fixed point; so is a T = 0 sweep without a
+      // change (Gibbs: exactly; Metropolis: none of this sweep's proposals improved).
+      if (st.changed == 0 && (solver == EdgeSolver::Support || T == 0)) {
+        r.converged = true;
+        break;
+      }
+      T *= o.k;
+    }
+  }
+  r.labels = to_edge_labels(topo, process.labels());
+  return r;
+}
+
+}  // namespace mrfmesh
