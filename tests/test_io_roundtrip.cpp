@@ -355,6 +355,18 @@ TEST_F(IoWrite, UnwritableDirectoryThrowsNamingThePath) {
   fs::permissions(path("locked"), fs::perms::owner_all);
 }
 
+// Runs as root too (unlike the permission test): a regular file where a directory should be.
+TEST_F(IoWrite, ParentThatIsAFileThrowsNamingThePath) {
+  spit(path("plain"), "not a directory\n");
+  try {
+    mrfmesh::write_mesh(path("plain/mesh.off"), one_triangle());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path("plain/mesh.off") + ": cannot write: Not a directory");
+  }
+  EXPECT_EQ(listing(), std::vector<std::string>{"plain"});
+}
+
 TEST_F(IoWrite, ReplacesContentAndKeepsPermissions) {
   spit(path("m.obj"), "old\n");
   fs::permissions(path("m.obj"), fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);

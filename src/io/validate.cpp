@@ -6,12 +6,13 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstring>
+#include <climits>
 #include <numeric>
 #include <optional>
 #include <tuple>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>  // fmt::join
 
 #include "io/io_common.h"
 
@@ -33,6 +34,23 @@ struct Work {
 
 [[noreturn]] void no_faces(const Work& w, std::string_view why = {}) { fail(w.path, fmt::format("the mesh has no faces{}", why)); }
 
+// Items ordered by bucket(item) in [0, num_buckets) with a counting sort, then by `less`
+// within each bucket. Buckets are vertex numbers here, so they hold a handful of items
+// each: much faster than one global sort of millions of items.
+template <class T, class Bucket, class Less>
+std::vector<T> bucket_sort(const std::vector<T>& items, int num_buckets, Bucket bucket, Less less) {
+  std::vector<std::size_t> offsets(static_cast<std::size_t>(num_buckets) + 1, 0);
+  for (const T& x : items) ++offsets[bucket(x) + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<T> sorted(items.size());
+  std::vector<std::size_t> fill(offsets.begin(), offsets.end() - 1);
+  for (const T& x : items) sorted[fill[bucket(x)]++] = x;
+  for (int b = 0; b < num_buckets; ++b)
+    std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(offsets[b]),
+              sorted.begin() + static_cast<std::ptrdiff_t>(offsets[b + 1]), less);
+  return sorted;
+}
+
 // ---- a. STL welding -------------------------------------------------------------------
 
 // Bit patterns of a point with -0 read as +0: the same position written by two facets as
@@ -44,15 +62,20 @@ std::array<std::uint64_t, 3> position_key(const Point& p) {
 
 void weld_stl_corners(PolygonSoup& soup, Work& w) {
   const int n = static_cast<int>(soup.points.size());
-  std::vector<std::array<std::uint64_t, 3>> keys(n);
-  for (int i = 0; i < n; ++i) keys[i] = position_key(soup.points[i]);
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
+  struct Keyed {
+    std::array<std::uint64_t, 3> key;
+    int corner;
+  };
+  std::vector<Keyed> keyed(n);
+  for (int i = 0; i < n; ++i) keyed[i] = {position_key(soup.points[i]), i};
   // Ties broken by index, so the first corner of a group is its representative.
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) {
+    return a.key != b.key ? a.key < b.key : a.corner < b.corner;
+  });
   std::vector<int> representative(n);
   for (int i = 0; i < n; ++i)
-    representative[order[i]] = (i > 0 && keys[order[i]] == keys[order[i - 1]]) ? representative[order[i - 1]] : order[i];
+    representative[keyed[i].corner] =
+        (i > 0 && keyed[i].key == keyed[i - 1].key) ? representative[keyed[i - 1].corner] : keyed[i].corner;
 
   // Number the vertices in the order their first corner appears.
   std::vector<int> vertex_of(n, -1);
@@ -126,7 +149,8 @@ void remove_duplicate_faces(Work& w) {
     std::sort(key.begin(), key.end());
     keyed[f] = {key, f};
   }
-  std::sort(keyed.begin(), keyed.end());
+  keyed = bucket_sort(keyed, static_cast<int>(w.points.size()), [](const auto& k) { return k.first[0]; },
+                      [](const auto& a, const auto& b) { return a < b; });
   std::vector<char> duplicate(n, 0);
   for (int i = 1; i < n; ++i)
     if (keyed[i].first == keyed[i - 1].first) duplicate[keyed[i].second] = 1;
@@ -178,11 +202,11 @@ std::vector<Adjacency> edge_adjacency(const Work& w) {
       sides.push_back({std::min(a, b), std::max(a, b), f, a < b});
     }
   }
-  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
-    return std::tie(x.lo, x.hi, x.face) < std::tie(y.lo, y.hi, y.face);
-  });
+  sides = bucket_sort(sides, static_cast<int>(w.points.size()), [](const Side& x) { return x.lo; },
+                      [](const Side& x, const Side& y) { return std::tie(x.hi, x.face) < std::tie(y.hi, y.face); });
 
   std::vector<Adjacency> adjacent;
+  adjacent.reserve(sides.size() / 2);  // closed manifold: every edge has two sides
   std::size_t non_manifold = 0, first_bad = 0, first_bad_size = 0;
   for (std::size_t i = 0; i < sides.size();) {
     std::size_t j = i + 1;
@@ -370,6 +394,8 @@ Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, Re
     w.points = std::move(soup.points);
   }
   triangulate(soup, w);
+  // Corners are numbered 3f + k in int: keep that in range (only absurd polygons get here).
+  if (w.tris.size() > static_cast<std::size_t>(INT_MAX / 3)) fail(path, "too many triangles for mrfmesh");
   remove_repeated_corners(w);
   const std::size_t note_position = w.repairs.size();  // the zero-area note belongs here
   remove_duplicate_faces(w);
