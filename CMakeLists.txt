@@ -40,6 +40,12 @@ add_library(mrfmesh_lib
   src/sample/coloring.cpp
   src/sample/vertex_sweep.cpp
   src/solve/smooth.cpp
+  src/solve/normal_mrf.cpp
+  src/sample/edge_coloring.cpp
+  src/sample/edge_sweep.cpp
+  src/solve/ridges.cpp
+  src/io/ridge_output.cpp
+  src/eval/ridge_metrics.cpp
   src/eval/noise.cpp
   src/eval/point_triangle.cpp
   src/eval/distance.cpp
@@ -65,6 +71,7 @@ add_executable(mrfmesh
   src/cli/cmd_convert.cpp
   src/cli/cmd_demo.cpp
   src/cli/cmd_smooth.cpp
+  src/cli/cmd_ridges.cpp
 )
 target_include_directories(mrfmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
@@ -80,3 +87,7 @@ endif()
 add_executable(vertex_experiments bench/vertex_experiments.cpp)
 target_link_libraries(vertex_experiments PRIVATE mrfmesh_lib)
 
+add_executable(edge_experiments bench/edge_experiments.cpp)
+target_link_libraries(edge_experiments PRIVATE mrfmesh_lib)
+add_executable(default_quality bench/default_quality.cpp)
+target_link_libraries(default_quality PRIVATE mrfmesh_lib)

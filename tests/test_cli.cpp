@@ -92,6 +92,7 @@ TEST(Cli, CompareOfAMeshWithItselfIsZero) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["hausdorff"].get<double>(), 0.0);
   EXPECT_EQ(j["normal_error_deg"].get<double>(), 0.0);
+  EXPECT_EQ(j["flipped_faces"].get<int>(), 0);
 }
 
 TEST(Cli, GenerateWritesGroundTruthLabels) {

@@ -463,3 +463,19 @@ TEST(NormalError, MismatchedVertexCountsThrow) {
 
 }  // namespace
 }  // namespace mrfmesh
+
+TEST(FlippedFaces, CountsFacesTurnedOverByMoreThanNinetyDegrees) {
+  // Two triangles in the z = 0 plane sharing edge (1, 2); pushing vertex 0 across the edge
+  // in the plane turns face 0 over (its normal reverses), face 1 is untouched.
+  mrfmesh::Positions V(4, 3);
+  V << 0, -1, 0, 0, 0, 0, 1, 0, 0, 0.5, 1, 0;
+  mrfmesh::Triangles F(2, 3);
+  F << 0, 2, 1, 1, 2, 3;
+  mrfmesh::Positions moved = V;
+  moved.row(0) << 0.5, 0.5, 0;
+  EXPECT_EQ(mrfmesh::count_flipped_faces(V, V, F), 0);
+  EXPECT_EQ(mrfmesh::count_flipped_faces(V, moved, F), 1);
+  const auto c = mrfmesh::compare_meshes(mrfmesh::Mesh{V, F}, mrfmesh::Mesh{moved, F});
+  ASSERT_TRUE(c.flipped_faces.has_value());
+  EXPECT_EQ(*c.flipped_faces, 1);
+}

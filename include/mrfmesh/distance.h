@@ -26,6 +26,7 @@ struct Comparison {
   OneSidedDistance symmetric;          ///< each value the max of the two directions (App. B)
   double reference_mean_edge = 0;      ///< l of the reference, the unit of the *_l values
   std::optional<double> normal_error_deg;  ///< when both share F: mean angle between face normals
+  std::optional<int> flipped_faces;        ///< when both share F: faces turned by more than 90 degrees
 };
 
 /// \brief Compares a result with a reference mesh (distances both ways, normal error).
@@ -36,5 +37,9 @@ Comparison compare_meshes(const Mesh& reference, const Mesh& result);
 /// A face of zero area in either mesh counts with angle 0 (it has no normal); 0 when F is
 /// empty; throws InputError when V_a and V_b differ in size.
 double mean_normal_error_deg(const Positions& V_a, const Positions& V_b, const Triangles& F);
+
+/// Faces whose normal turned by more than 90 degrees between two meshes with the same F
+/// (folded-over triangles); zero-area faces do not count.
+int count_flipped_faces(const Positions& V_a, const Positions& V_b, const Triangles& F);
 
 }  // namespace mrfmesh

@@ -1,6 +1,6 @@
 // mrfmesh demo: the main job on an embedded default, needing no input file.
 // Generates the thesis's 10x10x10 cube (Fig. 7.1), corrupts it with Gaussian noise of
-// 0.3 mean edge lengths, smooths it with the vertex process, writes all three, and prints
+// 0.3 mean edge lengths, smooths it with the default method, writes all three, and prints
 // the distances of the noisy and the smoothed cube to the clean one.
 #include <filesystem>
 #include <iostream>
@@ -13,7 +13,8 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/shapes.h"
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh::cli {
 
@@ -40,17 +41,15 @@ void add_demo(CLI::App& root, Globals& g) {
     save_mesh(path("cube.off"), cube.mesh, "");
     write_edge_labels(path("cube_ridges.csv"), ridge_truth(cube));
     save_mesh(path("cube_noisy.off"), noisy, "");
-    SmoothOptions so;
-    so.seed = o->seed;
     Mesh smoothed = noisy;
-    smoothed.V = smooth(noisy, so).V;
+    smoothed.V = smooth_normal_mrf(noisy, build_topology(noisy.F, noisy.num_vertices()), {}).V;
     save_mesh(path("cube_smoothed.off"), smoothed, "");
     info(g, fmt::format("wrote {}, {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off"),
                         path("cube_smoothed.off")));
     std::cout << fmt::format("noisy cube (sigma = {} mean edge lengths, seed {}) against the clean cube:\n",
                              o->sigma, o->seed)
               << comparison_table(compare_meshes(cube.mesh, noisy))
-              << "\nsmoothed cube (mrfmesh smooth, thesis 7.1 typical parameters) against the clean cube:\n"
+              << "\nsmoothed cube (mrfmesh smooth, default method) against the clean cube:\n"
               << comparison_table(compare_meshes(cube.mesh, smoothed));
   });
 }

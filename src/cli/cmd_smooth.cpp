@@ -1,4 +1,8 @@
-// mrfmesh smooth: the vertex process of thesis ch. 6 (MAP-MRF smoothing, annealed Metropolis).
+// mrfmesh smooth: feature-preserving denoising. Two methods:
+//   normal-field (default)  the coupled MRF on face normals with an edge process, then a
+//                           vertex fit (normal_mrf.h): the best results, in milliseconds
+//   metropolis              the thesis's vertex process (ch. 6-7): Metropolis sampling with
+//                           simulated annealing of one of the five smoothness priors
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -7,104 +11,195 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/ridges.h"
 #include "mrfmesh/smooth.h"
 #include "mrfmesh/trace.h"
 
 namespace mrfmesh::cli {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Opts {
+  std::string input, output, trace, labels, ridges, encoding;
+  std::string method = "normal-field";
+  std::string prior = "curvature", proposal = "normal", sweep = "colored";
+  SmoothOptions s;        // metropolis
+  NormalMrfOptions n;     // normal-field
+  double t0 = 0, phi0_deg = 60;
+  bool no_early_stop = false, pin_boundary = false;
+  std::vector<int> pin;
+};
+
+// Options that only mean something for one method: using one with the other is an error,
+// not silently ignored.
+struct MethodOptions {
+  std::vector<CLI::Option*> metropolis, normal_field;
+};
+
+void check_method_options(const Opts& o, const MethodOptions& m) {
+  const auto& foreign = o.method == "metropolis" ? m.normal_field : m.metropolis;
+  for (const CLI::Option* opt : foreign)
+    if (opt->count())
+      throw UsageError(fmt::format("{} applies to --method {}, not to --method {}", opt->get_name(),
+                                   o.method == "metropolis" ? "normal-field" : "metropolis", o.method));
+}
+
+std::vector<int> pinned_vertices(const Opts& o, const Mesh& mesh, const Topology& t) {
+  std::vector<int> pinned = o.pin;
+  for (int v : pinned)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw UsageError(fmt::format("--pin: vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
+  if (o.pin_boundary)
+    for (int v = 0; v < t.num_vertices; ++v)
+      if (t.vertex_boundary[v]) pinned.push_back(v);
+  return pinned;
+}
+
+}  // namespace
 
 void add_smooth(CLI::App& root, Globals& g) {
-  struct Opts {
-    std::string input, output, trace, encoding;
-    std::string prior = "curvature", proposal = "normal", sweep = "colored";
-    SmoothOptions s;
-    double t0 = 0, phi0_deg = 60;
-    bool no_early_stop = false;
-  };
   auto o = std::make_shared<Opts>();
+  MethodOptions m;
   auto* cmd = root.add_subcommand(
       "smooth",
-      "Smooth a mesh with the MRF vertex process (thesis ch. 6). Defaults are the thesis's typical smoothing "
-      "(7.1, Fig. 7.2); lengths are in mean edge lengths of the input, alpha is for the mesh scaled to mean edge "
-      "length 1");
+      "Denoise a mesh while keeping its sharp features. Default: the coupled MRF on face normals with an edge "
+      "process (no parameters needed). --method metropolis runs the thesis's vertex process (ch. 6) with the "
+      "typical parameters of 7.1 as defaults; lengths are in mean edge lengths of the input, alpha is for the "
+      "mesh scaled to mean edge length 1");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--prior", o->prior, "Smoothness prior f(e): curvature (6.3), angle (6.4), quadratic, sqrt "
-                                       "(6.4.1), thresholded (6.4.2)")
-      ->check(CLI::IsMember({"curvature", "angle", "quadratic", "sqrt", "thresholded"}))
+  cmd->add_option("--method", o->method, "normal-field (default) or metropolis")
+      ->check(CLI::IsMember({"normal-field", "metropolis"}))
       ->capture_default_str();
-  cmd->add_option("--alpha", o->s.alpha, "Data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str();
-  cmd->add_option("--iterations", o->s.iterations, "Number of sweeps at most")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  cmd->add_option("--k", o->s.k, "Annealing constant: T_i = k T_(i-1) (6.7.2)")
+  cmd->add_option("--phi0", o->phi0_deg,
+                  "Feature angle in degrees: normal-field: a fixed ridge threshold instead of the automatic one; "
+                  "metropolis: the threshold of the thresholded prior")
       ->check(finite_positive())
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  auto* t0 = cmd->add_option("--t0", o->t0, "Initial temperature (0 = greedy); default: estimated with --p0")
+      ->check(CLI::Range(0.0, 179.0));
+  // normal-field
+  m.normal_field.push_back(cmd->add_option("--rounds", o->n.rounds, "normal-field: rounds of normal smoothing and "
+                                                                    "vertex fitting")
+                               ->check(CLI::PositiveNumber)
+                               ->capture_default_str());
+  m.normal_field.push_back(cmd->add_option("--lambda", o->n.lambda, "normal-field: data weight on the face normals")
+                               ->check(finite_at_least(0))
+                               ->capture_default_str());
+  // metropolis
+  m.metropolis.push_back(cmd->add_option("--prior", o->prior, "metropolis: smoothness prior f(e): curvature (6.3), "
+                                                              "angle (6.4), quadratic, sqrt (6.4.1), thresholded (6.4.2)")
+                             ->check(CLI::IsMember({"curvature", "angle", "quadratic", "sqrt", "thresholded"}))
+                             ->capture_default_str());
+  m.metropolis.push_back(
+      cmd->add_option("--alpha", o->s.alpha, "metropolis: data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--iterations", o->s.iterations, "metropolis: number of sweeps at most")
+                             ->check(CLI::PositiveNumber)
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--k", o->s.k, "metropolis: annealing constant, T_i = k T_(i-1) (6.7.2)")
+                             ->check(finite_positive())
+                             ->check(CLI::Range(0.0, 1.0))
+                             ->capture_default_str());
+  auto* t0 = cmd->add_option("--t0", o->t0, "metropolis: initial temperature (0 = greedy); default: estimated with --p0")
                  ->check(finite_at_least(0));
-  auto* p0 = cmd->add_option("--p0", o->s.p0, "Estimate T0 so that the worst move of a dummy sweep is accepted "
-                                              "with this probability (6.7.2)")
+  auto* p0 = cmd->add_option("--p0", o->s.p0, "metropolis: estimate T0 so that the worst move of a dummy sweep is "
+                                              "accepted with this probability (6.7.2)")
                  ->check(finite_positive())
                  ->check(CLI::Range(0.0, 1.0))
                  ->capture_default_str();
   t0->excludes(p0);
-  cmd->add_option("--sigma-n", o->s.sigma_n, "Proposal step along the vertex normal, in mean edge lengths")
-      ->check(finite_positive())
-      ->capture_default_str();
-  cmd->add_option("--sigma-t", o->s.sigma_t, "Proposal step in the tangent plane, in mean edge lengths")
-      ->check(finite_at_least(0))
-      ->capture_default_str();
-  cmd->add_option("--proposal", o->proposal, "normal: Gaussian elongated along the vertex normal (6.7.1); iso: "
-                                             "isotropic with sigma-n; face: per-face variant of Fig. 6.8")
-      ->check(CLI::IsMember({"normal", "iso", "face"}))
-      ->capture_default_str();
-  cmd->add_option("--sweep", o->sweep, "colored: exact Metropolis, vertices with disjoint stencils move together; "
-                                       "synchronous: the thesis's, scored against the previous sweep")
-      ->check(CLI::IsMember({"colored", "synchronous"}))
-      ->capture_default_str();
-  cmd->add_option("--phi0", o->phi0_deg, "Threshold angle of the thresholded prior, degrees")
-      ->check(finite_positive())
-      ->check(CLI::Range(0.0, 180.0))
-      ->capture_default_str();
-  cmd->add_option("--stop-fraction", o->s.stop_fraction, "Stop when a sweep accepts fewer than this fraction of "
-                                                         "the vertices")
-      ->check(finite_at_least(0))
-      ->check(CLI::Range(0.0, 1.0))
-      ->capture_default_str();
-  cmd->add_flag("--no-early-stop", o->no_early_stop, "Run exactly --iterations sweeps");
-  cmd->add_option("--seed", o->s.seed, "Random seed; the same seed gives the same output")->capture_default_str();
+  m.metropolis.insert(m.metropolis.end(), {t0, p0});
+  m.metropolis.push_back(cmd->add_option("--sigma-n", o->s.sigma_n, "metropolis: proposal step along the vertex "
+                                                                    "normal, in mean edge lengths")
+                             ->check(finite_positive())
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--sigma-t", o->s.sigma_t, "metropolis: proposal step in the tangent plane, "
+                                                                    "in mean edge lengths")
+                             ->check(finite_at_least(0))
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--proposal", o->proposal,
+                                         "metropolis: normal: Gaussian elongated along the vertex normal (6.7.1); "
+                                         "iso: isotropic with sigma-n; face: per-face variant of Fig. 6.8")
+                             ->check(CLI::IsMember({"normal", "iso", "face"}))
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--sweep", o->sweep,
+                                         "metropolis: colored: exact, vertices with disjoint stencils move together; "
+                                         "synchronous: the thesis's, scored against the previous sweep")
+                             ->check(CLI::IsMember({"colored", "synchronous"}))
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--stop-fraction", o->s.stop_fraction,
+                                         "metropolis: stop when a sweep accepts fewer than this fraction of vertices")
+                             ->check(finite_at_least(0))
+                             ->check(CLI::Range(0.0, 1.0))
+                             ->capture_default_str());
+  m.metropolis.push_back(cmd->add_flag("--no-early-stop", o->no_early_stop, "metropolis: run exactly --iterations sweeps"));
+  m.metropolis.push_back(
+      cmd->add_option("--seed", o->s.seed, "metropolis: random seed; the same seed gives the same output")->capture_default_str());
+  m.metropolis.push_back(cmd->add_option("--trace", o->trace, "metropolis: per-sweep energies and accepted moves as CSV"));
+  // common
+  cmd->add_option("--pin", o->pin, "Vertices (0-based indices) that must not move")->delimiter(',');
+  cmd->add_flag("--pin-boundary", o->pin_boundary, "Keep boundary vertices in place (default: they are smoothed "
+                                                   "like the others)");
+  cmd->add_option("--labels", o->labels, "normal-field: write the final edge labels as CSV 'v0,v1,label' (0 = ridge)");
+  cmd->add_option("--ridges", o->ridges, "normal-field: write the smoothed mesh's detected ridges as OBJ 'l' lines");
   cmd->add_option("--threads", o->s.threads, "Threads (0 = all cores); the output does not depend on it")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--trace", o->trace, "Write per-sweep energies and accepted moves as CSV");
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);
-  cmd->callback([o, t0, &g] {
-    static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
-                                                     {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
-                                                     {"thresholded", Prior::Thresholded}};
-    static const std::map<std::string, Proposal> proposals{
-        {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
-    SmoothOptions s = o->s;
-    s.prior = {priors.at(o->prior), o->phi0_deg * std::numbers::pi / 180.0};
-    s.proposal = proposals.at(o->proposal);
-    s.sweep = o->sweep == "synchronous" ? SweepOrder::Synchronous : SweepOrder::Colored;
-    if (t0->count()) s.t0 = o->t0;
-    if (o->no_early_stop) s.stop_fraction = 0;
+  cmd->callback([o, m, t0, cmd, &g] {
+    check_method_options(*o, m);
     const Mesh mesh = load_mesh(o->input, g);
+    const Topology topo = build_topology(mesh.F, mesh.num_vertices());
+    const std::vector<int> pinned = pinned_vertices(*o, mesh, topo);
+    const bool phi0_given = cmd->get_option("--phi0")->count() > 0;
     const auto start = std::chrono::steady_clock::now();
-    const SmoothResult r = smooth(mesh, s);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     Mesh out = mesh;
-    out.V = r.V;
+    std::string summary;
+    std::vector<double> labels;
+    if (o->method == "metropolis") {
+      if (!o->labels.empty() || !o->ridges.empty())
+        throw UsageError("--labels and --ridges need an edge process: use --method normal-field");
+      static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
+                                                       {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
+                                                       {"thresholded", Prior::Thresholded}};
+      static const std::map<std::string, Proposal> proposals{
+          {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
+      SmoothOptions s = o->s;
+      s.prior = {priors.at(o->prior), o->phi0_deg * kDeg};
+      s.proposal = proposals.at(o->proposal);
+      s.sweep = o->sweep == "synchronous" ? SweepOrder::Synchronous : SweepOrder::Colored;
+      if (t0->count()) s.t0 = o->t0;
+      if (o->no_early_stop) s.stop_fraction = 0;
+      s.pinned = pinned;
+      const SmoothResult r = smooth(mesh, topo, s);
+      out.V = r.V;
+      if (!o->trace.empty()) write_trace_csv(o->trace, r.trace);
+      const SweepRecord& last = r.trace.back();
+      summary = fmt::format("{} sweeps (T0 = {:.4g}{}), energy {:.6g} -> {:.6g}, last sweep accepted {} ({:.1f}%)",
+                            last.sweep, r.t0, r.stopped_early ? ", stopped early" : "",
+                            r.trace.front().energy.total(), last.energy.total(), last.accepted,
+                            100 * last.accepted_fraction);
+    } else {
+      NormalMrfOptions n = o->n;
+      if (phi0_given) n.phi0 = o->phi0_deg * kDeg;
+      n.pinned = pinned;
+      n.threads = o->s.threads;
+      const NormalMrfResult r = smooth_normal_mrf(mesh, topo, n);
+      out.V = r.V;
+      labels = r.labels;
+      summary = fmt::format("{} rounds, feature threshold {:.1f} deg, {} ridge edges", r.trace.size(),
+                            r.trace.back().phi0 / kDeg, r.trace.back().ridge_edges);
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     save_mesh(o->output, out, o->encoding);
-    if (!o->trace.empty()) write_trace_csv(o->trace, r.trace);
-    const SweepRecord& last = r.trace.back();
-    info(g, fmt::format("{}: {} sweeps in {:.3f} s (T0 = {:.4g}{}), energy {:.6g} -> {:.6g}, last sweep accepted {} "
-                        "({:.1f}%)",
-                        o->output, last.sweep, seconds, r.t0, r.stopped_early ? ", stopped early" : "",
-                        r.trace.front().energy.total(), last.energy.total(), last.accepted,
-                        100 * last.accepted_fraction));
+    if (!labels.empty()) {
+      const EdgeLabels el = to_edge_labels(topo, labels);
+      if (!o->labels.empty()) write_edge_labels(o->labels, el);
+      if (!o->ridges.empty()) write_ridges_obj(o->ridges, out.V, el);
+    }
+    info(g, fmt::format("{}: {} in {:.3f} s", o->output, summary, seconds));
   });
 }
 

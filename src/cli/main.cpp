@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   cli::Globals g;
   cli::add_smooth(app, g);
+  cli::add_ridges(app, g);
   cli::add_generate(app, g);
   cli::add_noise(app, g);
   cli::add_compare(app, g);

@@ -19,6 +19,7 @@ nlohmann::json comparison_json(const Comparison& c) {
   j["result_to_reference"] = distances_json(c.result_to_reference, c.reference_mean_edge);
   j["reference_to_result"] = distances_json(c.reference_to_result, c.reference_mean_edge);
   if (c.normal_error_deg) j["normal_error_deg"] = *c.normal_error_deg;
+  if (c.flipped_faces) j["flipped_faces"] = *c.flipped_faces;
   return j;
 }
 
@@ -34,6 +35,7 @@ std::string comparison_table(const Comparison& c) {
   row("reference -> result", c.reference_to_result);
   row("symmetric", c.symmetric);
   if (c.normal_error_deg) s += fmt::format("mean normal error      {:.4f} deg\n", *c.normal_error_deg);
+  if (c.flipped_faces) s += fmt::format("flipped faces          {}\n", *c.flipped_faces);
   return s;
 }
 

@@ -116,6 +116,7 @@ Comparison compare_meshes(const Mesh& reference, const Mesh& result) {
   c.reference_mean_edge = mean_edge_length(reference);
   if (same_connectivity(reference, result)) {
     c.normal_error_deg = mean_normal_error_deg(reference.V, result.V, reference.F);
+    c.flipped_faces = count_flipped_faces(reference.V, result.V, reference.F);
   }
   return c;
 }

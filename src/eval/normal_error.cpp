@@ -33,4 +33,11 @@ double mean_normal_error_deg(const Positions& V_a, const Positions& V_b, const T
   return sum_rad / static_cast<double>(F.rows()) * (180.0 / std::numbers::pi);
 }
 
+int count_flipped_faces(const Positions& V_a, const Positions& V_b, const Triangles& F) {
+  if (V_a.rows() != V_b.rows()) throw InputError("flipped faces: the meshes have different vertex counts");
+  int flipped = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) flipped += unit_normal(V_a, F, f).dot(unit_normal(V_b, F, f)) < 0;
+  return flipped;
+}
+
 }  // namespace mrfmesh

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 
 #include "sample/metropolis.h"
@@ -15,7 +16,16 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
       topo_(topo),
       model_(model),
       sharp_(topo.num_edges, {0.0, 1.0}),
-      theta_(topo.edge_neighbors.indices.size(), 0.0) {}
+      theta_(topo.edge_neighbors.indices.size(), 0.0),
+      mirror_(topo.edge_neighbors.indices.size(), -1) {
+  const Csr& nb = topo.edge_neighbors;
+  for (int e = 0; e < topo.num_edges; ++e)
+    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
+      const int n = nb.indices[k];
+      for (int j = nb.offsets[n]; j < nb.offsets[n + 1]; ++j)
+        if (nb.indices[j] == e) mirror_[k] = j;
+    }
+}
 
 void EdgeField::set_geometry(const Positions& V) {
   const Csr& nb = topo_.edge_neighbors;
@@ -28,11 +38,13 @@ void EdgeField::set_geometry(const Positions& V) {
     }
     sharp_[e] = {phi, model::cutoff_h(phi, model_.phi0, model_.s)};
     for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
-      const auto [c, d] = topo_.edge_vertices[nb.indices[k]];
+      const int n = nb.indices[k];
+      if (n < e) continue;  // theta is symmetric: each pair once, stored in both rows
+      const auto [c, d] = topo_.edge_vertices[n];
       // The shared vertex v, e's other end p and the neighbour's other end q.
       const bool at_a = c == a || d == a;
       const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
-      theta_[k] = model::support_angle(V.row(p), V.row(v), V.row(q));
+      theta_[k] = theta_[mirror_[k]] = model::support_angle(V.row(p), V.row(v), V.row(q));
     }
   }
 }
@@ -143,11 +155,15 @@ SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
   std::vector<double>& eps = field_.eps;
   for (int color : order_)
     for (int e : colors_.row(color)) {
-      const auto site = static_cast<std::uint64_t>(e);
-      const double to = model::reflect_unit(eps[e] + step_ * proposal_rng_.normals(sweep, site)[0]);
+      // One counter-based draw per (sweep, edge) serves the whole update: lanes 0 and 1 give
+      // one standard normal (Box-Muller, thesis App. A), lane 2 the acceptance test. Half the
+      // cost of separate proposal and acceptance draws, which dominated this loop.
+      const auto u = proposal_rng_.uniforms(sweep, static_cast<std::uint64_t>(e));
+      const double z = std::sqrt(-2.0 * std::log(u[0])) * std::cos(2.0 * std::numbers::pi * u[1]);
+      const double to = model::reflect_unit(eps[e] + step_ * z);
       if (to == eps[e]) continue;
       const EdgeEnergy d = field_.local_delta(e, eps[e], to);
-      if (!metropolis_accept(d.total(), T, accept_rng_.uniforms(sweep, site)[0])) continue;
+      if (!metropolis_accept(d.total(), T, u[2])) continue;
       record(c, eps[e], to, d);
       eps[e] = to;
     }

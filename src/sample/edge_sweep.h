@@ -19,7 +19,7 @@ struct EdgeModel {
   double phi0 = 0, theta0 = 0, beta = 0, s = 0;
 
   static EdgeModel from(const EdgeOptions& o) {
-    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.theta0, o.beta, o.s};
+    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.support_threshold(), o.beta, o.s};
   }
 };
 
@@ -62,6 +62,7 @@ class EdgeField {
   EdgeModel model_;
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
   std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
+  std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
 };
 
 /// What one sweep did.
@@ -91,7 +92,9 @@ class EdgeSampler {
 
   EdgeField& field_;
   const Csr& colors_;
-  RandomStream proposal_rng_, accept_rng_, order_rng_;
+  RandomStream proposal_rng_;  ///< Metropolis: step and acceptance of (sweep, edge)
+  RandomStream accept_rng_;    ///< Gibbs: the draw of (sweep, edge)
+  RandomStream order_rng_;     ///< colour order of a sweep
   double step_;
   std::vector<int> order_;  ///< colour order of the current sweep
 };

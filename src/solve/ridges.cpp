@@ -42,7 +42,9 @@ const std::vector<NamedMethod>& method_table() {
           t.push_back({std::string(sn) + "-" + pn + (kind == LabelKind::Binary ? "-binary" : ""),
                        {EdgeSolver::Stochastic, kind, sk, pk}});
     t.push_back({"linear", {EdgeSolver::Stochastic, LabelKind::Continuous, Sharpness::Linear, Support::Linear}});
+    t.push_back({"linear-binary", {EdgeSolver::Stochastic, LabelKind::Binary, Sharpness::Linear, Support::Linear}});
     t.push_back({"quadratic", {EdgeSolver::Stochastic, LabelKind::Continuous, Sharpness::Quadratic, Support::None}});
+    t.push_back({"quadratic-binary", {EdgeSolver::Stochastic, LabelKind::Binary, Sharpness::Quadratic, Support::None}});
     return t;
   }();
   return table;
@@ -72,10 +74,17 @@ std::string edge_method_name(const EdgeFormulation& f) {
   throw UsageError("edge formulation without a name");
 }
 
+double default_theta0(Support support) {
+  return (support == Support::Difference ? 40.0 : 90.0) * std::numbers::pi / 180.0;
+}
+
+double EdgeOptions::support_threshold() const { return theta0 ? *theta0 : default_theta0(formulation.support); }
+
 void validate_edge_options(const EdgeOptions& o) {
   edge_method_name(o.formulation);  // only named formulations exist
   require(finite(o.phi0) && o.phi0 > 0 && o.phi0 <= std::numbers::pi, "phi0 must be in (0, 180] degrees");
-  require(finite(o.theta0) && o.theta0 >= 0 && o.theta0 <= std::numbers::pi, "theta0 must be in [0, 180] degrees");
+  require(!o.theta0 || (finite(*o.theta0) && *o.theta0 >= 0 && *o.theta0 <= std::numbers::pi),
+          "theta0 must be in [0, 180] degrees");
   require(finite(o.beta) && o.beta >= 0, "beta must be a finite number >= 0");
   require(finite(o.s) && o.s > 0, "s must be a finite number > 0");
   require(finite(o.gamma) && o.gamma > 0, "gamma must be a finite number > 0");
@@ -224,22 +233,26 @@ RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOpti
     r.converged = true;  // nothing to iterate
   } else {
     // Thesis 9.2: the deterministic labeling with support may alternate between two
-    // configurations; compare the detected sets of the last three states to say so.
-    std::vector<std::uint8_t> now, one_ago, two_ago;
-    auto detected_set = [&](std::vector<std::uint8_t>& out) {
-      out.resize(topo.num_edges);
-      for (int e = 0; e < topo.num_edges; ++e) out[e] = model::is_detected(process.labels()[e]);
+    // configurations. Say so when the last labels are much nearer (summed over the edges)
+    // to those two sweeps back than to the previous ones: a 2-cycle of the Jacobi map, or a
+    // barely damped one, on top of which a few labels may still drift.
+    std::vector<double> one_ago, two_ago;
+    auto distance = [](const std::vector<double>& a, const std::vector<double>& b) {
+      double d = 0;
+      for (size_t e = 0; e < a.size(); ++e) d += std::abs(a[e] - b[e]);
+      return d;
     };
-    detected_set(now);
     double T = o.temperature;
     for (int i = 1; i <= o.iterations; ++i) {
-      const EdgeSweepStats st = process.sweep(static_cast<std::uint64_t>(i), T);
-      r.trace.push_back(st);
       if (solver == EdgeSolver::Support) {
         two_ago.swap(one_ago);
-        one_ago.swap(now);
-        detected_set(now);
-        r.flickering = i >= 2 && now == two_ago && now != one_ago;
+        one_ago = process.labels();
+      }
+      const EdgeSweepStats st = process.sweep(static_cast<std::uint64_t>(i), T);
+      r.trace.push_back(st);
+      if (solver == EdgeSolver::Support && i >= 2) {
+        const double d1 = distance(process.labels(), one_ago);
+        r.flickering = d1 > 1e-9 && distance(process.labels(), two_ago) < 0.5 * d1;
       }
       // A Jacobi step that changes nothing is a fixed point; so is a T = 0 sweep without a
       // change (Gibbs: exactly; Metropolis: none of this sweep's proposals improved).

@@ -1,0 +1,55 @@
+#pragma once
+// The default denoiser: the coupled model of thesis ch. 10 (quadratic prior weighted by an
+// edge process) solved on the dual graph, with the face normals as MRF sites, as thesis 5.2
+// suggests ("smoothing the normals of the faces and using those to reconstruct a smooth
+// surface"), followed by a vertex update that fits the mesh to the smoothed normals.
+//
+// Normal field energy, for unit face normals n_f, input normals m_f and edge labels eps_e:
+//   U_N = lambda sum_f (a_f / mean a) |n_f - m_f|^2 + sum_e eps_e |n_f - n_g|^2
+// (the quadratic prior f2 of 6.4.1 with the data term of 6.5 moved to the normals), with
+// eps_e = h(phi_e) the cut-off labels of thesis 8.3 on the current normals, and phi_0 set
+// from the data (a multiple of the median dihedral angle: the noise level).
+
+#include <optional>
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh {
+
+/// Parameters of smooth_normal_mrf. Defaults: chosen on the noisy cube and fandisk with a
+/// different noise seed than the benchmark's and checked on other seeds (bench/README.md).
+struct NormalMrfOptions {
+  int rounds = 10;              ///< outer rounds: normals from the current mesh, smoothed, vertices fitted
+  int label_updates = 5;        ///< edge-label updates per round
+  int normal_iterations = 5;    ///< Jacobi sweeps of the normal field per label update
+  int vertex_iterations = 5;    ///< vertex-update sweeps per round
+  double lambda = 0.1;          ///< weight of the data term on the normals
+  double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
+  double threshold_factor = 2.5;  ///< phi_0 = max(min_phi0, factor * median dihedral angle)
+  double min_phi0 = 11.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0
+  std::optional<double> phi0;   ///< radians: a fixed feature threshold instead of the adaptive one
+  std::vector<int> pinned;      ///< vertices that never move
+  int threads = 0;              ///< 0 = all cores; the result does not depend on it
+};
+
+struct NormalMrfRound {
+  int round = 0;
+  double phi0 = 0;               ///< radians, the threshold of the last label update
+  double normal_energy = 0;      ///< U_N after the round's normal smoothing
+  int ridge_edges = 0;           ///< edges with label < 0.5
+  double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
+};
+
+struct NormalMrfResult {
+  Positions V;                       ///< smoothed positions, same vertex order as the input
+  std::vector<double> labels;        ///< edge labels eps_e in [0, 1] per topology edge (0 = ridge)
+  std::vector<NormalMrfRound> trace;
+};
+
+/// \brief Feature-preserving denoising by the coupled MRF on face normals (see above).
+/// Deterministic; throws UsageError for options outside their domain.
+NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& topology, const NormalMrfOptions& options);
+
+}  // namespace mrfmesh

@@ -1,0 +1,222 @@
+// The coupled MRF on face normals plus vertex fitting (normal_mrf.h).
+#include "mrfmesh/normal_mrf.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "sample/threads.h"
+
+namespace mrfmesh {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw UsageError(what);
+}
+
+void validate(const NormalMrfOptions& o, int num_vertices) {
+  require(o.rounds >= 1 && o.label_updates >= 1 && o.normal_iterations >= 1 && o.vertex_iterations >= 1,
+          "iteration counts must be at least 1");
+  require(std::isfinite(o.lambda) && o.lambda >= 0, "lambda must be a finite number >= 0");
+  require(std::isfinite(o.s) && o.s > 0, "the cut-off steepness s must be a finite number > 0");
+  require(std::isfinite(o.threshold_factor) && o.threshold_factor > 0, "the threshold factor must be > 0");
+  require(std::isfinite(o.min_phi0) && o.min_phi0 > 0 && o.min_phi0 < std::numbers::pi, "phi0 must be in (0, 180) degrees");
+  require(!o.phi0 || (std::isfinite(*o.phi0) && *o.phi0 > 0 && *o.phi0 < std::numbers::pi),
+          "phi0 must be in (0, 180) degrees");
+  require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
+  for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
+}
+
+// Cut-off function of thesis 8.3: the label of an edge of dihedral angle phi.
+double cutoff(double phi, double phi0, double s) { return 1.0 / (1.0 + std::pow(phi / phi0, s)); }
+
+// Median dihedral angle of the interior edges of the normal field N: most edges lie in
+// smooth parts, so this measures the noise left in the normals.
+double median_angle(const Topology& t, const Positions& N, std::vector<double>& work) {
+  work.clear();
+  for (int e = 0; e < t.num_edges; ++e)
+    if (!t.is_boundary_edge(e)) work.push_back(angle_between(N.row(t.edge_faces[e][0]), N.row(t.edge_faces[e][1])));
+  if (work.empty()) return 0;
+  std::nth_element(work.begin(), work.begin() + work.size() / 2, work.end());
+  return work[work.size() / 2];
+}
+
+struct NormalField {
+  const Topology& t;
+  Positions m;                // data normals of this round
+  std::vector<double> w;      // lambda * a_f / mean a
+  Positions n, next;
+  std::vector<double> eps;
+  int threads;
+
+  void update_labels(double phi0, double s) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int e = 0; e < t.num_edges; ++e) {
+      const auto [f0, f1] = t.edge_faces[e];
+      // No face across a boundary edge: nothing to smooth with (label 0, a "ridge").
+      eps[e] = f1 < 0 ? 0.0 : cutoff(angle_between(n.row(f0), n.row(f1)), phi0, s);
+    }
+  }
+
+  // One Jacobi sweep: n_f <- normalise(w_f m_f + sum_g eps_fg n_g), the minimiser of U_N
+  // in n_f with the neighbours fixed (up to the unit-length constraint).
+  void sweep() {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int f = 0; f < t.num_faces; ++f) {
+      Vec3 acc = w[f] * Vec3(m.row(f));
+      for (int e : t.face_edges[f]) {
+        const auto [f0, f1] = t.edge_faces[e];
+        const int g = f0 == f ? f1 : f0;
+        if (g >= 0) acc += eps[e] * Vec3(n.row(g));
+      }
+      const double len = acc.norm();
+      if (len > 0) {
+        next.row(f) = (acc / len).transpose();
+      } else {
+        next.row(f) = n.row(f);
+      }
+    }
+    n.swap(next);
+  }
+
+  // A face whose normal points against the sum of its neighbours' normals is folded over
+  // (noise pushed a vertex through the surface; no feature turns the surface back on itself
+  // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
+  int unfold_data_normals() {
+    int unfolded = 0;
+    for (int f = 0; f < t.num_faces; ++f) {
+      Vec3 around = Vec3::Zero();
+      for (int e : t.face_edges[f]) {
+        const auto [f0, f1] = t.edge_faces[e];
+        const int g = f0 == f ? f1 : f0;
+        if (g >= 0) around += Vec3(m.row(g));
+      }
+      if (Vec3(m.row(f)).dot(around) < 0) {
+        next.row(f) = -m.row(f);
+        ++unfolded;
+      } else {
+        next.row(f) = m.row(f);
+      }
+    }
+    m = next;
+    return unfolded;
+  }
+
+  double energy() const {
+    double u = 0;
+    for (int f = 0; f < t.num_faces; ++f) u += w[f] * (n.row(f) - m.row(f)).squaredNorm();
+    for (int e = 0; e < t.num_edges; ++e)
+      if (t.edge_faces[e][1] >= 0) u += eps[e] * (n.row(t.edge_faces[e][0]) - n.row(t.edge_faces[e][1])).squaredNorm();
+    return u;
+  }
+};
+
+// Vertex update fitting the mesh to target normals N: each vertex moves to reduce
+// sum_f (n_f . (c_f - v))^2 over its faces, i.e. v += 1/|F_v| sum_f n_f n_f^T (c_f - v)
+// (the usual update of normal-filtering denoisers). Gathered per vertex: parallel and exact.
+void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
+                  int threads, Positions& V, Positions& next) {
+  next = V;
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int v = 0; v < t.num_vertices; ++v) {
+    if (!movable[v]) continue;
+    const auto faces = t.vertex_faces.row(v);
+    if (faces.empty()) continue;
+    Vec3 d = Vec3::Zero();
+    const Vec3 p = V.row(v);
+    for (int f : faces) {
+      const Vec3 c = (Vec3(V.row(F(f, 0))) + Vec3(V.row(F(f, 1))) + Vec3(V.row(F(f, 2)))) / 3.0;
+      const Vec3 n = N.row(f);
+      d += n * n.dot(c - p);
+    }
+    next.row(v) = (p + d / static_cast<double>(faces.size())).transpose();
+  }
+  V.swap(next);
+}
+
+// Folds: a face whose geometric normal points against its target normal is turned over in
+// the tangent plane, which moves along the normals cannot undo. Each vertex of such a face
+// moves to the centroid of its neighbours (an umbrella step), the standard untangling move;
+// the following fits put it back on the target planes.
+int untangle_folds(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
+                   Positions& V, std::vector<std::uint8_t>& folded) {
+  folded.assign(t.num_vertices, 0);
+  int faces = 0;
+  for (int f = 0; f < t.num_faces; ++f) {
+    const Vec3 g = triangle_area_normal(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
+    if (g.dot(Vec3(N.row(f))) < 0) {
+      ++faces;
+      for (int k = 0; k < 3; ++k) folded[F(f, k)] = 1;
+    }
+  }
+  if (faces == 0) return 0;
+  const Positions before = V;
+  for (int v = 0; v < t.num_vertices; ++v) {
+    if (!folded[v] || !movable[v]) continue;
+    Vec3 c = Vec3::Zero();
+    for (int e : t.vertex_edges.row(v)) {
+      const auto [a, b] = t.edge_vertices[e];
+      c += Vec3(before.row(a == v ? b : a));
+    }
+    // Only the tangential part of the step: the offset along the surface normal is the
+    // fit's business, and moving it here would pull the vertex off the target planes.
+    Vec3 nv = Vec3::Zero();
+    for (int f : t.vertex_faces.row(v)) nv += Vec3(N.row(f));
+    const Vec3 p = before.row(v);
+    Vec3 step = c / static_cast<double>(t.vertex_edges.row_size(v)) - p;
+    if (nv.norm() > 0) step -= nv.normalized() * nv.normalized().dot(step);
+    V.row(v) = (p + step).transpose();
+  }
+  return faces;
+}
+
+}  // namespace
+
+NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
+  validate(o, mesh.num_vertices());
+  const int threads = sample::resolve_threads(o.threads);
+  const double l = mean_edge_length(t, mesh.V);
+  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
+  for (int v : o.pinned) movable[v] = 0;
+
+  NormalMrfResult r;
+  Positions V = mesh.V, next;
+  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads};
+  std::vector<double> work;
+  std::vector<std::uint8_t> folded;
+  for (int round = 1; round <= o.rounds; ++round) {
+    field.m = face_normals(V, mesh.F);
+    double mean_area = 0;
+    for (int f = 0; f < t.num_faces; ++f) {
+      field.w[f] = triangle_area_normal(V.row(mesh.F(f, 0)), V.row(mesh.F(f, 1)), V.row(mesh.F(f, 2))).norm();
+      mean_area += field.w[f];
+    }
+    mean_area /= std::max(1, t.num_faces);
+    for (double& w : field.w) w = mean_area > 0 ? o.lambda * w / mean_area : o.lambda;
+    field.unfold_data_normals();
+    field.n = field.m;
+    double phi0 = 0;
+    for (int k = 0; k < o.label_updates; ++k) {
+      phi0 = o.phi0 ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
+      field.update_labels(phi0, o.s);
+      for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
+    }
+    const Positions before = V;
+    for (int i = 0; i < o.vertex_iterations; ++i) {
+      untangle_folds(t, mesh.F, field.n, movable, V, folded);
+      fit_vertices(t, mesh.F, field.n, movable, threads, V, next);
+    }
+    NormalMrfRound rec{round, phi0, field.energy(), 0, (V - before).rowwise().norm().mean() / l};
+    for (double e : field.eps) rec.ridge_edges += e < 0.5;
+    r.trace.push_back(rec);
+  }
+  r.V = V;
+  r.labels = field.eps;
+  return r;
+}
+
+}  // namespace mrfmesh
