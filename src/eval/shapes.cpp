@@ -122,7 +122,7 @@ Shape make_ridge(double angle_deg, int half_width, int length) {
 
 Shape make_edgy() {
   Shape s;
-  constexpr int kPanels = 10, kPanelCells = 3, kLength = 12;
+  constexpr int kPanels = 10, kPanelCells = 6, kLength = 12;
   // Profile in the (x, z) plane: turn by +68, -73, +78, ... so the strip climbs as a
   // staircase and never folds back onto itself.
   std::vector<double> px{0}, pz{0};

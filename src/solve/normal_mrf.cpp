@@ -21,6 +21,7 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   require(o.rounds >= 1 && o.label_updates >= 1 && o.normal_iterations >= 1 && o.vertex_iterations >= 1,
           "iteration counts must be at least 1");
   require(std::isfinite(o.lambda) && o.lambda >= 0, "lambda must be a finite number >= 0");
+  require(std::isfinite(o.alpha) && o.alpha >= 0 && o.alpha < 1, "alpha must be in [0, 1)");
   require(std::isfinite(o.s) && o.s > 0, "the cut-off steepness s must be a finite number > 0");
   require(std::isfinite(o.threshold_factor) && o.threshold_factor > 0, "the threshold factor must be > 0");
   require(std::isfinite(o.min_phi0) && o.min_phi0 > 0 && o.min_phi0 < std::numbers::pi, "phi0 must be in (0, 180) degrees");
@@ -52,12 +53,13 @@ struct NormalField {
   std::vector<double> eps;
   int threads;
 
-  void update_labels(double phi0, double s) {
+  void update_labels(double phi0, double s, bool binary) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e) {
       const auto [f0, f1] = t.edge_faces[e];
       // No face across a boundary edge: nothing to smooth with (label 0, a "ridge").
-      eps[e] = f1 < 0 ? 0.0 : cutoff(angle_between(n.row(f0), n.row(f1)), phi0, s);
+      const double phi = f1 < 0 ? 0.0 : angle_between(n.row(f0), n.row(f1));
+      eps[e] = f1 < 0 ? 0.0 : binary ? (phi > phi0 ? 0.0 : 1.0) : cutoff(phi, phi0, s);
     }
   }
 
@@ -118,7 +120,7 @@ struct NormalField {
 // sum_f (n_f . (c_f - v))^2 over its faces, i.e. v += 1/|F_v| sum_f n_f n_f^T (c_f - v)
 // (the usual update of normal-filtering denoisers). Gathered per vertex: parallel and exact.
 void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
-                  int threads, Positions& V, Positions& next) {
+                  const Positions& V0, double alpha, int threads, Positions& V, Positions& next) {
   next = V;
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < t.num_vertices; ++v) {
@@ -132,7 +134,8 @@ void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, con
       const Vec3 n = N.row(f);
       d += n * n.dot(c - p);
     }
-    next.row(v) = (p + d / static_cast<double>(faces.size())).transpose();
+    // With the likelihood of thesis 6.5: a gradient step on alpha |v0 - v|^2 as well.
+    next.row(v) = (p + d / static_cast<double>(faces.size()) + alpha * (Vec3(V0.row(v)) - p)).transpose();
   }
   V.swap(next);
 }
@@ -202,13 +205,13 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
     double phi0 = 0;
     for (int k = 0; k < o.label_updates; ++k) {
       phi0 = o.phi0 ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
-      field.update_labels(phi0, o.s);
+      field.update_labels(phi0, o.s, o.phi0.has_value());
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
     const Positions before = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
       untangle_folds(t, mesh.F, field.n, movable, V, folded);
-      fit_vertices(t, mesh.F, field.n, movable, threads, V, next);
+      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next);
     }
     NormalMrfRound rec{round, phi0, field.energy(), 0, (V - before).rowwise().norm().mean() / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
