@@ -34,7 +34,11 @@ Shape make_edgy();
 /// ridge (turning 90 degrees at every vertex) of `zigzag_deg`, sharper than the straight one.
 Shape make_zigzag(double straight_deg = 55.0, double zigzag_deg = 65.0);
 
-/// Shape by name: "cube", "ridge", "edgy", "zigzag". Throws UsageError for another name.
+/// A smooth closed surface without ridges: the unit icosahedron subdivided `levels` times
+/// (10 * 4^levels + 2 vertices), projected onto the sphere of radius `radius`.
+Shape make_sphere(int levels = 4, double radius = 10.0);
+
+/// Shape by name: "cube", "ridge", "edgy", "zigzag", "sphere". Throws UsageError for another name.
 Shape make_shape(const std::string& name, int n = 10, double angle_deg = 60.0);
 
 }  // namespace mrfmesh

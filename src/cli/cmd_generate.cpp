@@ -15,10 +15,10 @@ void add_generate(CLI::App& root, Globals& g) {
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand("generate", "Write a thesis test model: cube (Fig. 7.1), ridge (Figs. 7.13/7.14), "
-                                              "edgy (Fig. 11.8) or zigzag (Fig. 9.3)");
-  cmd->add_option("model", o->model, "cube, ridge, edgy or zigzag")
+                                              "edgy (Fig. 11.8), zigzag (Fig. 9.3) or sphere (smooth, no ridges)");
+  cmd->add_option("model", o->model, "cube, ridge, edgy, zigzag or sphere")
       ->required()
-      ->check(CLI::IsMember({"cube", "ridge", "edgy", "zigzag"}));
+      ->check(CLI::IsMember({"cube", "ridge", "edgy", "zigzag", "sphere"}));
   cmd->add_option("-o,--output", o->output, "Output mesh (.obj .off .ply .stl)")->required();
   cmd->add_option("--n", o->n, "Cube: cells per side (10 gives the thesis's 602-vertex cube)")
       ->check(CLI::Range(1, 1000));

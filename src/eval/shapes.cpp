@@ -177,12 +177,44 @@ Shape make_zigzag(double straight_deg, double zigzag_deg) {
   return s;
 }
 
+Shape make_sphere(int levels, double radius) {
+  if (levels < 0 || levels > 8) throw UsageError("sphere subdivision levels must be in [0, 8]");
+  const double g = (1 + std::sqrt(5.0)) / 2;  // golden ratio: icosahedron corners
+  std::vector<Vec3> p = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0}, {0, -1, g}, {0, 1, g},
+                         {0, -1, -g}, {0, 1, -g}, {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (int level = 0; level < levels; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    auto mid = [&](int a, int b) {
+      auto [it, added] = midpoint.try_emplace({std::min(a, b), std::max(a, b)}, static_cast<int>(p.size()));
+      if (added) p.push_back((p[a] + p[b]) / 2);
+      return it->second;
+    };
+    std::vector<std::array<int, 3>> finer;
+    for (const auto& [a, b, c] : f) {
+      const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+      finer.insert(finer.end(), {{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}});
+    }
+    f.swap(finer);
+  }
+  Shape s;
+  s.mesh.V.resize(static_cast<Eigen::Index>(p.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i) s.mesh.V.row(static_cast<Eigen::Index>(i)) = radius * p[i].normalized().transpose();
+  s.mesh.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (size_t i = 0; i < f.size(); ++i) s.mesh.F.row(static_cast<Eigen::Index>(i)) << f[i][0], f[i][1], f[i][2];
+  return s;
+}
+
 Shape make_shape(const std::string& name, int n, double angle_deg) {
   if (name == "cube") return make_cube(n);
   if (name == "ridge") return make_ridge(angle_deg);
   if (name == "edgy") return make_edgy();
   if (name == "zigzag") return make_zigzag();
-  throw UsageError("unknown model '" + name + "' (use cube, ridge, edgy or zigzag)");
+  if (name == "sphere") return make_sphere();
+  throw UsageError("unknown model '" + name + "' (use cube, ridge, edgy, zigzag or sphere)");
 }
 
 }  // namespace mrfmesh

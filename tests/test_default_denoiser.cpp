@@ -1,0 +1,128 @@
+// The default denoiser (normal_mrf.h): feature preservation, no invented ridges, robustness.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "mrfmesh/distance.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/shapes.h"
+
+using namespace mrfmesh;
+constexpr double kDeg = std::numbers::pi / 180;
+
+namespace {
+struct Outcome {
+  Mesh noisy;
+  NormalMrfResult result;
+  Comparison noisy_vs_clean, result_vs_clean;
+};
+
+Outcome denoise(const Shape& s, double sigma, std::uint64_t seed, const NormalMrfOptions& o = {}) {
+  Outcome r;
+  r.noisy = s.mesh;
+  r.noisy.V = add_gaussian_noise(s.mesh, sigma, seed);
+  r.result = smooth_normal_mrf(r.noisy, build_topology(r.noisy.F, r.noisy.num_vertices()), o);
+  r.noisy_vs_clean = compare_meshes(s.mesh, r.noisy);
+  r.result_vs_clean = compare_meshes(s.mesh, Mesh{r.result.V, s.mesh.F});
+  return r;
+}
+}  // namespace
+
+// A smooth surface has no ridges: the default must not invent any (issue 5).
+TEST(DefaultDenoiser, NoisySphereGetsNoRidges) {
+  const Shape sphere = make_sphere(4);  // 2562 vertices, mean edge ~0.6 of radius 10
+  for (double sigma : {0.1, 0.2, 0.3}) {
+    const Outcome r = denoise(sphere, sigma, 5);
+    const int ridges = static_cast<int>(std::count_if(r.result.labels.begin(), r.result.labels.end(), [](double e) { return e < 0.5; }));
+    EXPECT_EQ(ridges, 0) << "sigma " << sigma;
+    const auto phi = dihedral_angles(build_topology(sphere.mesh.F, sphere.mesh.num_vertices()), r.result.V);
+    const auto creases = std::count_if(phi.begin(), phi.end(), [](double p) { return p > 30 * kDeg; });
+    std::printf("sphere sigma %.1f: %d ridge labels, %d of %zu edges above 30 deg, max %.1f deg\n", sigma, ridges,
+                static_cast<int>(creases), phi.size(), *std::max_element(phi.begin(), phi.end()) / kDeg);
+    EXPECT_LE(creases, static_cast<long>(phi.size() / 200)) << "sigma " << sigma;  // 0.5% of the edges
+    EXPECT_LT(*r.result_vs_clean.normal_error_deg, 0.5 * *r.noisy_vs_clean.normal_error_deg);
+    EXPECT_EQ(*r.result_vs_clean.flipped_faces, 0);
+  }
+}
+
+// The cube keeps its ridges and gets far closer to the clean cube, at every noise level.
+TEST(DefaultDenoiser, CubeDenoisedWithRidgesKept) {
+  const Shape cube = make_cube(10);
+  for (double sigma : {0.1, 0.2, 0.3}) {
+    const Outcome r = denoise(cube, sigma, 7);
+    EXPECT_LT(r.result_vs_clean.symmetric.mean, 0.4 * r.noisy_vs_clean.symmetric.mean) << sigma;
+    EXPECT_LT(*r.result_vs_clean.normal_error_deg, 0.2 * *r.noisy_vs_clean.normal_error_deg) << sigma;
+    EXPECT_EQ(*r.result_vs_clean.flipped_faces, 0) << sigma;
+    const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
+    const auto phi = dihedral_angles(t, r.result.V);
+    int sharp = 0;
+    for (int e = 0; e < t.num_edges; ++e) sharp += phi[e] > 60 * kDeg;
+    EXPECT_GE(sharp, 110) << sigma;  // of the 120 ridge edges (a corner may cut one)
+    EXPECT_LE(sharp, 130) << sigma;
+  }
+}
+
+// Deterministic for any thread count; pinned vertices stay.
+TEST(DefaultDenoiser, ThreadsDoNotChangeTheResultAndPinsHold) {
+  const Shape cube = make_cube(20);
+  NormalMrfOptions o;
+  o.threads = 1;
+  const Outcome one = denoise(cube, 0.2, 3, o);
+  o.threads = 2;
+  const Outcome two = denoise(cube, 0.2, 3, o);
+  EXPECT_TRUE(one.result.V == two.result.V);
+  EXPECT_EQ(one.result.labels, two.result.labels);
+  o.pinned = {0, 10, 100};
+  const Outcome pinned = denoise(cube, 0.2, 3, o);
+  for (int v : o.pinned) EXPECT_TRUE(pinned.result.V.row(v) == pinned.noisy.V.row(v));
+}
+
+// Fixed threshold (Fig. 11.8's sharpness control) on the clean edgy model: ridges well above
+// phi_0 keep their angle, ridges below it are rounded.
+TEST(DefaultDenoiser, FixedThresholdKeepsRidgesAboveAndRoundsRidgesBelowOnCleanEdgy) {
+  const Shape edgy = make_edgy();
+  NormalMrfOptions o;
+  o.phi0 = 85 * kDeg;
+  const Topology t = build_topology(edgy.mesh.F, edgy.mesh.num_vertices());
+  const NormalMrfResult r = smooth_normal_mrf(edgy.mesh, t, o);
+  const auto phi = dihedral_angles(t, r.V);
+  std::vector<double> sum(9, 0);
+  std::vector<int> count(9, 0);
+  for (int e = 0; e < t.num_edges; ++e) {
+    const auto [a, b] = t.edge_vertices[e];
+    const std::array<int, 2> key{std::min(a, b), std::max(a, b)};
+    const auto it = std::find(edgy.ridge_edges.begin(), edgy.ridge_edges.end(), key);
+    if (it == edgy.ridge_edges.end()) continue;
+    const int line = edgy.ridge_line[it - edgy.ridge_edges.begin()];
+    sum[line] += phi[e] / kDeg;
+    ++count[line];
+  }
+  for (int line = 0; line < 9; ++line) {
+    const double designed = edgy.line_angle_deg[line], kept = sum[line] / count[line];
+    if (designed > 90) EXPECT_NEAR(kept, designed, 3.0) << "ridge " << designed;   // 93..108: kept
+    if (designed < 85) EXPECT_LT(kept, 0.5 * designed) << "ridge " << designed;     // 68..83: rounded
+  }
+}
+
+TEST(DefaultDenoiser, RejectsBadOptions) {
+  const Shape cube = make_cube(2);
+  const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
+  NormalMrfOptions o;
+  o.rounds = 0;
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.lambda = std::nan("");
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.phi0 = 0.0;
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.pinned = {99};
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+}
