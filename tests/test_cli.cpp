@@ -34,7 +34,7 @@ TEST(Cli, UsageErrorsExitWith2) {
   EXPECT_EQ(run_mrfmesh("noise " + (d / "c.off") + " -o " + (d / "n.off") + " --sigma nan").code, 2);
   EXPECT_EQ(run_mrfmesh("noise " + (d / "c.off") + " -o " + (d / "n.off") + " --sigma 0.1 --direction up").code, 2);
   EXPECT_EQ(run_mrfmesh("noise " + (d / "c.off") + " -o " + (d / "n.off")).code, 2);  // --sigma is required
-  EXPECT_EQ(run_mrfmesh("generate sphere -o " + (d / "s.off")).code, 2);
+  EXPECT_EQ(run_mrfmesh("generate torus -o " + (d / "s.off")).code, 2);
   EXPECT_FALSE(fs::exists(d / "n.off"));
   const auto r = run_mrfmesh("noise " + (d / "missing.off") + " -o " + (d / "n.off") + " --sigma 0.1");
   EXPECT_EQ(r.code, 2);
