@@ -40,6 +40,7 @@ add_library(mrfmesh_lib
   src/sample/coloring.cpp
   src/sample/vertex_sweep.cpp
   src/solve/smooth.cpp
+  src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
   src/sample/edge_coloring.cpp
   src/sample/edge_sweep.cpp

@@ -29,7 +29,7 @@ struct NormalMrfOptions {
   double alpha = 0.0;           ///< weight of the likelihood alpha |v0 - v|^2 (6.5) in the vertex fit
   double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
   double threshold_factor = 2.5;  ///< phi_0 = max(min_phi0, factor * median dihedral angle)
-  double min_phi0 = 11.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0
+  double min_phi0 = 11.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0 (9 wins fandisk 0.1 a little but invents 12 ridges on the sigma 0.3 sphere)
   /// Radians: a fixed feature threshold instead of the adaptive one. The labels are then the
   /// thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off lets a
   /// ridge just above a fixed phi_0 leak, lose angle and fall below it, which the adaptive

@@ -2,7 +2,10 @@
 //   normal-field (default)  the coupled MRF on face normals with an edge process, then a
 //                           vertex fit (normal_mrf.h): the best results, in milliseconds
 //   metropolis              the thesis's vertex process (ch. 6-7): Metropolis sampling with
-//                           simulated annealing of one of the five smoothness priors
+//                           simulated annealing of one of the five smoothness priors; with
+//                           --edges METHOD the coupled model of ch. 10 (vertex process with the
+//                           piecewise smoothness prior, alternated with the edge process of ch. 8)
+// --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (presets() below).
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -11,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "mrfmesh/coupled.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/ridges.h"
@@ -29,14 +33,77 @@ struct Opts {
   SmoothOptions s;        // metropolis
   NormalMrfOptions n;     // normal-field
   double t0 = 0, phi0_deg = 60;
-  bool no_early_stop = false, pin_boundary = false;
+  bool no_early_stop = false, pin_boundary = false, auto_alpha = false;
   std::vector<int> pin;
+  // The coupled model (metropolis --edges METHOD).
+  std::string edges = "none", preset;
+  EdgeOptions e;
+  double edge_phi0_deg = 60, theta0_deg = 90;
+  int vertex_only_sweeps = 0, edges_off_sweeps = 0;
 };
+
+// Parameters of the thesis's figures (captions of Figs. 11.5-11.9). Where a caption is silent:
+// 100 sweeps (11.6, 11.7, 11.8: "100 iterations"; 11.5 likewise), T_V = 0 and the steps of 11.5
+// for 11.8 and 11.9, alpha by the 7.5 rule (auto_alpha) for 11.8 and 11.9, and the first of the
+// thresholds the figures sweep (11.8: phi_0 85 of 85/95/105/115; 11.9: 65 of 65/75/85); give
+// --edge-phi0 / --phi0 for the others. The noise of the figure is not part of the preset.
+struct Preset {
+  std::string prior;
+  double alpha;  // ignored when auto_alpha
+  bool auto_alpha;
+  double sigma_n, sigma_t;
+  int iterations;
+  std::string edges;  // "none": pure vertex process
+  double edge_phi0_deg, theta0_deg, beta, edge_temperature, edge_k;
+  double phi0_deg;  // vertex: the thresholded prior's phi_0
+};
+
+const std::map<std::string, Preset>& presets() {
+  static const std::map<std::string, Preset> p{
+      // prior      alpha  auto   sN    sT    it   edges     phi0 th0 beta TE    kE  prior-phi0
+      {"thesis-11.5", {"quadratic", 0.5, false, 0.1, 0.05, 100, "linear", 60, 90, 0.5, 0.05, 1, 60}},
+      {"thesis-11.6", {"quadratic", 0.1, false, 0.05, 0.02, 100, "linear", 80, 90, 0.5, 0.05, 1, 60}},
+      {"thesis-11.7", {"quadratic", 0.2, false, 0.05, 0.02, 100, "linear", 70, 90, 0.5, 0.05, 1, 60}},
+      {"thesis-11.8", {"quadratic", 0.5, true, 0.1, 0.05, 100, "linear", 85, 90, 0.5, 0.05, 1, 60}},
+      {"thesis-11.9", {"thresholded", 0.5, true, 0.1, 0.05, 300, "none", 60, 90, 0.5, 0.05, 1, 65}},
+  };
+  return p;
+}
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, preset] : presets()) names.push_back(name);
+  return names;
+}
+
+// Applies a preset to every option the user did not give.
+void apply_preset(Opts& o, const CLI::App& cmd) {
+  const Preset& p = presets().at(o.preset);
+  auto unset = [&](const char* name) { return cmd.get_option(name)->count() == 0; };
+  if (unset("--prior")) o.prior = p.prior;
+  if (unset("--alpha")) {
+    o.s.alpha = p.alpha;
+    if (p.auto_alpha) o.auto_alpha = true;
+  }
+  if (unset("--sigma-n")) o.s.sigma_n = p.sigma_n;
+  if (unset("--sigma-t")) o.s.sigma_t = p.sigma_t;
+  if (unset("--iterations")) o.s.iterations = p.iterations;
+  if (unset("--t0") && unset("--p0")) o.s.t0 = 0.0;  // T_V = 0 in every caption
+  if (unset("--k")) o.s.k = 1.0;
+  if (unset("--phi0")) o.phi0_deg = p.phi0_deg;
+  if (unset("--edges")) o.edges = p.edges;
+  if (unset("--edge-phi0")) o.edge_phi0_deg = p.edge_phi0_deg;
+  if (unset("--theta0")) o.theta0_deg = p.theta0_deg;
+  if (unset("--beta")) o.e.beta = p.beta;
+  if (unset("--edge-temperature")) o.e.temperature = p.edge_temperature;
+  if (unset("--edge-k")) o.e.k = p.edge_k;
+}
 
 // Options that only mean something for one method: using one with the other is an error,
 // not silently ignored.
 struct MethodOptions {
   std::vector<CLI::Option*> metropolis, normal_field;
+  std::vector<CLI::Option*> edge;  ///< metropolis with --edges other than none only
 };
 
 void check_method_options(const Opts& o, const MethodOptions& m) {
@@ -136,20 +203,82 @@ void add_smooth(CLI::App& root, Globals& g) {
   m.metropolis.push_back(cmd->add_flag("--no-early-stop", o->no_early_stop, "metropolis: run exactly --iterations sweeps"));
   m.metropolis.push_back(
       cmd->add_option("--seed", o->s.seed, "metropolis: random seed; the same seed gives the same output")->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--trace", o->trace, "metropolis: per-sweep energies and accepted moves as CSV"));
+  m.metropolis.push_back(cmd->add_option("--trace", o->trace, "metropolis: per-sweep energies and accepted moves as CSV "
+                                                              "(with --edges: also edge energies, changed labels, T_V, T_E)"));
+  m.metropolis.push_back(cmd->add_flag("--auto-alpha", o->auto_alpha,
+                                       "metropolis: data weight = mean initial edge potential f(e) of the input "
+                                       "(thesis 7.5)")
+                             ->excludes("--alpha"));
+  // the coupled model
+  m.metropolis.push_back(cmd->add_option("--edges", o->edges,
+                                         "metropolis: couple the vertex process with this edge process (thesis ch. "
+                                         "10), same names as `ridges --method` (e.g. linear, the thesis's choice); "
+                                         "none: the pure vertex process")
+                             ->check(CLI::IsMember([] {
+                               std::vector<std::string> v{"none"};
+                               for (const auto& n : edge_method_names()) v.push_back(n);
+                               return v;
+                             }()))
+                             ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--edge-phi0", o->edge_phi0_deg, "--edges: sharpness threshold phi_0, degrees")
+                       ->check(finite_positive())
+                       ->check(CLI::Range(0.0, 180.0))
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--theta0", o->theta0_deg, "--edges: support threshold theta_0, degrees")
+                       ->check(finite_at_least(0))
+                       ->check(CLI::Range(0.0, 180.0))
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--beta", o->e.beta, "--edges: support weight beta (8.5)")
+                       ->check(finite_at_least(0))
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--edge-temperature", o->e.temperature,
+                                   "--edges: edge temperature T_E of the first edge sweep (0 = greedy)")
+                       ->check(finite_at_least(0))
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--edge-k", o->e.k, "--edges: edge cooling, T_E,j = k T_E,(j-1)")
+                       ->check(finite_positive())
+                       ->check(CLI::Range(0.0, 1.0))
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--vertex-only-sweeps", o->vertex_only_sweeps,
+                                   "--edges: sweeps of the vertex process alone before the edge process starts "
+                                   "(11.2: for very noisy input)")
+                       ->check(CLI::NonNegativeNumber)
+                       ->capture_default_str());
+  m.edge.push_back(cmd->add_option("--edges-off-sweeps", o->edges_off_sweeps,
+                                   "--edges: final sweeps with the edge process off (labels frozen at their last "
+                                   "values, 11.2)")
+                       ->check(CLI::NonNegativeNumber)
+                       ->capture_default_str());
+  m.metropolis.insert(m.metropolis.end(), m.edge.begin(), m.edge.end());
+  cmd->add_option("--preset", o->preset,
+                  "Parameters of a thesis figure (implies --method metropolis; explicit options override): "
+                  "thesis-11.5 (cube), 11.6, 11.7 (fandisk), 11.8 (edgy, phi_0 85), 11.9 (thresholded prior, no "
+                  "edge process, phi0 65)")
+      ->check(CLI::IsMember(preset_names()));
   // common
   cmd->add_option("--pin", o->pin, "Vertices (0-based indices) that must not move")->delimiter(',');
   cmd->add_flag("--pin-boundary", o->pin_boundary, "Keep boundary vertices in place (default: they are smoothed "
                                                    "like the others)");
-  cmd->add_option("--labels", o->labels, "normal-field: write the final edge labels as CSV 'v0,v1,label' (0 = ridge)");
-  cmd->add_option("--ridges", o->ridges, "normal-field: write the smoothed mesh's detected ridges as OBJ 'l' lines");
+  cmd->add_option("--labels", o->labels, "normal-field or --edges: write the final edge labels as CSV 'v0,v1,label' "
+                                         "(0 = ridge)");
+  cmd->add_option("--ridges", o->ridges, "normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
+                                         "'l' lines");
   cmd->add_option("--threads", o->s.threads, "Threads (0 = all cores); the output does not depend on it")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);
   cmd->callback([o, m, t0, cmd, &g] {
+    if (!o->preset.empty()) {
+      if (cmd->get_option("--method")->count() && o->method != "metropolis")
+        throw UsageError(fmt::format("--preset {} runs the thesis's model: use it with --method metropolis", o->preset));
+      o->method = "metropolis";
+      apply_preset(*o, *cmd);
+    }
     check_method_options(*o, m);
+    if (o->method == "metropolis" && o->edges == "none")
+      for (const CLI::Option* opt : m.edge)
+        if (opt->count()) throw UsageError(fmt::format("{} needs an edge process: give --edges METHOD", opt->get_name()));
     const Mesh mesh = load_mesh(o->input, g);
     const Topology topo = build_topology(mesh.F, mesh.num_vertices());
     const std::vector<int> pinned = pinned_vertices(*o, mesh, topo);
@@ -159,8 +288,9 @@ void add_smooth(CLI::App& root, Globals& g) {
     std::string summary;
     std::vector<double> labels;
     if (o->method == "metropolis") {
-      if (!o->labels.empty() || !o->ridges.empty())
-        throw UsageError("--labels and --ridges need an edge process: use --method normal-field");
+      const bool coupled = o->edges != "none";
+      if (!coupled && (!o->labels.empty() || !o->ridges.empty()))
+        throw UsageError("--labels and --ridges need an edge process: give --edges METHOD or use --method normal-field");
       static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
                                                        {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
                                                        {"thresholded", Prior::Thresholded}};
@@ -173,6 +303,29 @@ void add_smooth(CLI::App& root, Globals& g) {
       if (t0->count()) s.t0 = o->t0;
       if (o->no_early_stop) s.stop_fraction = 0;
       s.pinned = pinned;
+      if (coupled) {
+        CoupledOptions c;
+        c.vertex = s;
+        c.edge = o->e;
+        c.edge.formulation = parse_edge_method(o->edges);
+        c.edge.phi0 = o->edge_phi0_deg * kDeg;
+        c.edge.theta0 = o->theta0_deg * kDeg;
+        c.edge.seed = s.seed;
+        c.vertex_only_sweeps = o->vertex_only_sweeps;
+        c.edges_off_sweeps = o->edges_off_sweeps;
+        c.auto_alpha = o->auto_alpha;
+        const CoupledResult r = smooth_coupled(mesh, topo, c);
+        out.V = r.V;
+        labels = r.labels;
+        if (!o->trace.empty()) write_coupled_trace_csv(o->trace, r.trace);
+        const CoupledSweepRecord& last = r.trace.back();
+        summary = fmt::format(
+            "coupled model, edges {}: {} sweeps (T_V0 = {:.4g}, alpha = {:.4g}{}), energy {:.6g} -> {:.6g}, "
+            "{} ridge edges, last sweep updated {} vertices and {} labels",
+            o->edges, last.sweep, r.t0, r.alpha, r.stopped_early ? ", stopped early" : "", r.trace.front().total(),
+            last.total(), last.detected, last.updated_vertices, last.changed_edges);
+      } else {
+      if (o->auto_alpha) s.alpha = auto_alpha(mesh, topo, s.prior);
       const SmoothResult r = smooth(mesh, topo, s);
       out.V = r.V;
       if (!o->trace.empty()) write_trace_csv(o->trace, r.trace);
@@ -181,6 +334,7 @@ void add_smooth(CLI::App& root, Globals& g) {
                             last.sweep, r.t0, r.stopped_early ? ", stopped early" : "",
                             r.trace.front().energy.total(), last.energy.total(), last.accepted,
                             100 * last.accepted_fraction);
+      }
     } else {
       NormalMrfOptions n = o->n;
       if (phi0_given) n.phi0 = o->phi0_deg * kDeg;

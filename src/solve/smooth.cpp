@@ -8,6 +8,7 @@
 #include "sample/coloring.h"
 #include "sample/threads.h"
 #include "sample/vertex_sweep.h"
+#include "solve/vertex_process.h"
 
 namespace mrfmesh {
 namespace {
@@ -43,58 +44,73 @@ SmoothResult smooth(const Mesh& mesh, const SmoothOptions& options) {
   return smooth(mesh, build_topology(mesh.F, mesh.num_vertices()), options);
 }
 
-SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
+namespace solve {
+
+double VertexProcess::checked_length(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
   validate_options(o, mesh.num_vertices(), topo.num_edges);
-  const double l = mean_edge_length(topo, mesh.V);
+  const double l = mrfmesh::mean_edge_length(topo, mesh.V);
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  return l;
+}
 
-  // Work on the mesh translated to its centroid and scaled to l = 1 (DESIGN.md section 3):
-  // alpha, steps and temperatures then mean the same on every mesh, and coordinates far
-  // from the origin keep their precision.
-  const Eigen::RowVector3d centre = mesh.V.colwise().mean();
-  const Positions W0 = (mesh.V.rowwise() - centre) / l;
-  Positions W = W0;
+// Work on the mesh translated to its centroid and scaled to l = 1 (DESIGN.md section 3):
+// alpha, steps and temperatures then mean the same on every mesh, and coordinates far
+// from the origin keep their precision.
+VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const SmoothOptions& o)
+    : mesh_(mesh),
+      topo_(topo),
+      o_(o),
+      l_(checked_length(mesh, topo, o)),
+      W0_((mesh.V.rowwise() - mesh.V.colwise().mean()) / l_),
+      W_(W0_),
+      energy_(topo, mesh.F, W0_, o.prior, o.alpha, o.edge_weights),
+      colors_(o.sweep == SweepOrder::Colored ? sample::color_vertices(topo) : Csr{}),
+      movable_(mesh.num_vertices(), 1),
+      sampler_{energy_,
+               W_,
+               {o.proposal, o.sigma_n, o.sigma_t},
+               RandomStream(o.seed, Purpose::VertexProposal),
+               RandomStream(o.seed, Purpose::VertexAccept),
+               RandomStream(o.seed, Purpose::SweepOrder),
+               colors_,
+               movable_,
+               sample::resolve_threads(o.threads),
+               {}} {
+  energy_.reset(W_);
+  for (int v : o.pinned) movable_[v] = 0;
+  for (auto m : movable_) num_movable_ += m;
+  sampler_.scratch.assign(sampler_.threads, energy_.make_scratch());
+}
 
-  sample::LocalEnergy energy(topo, mesh.F, W0, o.prior, o.alpha, o.edge_weights);
-  energy.reset(W);
-  const Csr colors = o.sweep == SweepOrder::Colored ? sample::color_vertices(topo) : Csr{};
-  std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
-  for (int v : o.pinned) movable[v] = 0;
-  int num_movable = 0;
-  for (auto m : movable) num_movable += m;
-
-  sample::VertexSampler sampler{energy,
-                                W,
-                                {o.proposal, o.sigma_n, o.sigma_t},
-                                RandomStream(o.seed, Purpose::VertexProposal),
-                                RandomStream(o.seed, Purpose::VertexAccept),
-                                RandomStream(o.seed, Purpose::SweepOrder),
-                                colors,
-                                movable,
-                                sample::resolve_threads(o.threads),
-                                {}};
-  sampler.scratch.assign(sampler.threads, energy.make_scratch());
-  Positions next;
-
-  SmoothResult r;
+double VertexProcess::initial_temperature() {
   // Thesis 6.7.2: T0 such that the worst move of a dummy sweep (sweep index 0) is accepted
   // with probability p0.
-  r.t0 = o.t0 ? *o.t0 : -sampler.max_dummy_increase(0) / std::log(o.p0);
-  r.trace.push_back({0, r.t0, energy.cached_energy(W), 0, 0.0});
+  return o_.t0 ? *o_.t0 : -sampler_.max_dummy_increase(0) / std::log(o_.p0);
+}
+
+int VertexProcess::sweep(std::uint64_t i, double T) {
+  return o_.sweep == SweepOrder::Colored ? sampler_.colored_sweep(i, T) : sampler_.synchronous_sweep(i, T, next_);
+}
+
+}  // namespace solve
+
+SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
+  solve::VertexProcess vp(mesh, topo, o);
+  SmoothResult r;
+  r.t0 = vp.initial_temperature();
+  r.trace.push_back({0, r.t0, vp.energy(), 0, 0.0});
   double T = r.t0;
   for (int i = 1; i <= o.iterations; ++i) {
-    const int accepted = o.sweep == SweepOrder::Colored ? sampler.colored_sweep(i, T)
-                                                        : sampler.synchronous_sweep(i, T, next);
-    const double fraction = num_movable ? static_cast<double>(accepted) / num_movable : 0.0;
-    r.trace.push_back({i, T, energy.cached_energy(W), accepted, fraction});
+    const int accepted = vp.sweep(i, T);
+    const double fraction = vp.fraction(accepted);
+    r.trace.push_back({i, T, vp.energy(), accepted, fraction});
     T *= o.k;
     if (fraction < o.stop_fraction) {
       r.stopped_early = i < o.iterations;
       break;
     }
   }
-  // Map back: adding the scaled displacement keeps unmoved vertices bit-identical.
-  r.V = mesh.V + (W - W0) * l;
+  r.V = vp.positions();
   return r;
 }
 

@@ -1,0 +1,153 @@
+// Driver of the coupled model (thesis ch. 10): alternates the vertex process (solve/
+// vertex_process.h, shared with smooth()) and the edge process (EdgeProcess).
+#include "mrfmesh/coupled.h"
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "io/atomic_file.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "solve/vertex_process.h"
+
+namespace mrfmesh {
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw UsageError(what);
+}
+
+}  // namespace
+
+SmoothOptions CoupledOptions::default_vertex() {
+  SmoothOptions s;
+  s.prior.prior = Prior::Quadratic;
+  s.alpha = 0.5;
+  s.t0 = 0.0;
+  s.k = 1.0;
+  s.sigma_n = 0.1;
+  s.sigma_t = 0.05;
+  s.iterations = 100;
+  return s;
+}
+
+double auto_alpha(const Mesh& mesh, const Topology& topo, const PriorParams& prior) {
+  const double l = mean_edge_length(topo, mesh.V);
+  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const Positions W0 = (mesh.V.rowwise() - mesh.V.colwise().mean()) / l;
+  const EnergyTerms e = vertex_energy(topo, mesh.F, W0, W0, prior, 0.0, {});
+  int interior = 0;
+  for (int i = 0; i < topo.num_edges; ++i) interior += topo.is_boundary_edge(i) ? 0 : 1;
+  return interior ? e.smoothness / interior : 0.0;
+}
+
+void validate_coupled_options(const CoupledOptions& o, int num_vertices, int num_edges) {
+  validate_options(o.vertex, num_vertices, num_edges);
+  validate_edge_options(o.edge);
+  require(o.vertex.edge_weights.empty(), "the coupled model sets the edge weights itself: leave them empty");
+  require(o.vertex_only_sweeps >= 0, "vertex-only sweeps must be >= 0");
+  require(o.edges_off_sweeps >= 0, "edges-off sweeps must be >= 0");
+  require(o.vertex_only_sweeps + o.edges_off_sweeps <= o.vertex.iterations,
+          "vertex-only sweeps plus edges-off sweeps must not exceed the number of sweeps");
+}
+
+CoupledResult smooth_coupled(const Mesh& mesh, const CoupledOptions& options) {
+  return smooth_coupled(mesh, build_topology(mesh.F, mesh.num_vertices()), options);
+}
+
+CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const CoupledOptions& o) {
+  validate_coupled_options(o, mesh.num_vertices(), topo.num_edges);
+  CoupledResult r;
+  SmoothOptions vo = o.vertex;
+  if (o.auto_alpha) vo.alpha = auto_alpha(mesh, topo, vo.prior);
+  r.alpha = vo.alpha;
+
+  solve::VertexProcess vp(mesh, topo, vo);
+  EdgeProcess ep(topo, o.edge);
+  const bool deterministic =
+      o.edge.formulation.solver == EdgeSolver::Threshold || o.edge.formulation.solver == EdgeSolver::Cutoff;
+  const int n = vo.iterations;
+  const int edges_from = o.vertex_only_sweeps + 1;  // first sweep followed by an edge sweep
+  const int edges_to = n - o.edges_off_sweeps;      // last sweep followed by an edge sweep
+  bool labeled = false;
+  EdgeEnergy ee{};
+
+  // The initial labeling of the current geometry: threshold on phi_e (Cutoff: h(phi_e)),
+  // "iteration 1, based only on sharpness" of Fig. 11.6.
+  auto start_edges = [&] {
+    ep.init(vp.scaled());
+    vp.set_weights(ep.labels());
+    ee = ep.energy();
+    labeled = true;
+  };
+  auto record = [&](int sweep, int updated, int changed, double t_v, double t_e, bool edge_sweep) {
+    const EnergyTerms ve = vp.energy();
+    CoupledSweepRecord row;
+    row.sweep = sweep;
+    row.likelihood = ve.likelihood;
+    row.smoothness = ve.smoothness;
+    row.sharpness = labeled ? ee.sharpness : 0.0;
+    row.support = labeled ? ee.support : 0.0;
+    row.updated_vertices = updated;
+    row.changed_edges = changed;
+    row.detected = labeled ? ep.detected() : 0;
+    row.t_v = t_v;
+    row.t_e = t_e;
+    row.edge_sweep = edge_sweep;
+    r.trace.push_back(row);
+  };
+
+  if (o.vertex_only_sweeps == 0 && edges_to >= 1) start_edges();
+  r.t0 = vp.initial_temperature();
+  record(0, 0, 0, r.t0, 0.0, false);
+
+  double T_V = r.t0, T_E = o.edge.temperature;
+  for (int i = 1; i <= n; ++i) {
+    if (i == edges_from && !labeled && i <= edges_to) start_edges();
+    const int updated = vp.sweep(i, T_V);
+    int changed = 0;
+    const bool edge_sweep = labeled && i >= edges_from && i <= edges_to;
+    double t_e = 0.0;
+    if (edge_sweep) {
+      if (deterministic) {
+        // Threshold and Cutoff labels are a function of the geometry: relabel it.
+        const std::vector<double> before = ep.labels();
+        ep.init(vp.scaled());
+        for (std::size_t e = 0; e < before.size(); ++e) changed += std::abs(before[e] - ep.labels()[e]) > 1e-9;
+      } else {
+        changed = ep.sweep(vp.scaled(), i, T_E).changed;
+      }
+      vp.set_weights(ep.labels());
+      ee = ep.energy();
+      t_e = T_E;
+      T_E *= o.edge.k;
+    } else if (labeled) {
+      // Edges off: labels frozen, but the edge energy is reported for the new geometry.
+      ep.set_geometry(vp.scaled());
+      ee = ep.energy();
+    }
+    record(i, updated, changed, T_V, t_e, edge_sweep);
+    T_V *= vo.k;
+    if (i > o.vertex_only_sweeps && vp.fraction(updated) < vo.stop_fraction && changed == 0) {
+      r.stopped_early = i < n;
+      break;
+    }
+  }
+  r.V = vp.positions();
+  r.labels = vp.weights();
+  return r;
+}
+
+void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace) {
+  io::write_file_atomically(path, [&](std::ostream& out) {
+    out << "sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,changed_edges,detected,t_v,t_e\n";
+    for (const CoupledSweepRecord& r : trace)
+      out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{:.17g},{:.17g}\n", r.sweep,
+                         r.likelihood, r.smoothness, r.sharpness, r.support, r.total(), r.updated_vertices,
+                         r.changed_edges, r.detected, r.t_v, r.t_e);
+  });
+}
+
+}  // namespace mrfmesh
