@@ -83,30 +83,34 @@ TEST(DefaultDenoiser, ThreadsDoNotChangeTheResultAndPinsHold) {
   for (int v : o.pinned) EXPECT_TRUE(pinned.result.V.row(v) == pinned.noisy.V.row(v));
 }
 
-// Fixed threshold (Fig. 11.8's sharpness control) on the clean edgy model: ridges well above
-// phi_0 keep their angle, ridges below it are rounded.
-TEST(DefaultDenoiser, FixedThresholdKeepsRidgesAboveAndRoundsRidgesBelowOnCleanEdgy) {
+// Fig. 11.8's sharpness control on the noisy edgy model (ridges of 68..108 degrees): with
+// a fixed phi_0, every ridge sharper than phi_0 keeps its angle within a few degrees and
+// every ridge below it is rounded; an assertion per ridge, for phi_0 = 85, 95 and 105.
+TEST(DefaultDenoiser, FixedThresholdKeepsRidgesAboveAndRoundsRidgesBelow) {
   const Shape edgy = make_edgy();
-  NormalMrfOptions o;
-  o.phi0 = 85 * kDeg;
-  const Topology t = build_topology(edgy.mesh.F, edgy.mesh.num_vertices());
-  const NormalMrfResult r = smooth_normal_mrf(edgy.mesh, t, o);
-  const auto phi = dihedral_angles(t, r.V);
-  std::vector<double> sum(9, 0);
-  std::vector<int> count(9, 0);
-  for (int e = 0; e < t.num_edges; ++e) {
-    const auto [a, b] = t.edge_vertices[e];
-    const std::array<int, 2> key{std::min(a, b), std::max(a, b)};
-    const auto it = std::find(edgy.ridge_edges.begin(), edgy.ridge_edges.end(), key);
-    if (it == edgy.ridge_edges.end()) continue;
-    const int line = edgy.ridge_line[it - edgy.ridge_edges.begin()];
-    sum[line] += phi[e] / kDeg;
-    ++count[line];
-  }
-  for (int line = 0; line < 9; ++line) {
-    const double designed = edgy.line_angle_deg[line], kept = sum[line] / count[line];
-    if (designed > 90) EXPECT_NEAR(kept, designed, 3.0) << "ridge " << designed;   // 93..108: kept
-    if (designed < 85) EXPECT_LT(kept, 0.5 * designed) << "ridge " << designed;     // 68..83: rounded
+  Mesh noisy = edgy.mesh;
+  noisy.V = add_gaussian_noise(edgy.mesh, 0.1, 1);
+  const Topology t = build_topology(noisy.F, noisy.num_vertices());
+  for (double phi0_deg : {85.0, 95.0, 105.0}) {
+    NormalMrfOptions o;
+    o.phi0 = phi0_deg * kDeg;
+    const auto phi = dihedral_angles(t, smooth_normal_mrf(noisy, t, o).V);
+    std::vector<double> sum(9, 0);
+    std::vector<int> count(9, 0);
+    for (int e = 0; e < t.num_edges; ++e) {
+      const auto [a, b] = t.edge_vertices[e];
+      const std::array<int, 2> key{std::min(a, b), std::max(a, b)};
+      const auto it = std::find(edgy.ridge_edges.begin(), edgy.ridge_edges.end(), key);
+      if (it == edgy.ridge_edges.end()) continue;
+      const int line = edgy.ridge_line[it - edgy.ridge_edges.begin()];
+      sum[line] += phi[e] / kDeg;
+      ++count[line];
+    }
+    for (int line = 0; line < 9; ++line) {
+      const double designed = edgy.line_angle_deg[line], kept = sum[line] / count[line];
+      if (designed > phi0_deg + 2) EXPECT_NEAR(kept, designed, 5.0) << "ridge " << designed << ", phi0 " << phi0_deg;
+      if (designed < phi0_deg - 2) EXPECT_LT(kept, 0.5 * designed) << "ridge " << designed << ", phi0 " << phi0_deg;
+    }
   }
 }
 

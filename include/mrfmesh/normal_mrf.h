@@ -30,10 +30,10 @@ struct NormalMrfOptions {
   double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
   double threshold_factor = 2.5;  ///< phi_0 = max(min_phi0, factor * median dihedral angle)
   double min_phi0 = 11.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0 (9 wins fandisk 0.1 a little but invents 12 ridges on the sigma 0.3 sphere)
-  /// Radians: a fixed feature threshold instead of the adaptive one. The labels are then the
-  /// thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off lets a
-  /// ridge just above a fixed phi_0 leak, lose angle and fall below it, which the adaptive
-  /// threshold (falling as the noise goes) does not suffer from.
+  /// Radians: a fixed feature threshold (Fig. 11.8's sharpness control), used in the second
+  /// half of the rounds after the first half denoised with the adaptive threshold. Its labels
+  /// are the thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off
+  /// lets a ridge just above a fixed phi_0 leak, lose angle and fall below it.
   std::optional<double> phi0;
   std::vector<int> pinned;      ///< vertices that never move
   int threads = 0;              ///< 0 = all cores; the result does not depend on it

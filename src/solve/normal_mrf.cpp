@@ -204,8 +204,13 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
     field.n = field.m;
     double phi0 = 0;
     for (int k = 0; k < o.label_updates; ++k) {
-      phi0 = o.phi0 ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
-      field.update_labels(phi0, o.s, o.phi0.has_value());
+      // A fixed threshold applies from the second half of the rounds on: the first half
+      // denoises with the adaptive threshold, which keeps every feature, so that noise on a
+      // ridge does not push some of its edges below phi_0 and unzip it (thesis 11.2: the order
+      // of denoising and labeling matters on noisy input).
+      const bool fixed = o.phi0 && 2 * round > o.rounds;
+      phi0 = fixed ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
+      field.update_labels(phi0, o.s, fixed);
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
     const Positions before = V;
