@@ -165,7 +165,7 @@ def log(msg):
 
 
 def run(cmd, timeout=RUN_TIMEOUT_S):
-    """Run a whole process; returns (returncode, wall seconds, stderr text)."""
+    """Run a whole process; returns (returncode, wall seconds, stderr + stdout text)."""
     t0 = time.perf_counter()
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -175,6 +175,11 @@ def run(cmd, timeout=RUN_TIMEOUT_S):
     except OSError as e:
         return -1, time.perf_counter() - t0, str(e)
     return p.returncode, time.perf_counter() - t0, (p.stderr or "") + (p.stdout or "")
+
+
+def last_line(text):
+    lines = [ln.strip() for ln in text.splitlines() if ln.strip()]
+    return lines[-1] if lines else "(no message)"
 
 
 def first_line(text):
@@ -207,7 +212,11 @@ class Bench:
         self.notes = Notes()
         self.method_flag = True  # cleared when smooth rejects --method
         self.labels_supported = False
+        self.labels_rejected = set()  # rows (e.g. "prior angle") whose smooth rejects --labels
+        self.labels_rejected_by_kind = {}
+        self.labels_reject_msg = {}
         self.meshlab_ok = None   # None = not tried yet
+        self.load_start = os.getloadavg()[0]
         self.open3d_ok = None
 
     # -- helpers -------------------------------------------------------------------------
@@ -241,28 +250,31 @@ class Bench:
         rc, _, ver = run([self.mrf, "--version"])
         return first_line(ver) if rc == 0 else "unknown version"
 
-    def mrf_smooth(self, noisy, out, extra, labels_out=None):
-        """Run `mrfmesh smooth noisy -o out EXTRA...`; returns (ok, time, message, labels)."""
+    def mrf_smooth(self, noisy, out, extra, labels_out, kind, row):
+        """Run `mrfmesh smooth noisy -o out EXTRA...` (with --labels when smooth has it and
+        this kind of row accepts it); returns (ok, time, message, labels CSV or None)."""
         def make(with_labels):
             def cmd(o, i):
                 c = [self.mrf, "smooth", noisy, "-o", o, "-q"] + extra
-                if with_labels and labels_out:
+                if self.args.threads is not None:
+                    c += ["--threads", str(self.args.threads)]
+                if with_labels:
                     c += ["--labels", labels_out if i == 0 else labels_out + f".rep{i}"]
                 return c
             return cmd
 
-        use_labels = self.labels_supported and labels_out is not None
+        use_labels = self.labels_supported and row not in self.labels_rejected
         ok, t, msg = self.timed(make(use_labels), out)
         if not ok and use_labels:
             ok2, t2, msg2 = self.timed(make(False), out)
             if ok2:
-                self.notes.add("smooth --help lists --labels but a run with --labels failed "
-                               f"({msg}); ran without it, F1(labels) n/a")
-                self.labels_supported = False
+                self.labels_rejected.add(row)
+                self.labels_rejected_by_kind.setdefault(kind, []).append(row)
+                self.labels_reject_msg.setdefault(kind, msg)
                 use_labels = False
                 ok, t, msg = ok2, t2, msg2
         for i in range(1, self.args.repeats):
-            if labels_out and os.path.exists(labels_out + f".rep{i}"):
+            if os.path.exists(labels_out + f".rep{i}"):
                 os.remove(labels_out + f".rep{i}")
         labels = labels_out if (ok and use_labels and os.path.exists(labels_out)) else None
         return ok, t, msg, labels
@@ -270,10 +282,12 @@ class Bench:
     def mrf_prior(self, noisy, out, prior, labels_out):
         if self.method_flag:
             extra = ["--method", "metropolis", "--prior", prior]
-            ok, t, msg, lab = self.mrf_smooth(noisy, out, extra, labels_out)
+            ok, t, msg, lab = self.mrf_smooth(noisy, out, extra, labels_out, "prior",
+                                              "prior " + prior)
             if ok:
                 return ok, t, msg, lab
-            ok2, t2, msg2, lab2 = self.mrf_smooth(noisy, out, ["--prior", prior], labels_out)
+            ok2, t2, msg2, lab2 = self.mrf_smooth(noisy, out, ["--prior", prior], labels_out,
+                                                  "prior", "prior " + prior)
             if ok2:
                 self.method_flag = False
                 self.notes.add(
@@ -282,14 +296,19 @@ class Bench:
                     "metropolis vertex process)")
                 return ok2, t2, msg2, lab2
             return ok, t, msg, lab
-        return self.mrf_smooth(noisy, out, ["--prior", prior], labels_out)
+        return self.mrf_smooth(noisy, out, ["--prior", prior], labels_out, "prior",
+                               "prior " + prior)
 
     def mrf_compare(self, ref, res):
-        rc, _, msg = run([self.mrf, "compare", ref, res, "--json"])
-        if rc != 0:
-            raise RuntimeError(f"mrfmesh compare failed: {first_line(msg)}")
-        start = msg.find("{")
-        return json.loads(msg[start:msg.rfind("}") + 1])
+        p = subprocess.run([self.mrf, "compare", ref, res, "--json", "-q"],
+                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                           timeout=RUN_TIMEOUT_S)
+        if p.returncode != 0:
+            raise RuntimeError(f"mrfmesh compare failed: {first_line(p.stderr + p.stdout)}")
+        try:
+            return json.loads(p.stdout)
+        except ValueError as e:
+            raise RuntimeError(f"mrfmesh compare printed no JSON ({e})")
 
     # -- peers ---------------------------------------------------------------------------
 
@@ -323,7 +342,7 @@ class Bench:
             self.open3d_ok = rc == 0
             if not self.open3d_ok:
                 self.notes.add(f"Open3D rows n/a: `import open3d` failed with {sys.executable} "
-                               f"({first_line(msg)}; Debian: apt-get install python3-open3d)")
+                               f"({last_line(msg)}; Debian: apt-get install python3-open3d)")
         return self.open3d_ok
 
     def open3d(self, noisy, out, iterations):
@@ -362,8 +381,11 @@ class Bench:
         if "fandisk" in self.args.models:
             src = self.fandisk_path()
             if src is None:
-                self.notes.add(f"fandisk skipped: {self.args.fandisk} not found and "
-                               f"{CGAL_TAR} missing (Debian: apt-get install libcgal-demo)")
+                if self.args.fandisk != FANDISK_DEFAULT:
+                    why = f"(only the default path {FANDISK_DEFAULT} is extracted from {CGAL_TAR})"
+                else:
+                    why = f"and {CGAL_TAR} is missing (Debian: apt-get install libcgal-demo)"
+                self.notes.add(f"fandisk skipped: {self.args.fandisk} not found {why}")
             else:
                 ref = os.path.join(self.work, "fandisk.off")
                 rc, _, msg = run([self.mrf, "convert", src, "-o", ref, "-q"])
@@ -435,7 +457,12 @@ class Bench:
         def add(name, group, ok, t, msg, out, labels=None):
             r = {"name": name, "group": group, "time": t, "ok": ok, "msg": msg}
             if ok:
-                r.update(self.evaluate(model, ref, Vref, Fref, truth, out, labels))
+                try:
+                    r.update(self.evaluate(model, ref, Vref, Fref, truth, out, labels))
+                except RuntimeError as e:
+                    ok, msg = False, str(e)
+                    r.update(ok=False, msg=msg)
+                    self.notes.add(f"{name} n/a: {msg} ({tag})", key="eval-" + name)
                 if r.get("shared") is False:
                     self.notes.add(f"{name} changed the vertex count or the faces "
                                    f"({tag}): normal error, flipped faces and F1 n/a, "
@@ -453,13 +480,15 @@ class Bench:
         for preset in PRESETS:
             out = os.path.join(d, f"preset_{preset}.off")
             ok, t, msg, lab = self.mrf_smooth(noisy, out, ["--preset", preset],
-                                              out[:-4] + "_labels.csv")
+                                              out[:-4] + "_labels.csv", "preset",
+                                              "preset " + preset)
             if not ok:
                 self.notes.add(f"preset rows n/a where smooth --preset exits non-zero "
                                f"(first: {preset}, {tag}: {msg})", key="preset")
             add(f"preset {preset}", "preset", ok, t, msg, out, lab)
         out = os.path.join(d, "default.off")
-        ok, t, msg, lab = self.mrf_smooth(noisy, out, [], out[:-4] + "_labels.csv")
+        ok, t, msg, lab = self.mrf_smooth(noisy, out, [], out[:-4] + "_labels.csv", "default",
+                                          "default")
         if not ok:
             self.notes.add(f"default row n/a where `mrfmesh smooth IN -o OUT` fails "
                            f"(first: {tag}: {msg})", key="default")
@@ -495,9 +524,11 @@ class Bench:
                 if os.path.exists(p):
                     with open(p, "rb") as fh:
                         if fh.read() == dbytes:
+                            typical = (": the default is still the thesis's typical "
+                                       "smoothing" if prior == "curvature" else "")
                             self.notes.add(f"the default's output is byte-identical to prior "
-                                           f"{prior}'s (e.g. {tag}): the default is still the "
-                                           "thesis's typical smoothing", key="same-" + prior)
+                                           f"{prior}'s (e.g. {tag}){typical}",
+                                           key="same-" + prior)
         return rows
 
 
@@ -516,9 +547,13 @@ def best_peer(rows, key):
 
 def print_report(bench, models, results, version, wall_total):
     a = bench.args
-    print(f"mrfmesh quality benchmark - {a.mrfmesh} ({version})")
+    built = time.strftime("%Y-%m-%d %H:%M", time.localtime(os.path.getmtime(a.mrfmesh)))
+    print(f"mrfmesh quality benchmark - {a.mrfmesh} ({version}, built {built})")
     print(f"noise: isotropic Gaussian per coordinate, seed {NOISE_SEED}; quality from the first "
-          f"run, time = median wall time of {a.repeats} whole-process runs (s)")
+          f"run, time = median wall time of {a.repeats} whole-process runs (s); smooth threads: "
+          + (str(a.threads) if a.threads is not None else "mrfmesh's default (all cores)"))
+    print(f"load average (1 min) at start {bench.load_start:.2f}, at end "
+          f"{os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
     print("nerr: mean face-normal error (deg); mean / Haus: symmetric mean and Hausdorff "
           "distance in mean edge lengths of the clean mesh (mrfmesh compare); F1: ridge F1 "
           "of edges whose dihedral angle exceeds the model's threshold; F1(lab): F1 of "
@@ -594,6 +629,9 @@ def print_report(bench, models, results, version, wall_total):
           + "; Open3D filter_smooth_taubin lambda 0.5, mu -0.53, 1 iteration (its default) "
           "and 10. MeshLab times include xvfb-run and meshlabserver start-up, Open3D times "
           "a python start-up and `import open3d`.")
+    for kind, rows_ in bench.labels_rejected_by_kind.items():
+        bench.notes.add(f"F1(labels) n/a for {', '.join(rows_)}: smooth rejects --labels "
+                        f"there ({bench.labels_reject_msg[kind]})", key="labels-" + kind)
     if bench.notes.items:
         print("Notes:")
         for n in bench.notes.items:
@@ -626,6 +664,8 @@ def main():
                     default=["cube", "fandisk"])
     ap.add_argument("--sigmas", nargs="+", type=float, default=list(SIGMAS),
                     choices=list(SIGMAS))
+    ap.add_argument("--threads", type=int, help="pass --threads N to every mrfmesh smooth "
+                    "(default: not passed, i.e. all cores)")
     ap.add_argument("--workdir", help="keep all meshes in this directory (default: a "
                                       "temporary directory, removed at the end)")
     args = ap.parse_args()
