@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libcli11-dev librandom123-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev
+  libcgal-demo  # test data: fandisk, the thesis's 13k-face model (no GUI: recommends skipped)
 )
 missing=()
 for p in "${packages[@]}"; do

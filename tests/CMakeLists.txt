@@ -6,7 +6,15 @@ file(GLOB MRFMESH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tes
 add_executable(mrfmesh_tests ${MRFMESH_TEST_SOURCES})
 target_include_directories(mrfmesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(mrfmesh_tests PRIVATE mrfmesh_lib GTest::gtest_main fmt::fmt nlohmann_json::nlohmann_json)
+# Fandisk (the thesis's 13k-face model) from Debian's libcgal-demo, which scripts/setup.sh
+# installs; tests that need it skip with a message when it is missing.
+set(MRFMESH_FANDISK "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/fandisk.off")
+if(NOT EXISTS "${MRFMESH_FANDISK}" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
+  execute_process(COMMAND tar xzf /usr/share/doc/libcgal-dev/data.tar.gz data/meshes/fandisk.off
+                  WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}" RESULT_VARIABLE untar)
+endif()
 target_compile_definitions(mrfmesh_tests PRIVATE
+  MRFMESH_FANDISK="${MRFMESH_FANDISK}"
   MRFMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MRFMESH_EXE="$<TARGET_FILE:mrfmesh>")
 add_dependencies(mrfmesh_tests mrfmesh)

@@ -1,0 +1,81 @@
+// Issue 5 on the thesis's real model: fandisk (6475 vertices) with noise of 0.1 mean edge
+// lengths. Skipped when Debian's libcgal-demo data is not installed (scripts/setup.sh does).
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "mrfmesh/coupled.h"
+#include "mrfmesh/distance.h"
+#include "mrfmesh/geometry.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/ridge_metrics.h"
+#include "mrfmesh/ridges.h"
+
+using namespace mrfmesh;
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180;
+
+struct Fandisk {
+  Mesh clean, noisy;
+  Topology topo;
+  EdgeLabels truth;  // 0 on the clean edges sharper than 30 degrees (as bench/quality.py)
+};
+
+const Fandisk* fandisk() {
+  static const Fandisk* f = [] () -> Fandisk* {
+    if (!std::filesystem::exists(MRFMESH_FANDISK)) return nullptr;
+    auto* d = new Fandisk;
+    d->clean = read_mesh(MRFMESH_FANDISK);
+    d->noisy = d->clean;
+    d->noisy.V = add_gaussian_noise(d->clean, 0.1, 1);
+    d->topo = build_topology(d->clean.F, d->clean.num_vertices());
+    d->truth = threshold_truth(d->clean, 30 * kDeg);
+    return d;
+  }();
+  return f;
+}
+
+double normal_error(const Fandisk& f, const Positions& V) {
+  return mean_normal_error_deg(f.clean.V, V, f.clean.F);
+}
+}  // namespace
+
+// Thesis 11.2 / Figs. 11.6-11.7: the coupled model denoises better than the pure quadratic
+// prior (which rounds the features) and keeps most feature edges.
+TEST(Fandisk, CoupledModelBeatsPureQuadraticAndFindsTheRidges) {
+  const Fandisk* f = fandisk();
+  if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";
+  CoupledOptions c;  // Fig. 11.5's parameters; 100 sweeps
+  const CoupledResult coupled = smooth_coupled(f->noisy, f->topo, c);
+  SmoothOptions pure = c.vertex;  // the same vertex process without the edge process
+  const SmoothResult quad = smooth(f->noisy, f->topo, pure);
+  const double e_noisy = normal_error(*f, f->noisy.V), e_quad = normal_error(*f, quad.V),
+               e_coupled = normal_error(*f, coupled.V);
+  const RidgeScore s = score_ridges(to_edge_labels(f->topo, coupled.labels), f->truth);
+  std::printf("fandisk 0.1: normal error noisy %.2f, pure quadratic %.2f, coupled %.2f deg; ridges recall %.3f "
+              "precision %.3f\n",
+              e_noisy, e_quad, e_coupled, s.recall, s.precision);
+  EXPECT_LT(e_coupled, e_quad);
+  EXPECT_LT(e_coupled, e_noisy);
+  EXPECT_GT(s.recall, 0.8);
+}
+
+// The default beats the best peer of bench/README.md (MeshLab Taubin: 6.6 deg, 0.065 l) by
+// far, in well under a second.
+TEST(Fandisk, DefaultDenoiserIsCloseToTheCleanModel) {
+  const Fandisk* f = fandisk();
+  if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";
+  const NormalMrfResult r = smooth_normal_mrf(f->noisy, f->topo, {});
+  const Comparison c = compare_meshes(f->clean, Mesh{r.V, f->clean.F});
+  const RidgeScore s = score_ridges(to_edge_labels(f->topo, r.labels), f->truth);
+  std::printf("fandisk 0.1 default: normal error %.2f deg, mean distance %.4f l, flipped %d, ridge recall %.3f\n",
+              *c.normal_error_deg, c.symmetric.mean / c.reference_mean_edge, *c.flipped_faces, s.recall);
+  EXPECT_LT(*c.normal_error_deg, 2.0);
+  EXPECT_LT(c.symmetric.mean / c.reference_mean_edge, 0.04);
+  EXPECT_EQ(*c.flipped_faces, 0);
+  EXPECT_GT(s.recall, 0.9);
+}
