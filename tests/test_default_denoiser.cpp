@@ -130,3 +130,21 @@ TEST(DefaultDenoiser, RejectsBadOptions) {
   o.pinned = {99};
   EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
 }
+
+// The border of an open mesh is not a feature: only the ridge model's ridge is labeled.
+TEST(DefaultDenoiser, BoundaryIsNotReportedAsRidge) {
+  const Shape ridge = make_ridge(60);
+  const Outcome r = denoise(ridge, 0.1, 2);
+  const Topology t = build_topology(ridge.mesh.F, ridge.mesh.num_vertices());
+  int detected = 0, on_ridge = 0;
+  for (int e = 0; e < t.num_edges; ++e) {
+    if (r.result.labels[e] >= 0.5) continue;
+    ++detected;
+    EXPECT_FALSE(t.is_boundary_edge(e)) << "edge " << e;
+    const auto [a, b] = t.edge_vertices[e];
+    const std::array<int, 2> key{std::min(a, b), std::max(a, b)};
+    on_ridge += std::find(ridge.ridge_edges.begin(), ridge.ridge_edges.end(), key) != ridge.ridge_edges.end();
+  }
+  EXPECT_EQ(detected, 8);
+  EXPECT_EQ(on_ridge, 8);
+}

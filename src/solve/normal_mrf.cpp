@@ -57,9 +57,11 @@ struct NormalField {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e) {
       const auto [f0, f1] = t.edge_faces[e];
-      // No face across a boundary edge: nothing to smooth with (label 0, a "ridge").
+      // A boundary edge has no face across to smooth with, and it is no ridge either: label 1
+      // (phi_e = 0 on the border, thesis 6.3), so that --labels and --ridges do not report the
+      // border as a feature.
       const double phi = f1 < 0 ? 0.0 : angle_between(n.row(f0), n.row(f1));
-      eps[e] = f1 < 0 ? 0.0 : binary ? (phi > phi0 ? 0.0 : 1.0) : cutoff(phi, phi0, s);
+      eps[e] = f1 < 0 ? 1.0 : binary ? (phi > phi0 ? 0.0 : 1.0) : cutoff(phi, phi0, s);
     }
   }
 
