@@ -32,6 +32,7 @@ add_library(mrfmesh_lib
   src/io/write_mesh.cpp
   src/io/validate.cpp
   src/io/mesh_io.cpp
+  src/io/memory_limit.cpp
   src/io/edge_labels.cpp
   src/io/trace_csv.cpp
   src/model/energy.cpp
@@ -92,3 +93,8 @@ add_executable(edge_experiments bench/edge_experiments.cpp)
 target_link_libraries(edge_experiments PRIVATE mrfmesh_lib)
 add_executable(default_quality bench/default_quality.cpp)
 target_link_libraries(default_quality PRIVATE mrfmesh_lib)
+
+# Speed of the sweeps (issue 6; bench/README-perf.md, bench/perf.sh). Reads private headers.
+add_executable(perf_sweeps bench/perf_sweeps.cpp)
+target_include_directories(perf_sweeps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(perf_sweeps PRIVATE mrfmesh_lib)

@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <streambuf>
@@ -80,6 +81,19 @@ class FdStreamBuf : public std::streambuf {
   int error_ = 0;
 };
 
+// The temporary file of the write in progress, for remove_pending_temporary_file (a signal
+// handler): the name is copied to a static buffer and published before the file exists,
+// and withdrawn once it has been renamed or removed. Outputs are written by one thread.
+char g_pending_name[4096];
+volatile std::sig_atomic_t g_pending = 0;
+
+void publish_pending(const std::string& name) {
+  if (name.size() >= sizeof g_pending_name) return;  // the handler then leaves it (very long path)
+  std::memcpy(g_pending_name, name.c_str(), name.size() + 1);
+  std::atomic_signal_fence(std::memory_order_seq_cst);
+  g_pending = 1;
+}
+
 // Owns the temporary file until it has been renamed: every other way out of
 // write_file_atomically (error or exception) closes and removes it.
 struct TemporaryFile {
@@ -90,6 +104,7 @@ struct TemporaryFile {
   ~TemporaryFile() {
     if (fd >= 0) ::close(fd);
     if (!renamed) ::unlink(name.c_str());
+    g_pending = 0;
   }
 };
 
@@ -111,6 +126,7 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   if (target.filename().empty()) fail(path, "cannot write: the path names a directory");
 
   TemporaryFile temp{temporary_name(target)};
+  publish_pending(temp.name);
   temp.fd = ::open(temp.name.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (temp.fd < 0) {
     temp.renamed = true;  // nothing was created: nothing to remove
@@ -133,6 +149,10 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   if (::close(fd) != 0) fail_errno(path, "write failed", errno);  // NFS reports a full disk here
   if (::rename(temp.name.c_str(), path.c_str()) != 0) fail_errno(path, "cannot replace the file", errno);
   temp.renamed = true;
+}
+
+void remove_pending_temporary_file() noexcept {
+  if (g_pending) ::unlink(g_pending_name);
 }
 
 }  // namespace mrfmesh::io

@@ -20,4 +20,9 @@ namespace mrfmesh::io {
 /// propagates unchanged, after the same clean-up.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
+/// \brief For a SIGINT/SIGTERM handler: removes the temporary file of a write in progress
+/// (if any), so that an interrupted write leaves nothing behind. Async-signal-safe (one
+/// unlink(2) of a name kept in a static buffer); the handler must then _exit.
+void remove_pending_temporary_file() noexcept;
+
 }  // namespace mrfmesh::io

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "io/io_common.h"
+#include "io/memory_limit.h"
 #include "io/mesh_format.h"
 #include "io/polygon_soup.h"
 #include "io/validate.h"
@@ -40,6 +41,9 @@ Mesh read_mesh(const std::string& path, ReadReport* report) {
     case MeshFormat::Ply: soup = parse_ply(path, bytes); break;
     case MeshFormat::Stl: soup = parse_stl(path, bytes); break;
   }
+  // STL repeats each vertex in every triangle: welded, a closed mesh has about F/2 vertices.
+  check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
+                       static_cast<std::uint64_t>(soup.num_polygons()));
   // OBJ counts vertices from 1; messages about vertices follow the file's convention.
   return soup_to_mesh(std::move(soup), path, format == MeshFormat::Obj ? 1 : 0, report);
 }

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "sample/metropolis.h"
+#include "sample/threads.h"
 
 namespace mrfmesh::sample {
 
@@ -29,6 +30,9 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
 
 void EdgeField::set_geometry(const Positions& V) {
   const Csr& nb = topo_.edge_neighbors;
+  // Every edge writes its own phi/h and the theta of its pairs with larger neighbours (in
+  // both rows): disjoint writes, so the loop runs in parallel with a thread-independent result.
+#pragma omp parallel for schedule(static) if (topo_.num_edges > 2048)
   for (int e = 0; e < topo_.num_edges; ++e) {
     const auto [a, b] = topo_.edge_vertices[e];
     double phi = 0;  // boundary edges are flat (thesis 6.3)
@@ -93,20 +97,6 @@ EdgeEnergy EdgeField::full_energy() const {
   return u;
 }
 
-namespace {
-
-// Bookkeeping of one accepted label change.
-void record(SweepCounts& c, double from, double to, const EdgeEnergy& d) {
-  ++c.changed;
-  c.delta.sharpness += d.sharpness;
-  c.delta.support += d.support;
-  if (is_detected(from) != is_detected(to)) {
-    ++c.flipped;
-    c.detected_change += is_detected(to) ? 1 : -1;
-  }
-}
-
-}  // namespace
 
 EdgeSampler::EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step)
     : field_(field),
@@ -115,7 +105,29 @@ EdgeSampler::EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed
       accept_rng_(seed, Purpose::EdgeAccept),
       order_rng_(seed, Purpose::SweepOrder),
       step_(step),
-      order_(colors.rows()) {}
+      order_(colors.rows()),
+      delta_(field.topology().num_edges) {}
+
+void EdgeSampler::sum_deltas(SweepCounts& c) const {
+  for (int color : order_)
+    for (int e : colors_.row(color)) {
+      c.delta.sharpness += delta_[e].sharpness;
+      c.delta.support += delta_[e].support;
+    }
+}
+
+namespace {
+
+// Integer bookkeeping of one accepted label change (sums in any order are exact).
+void count_change(int& changed, int& flipped, int& detected_change, double from, double to) {
+  ++changed;
+  if (is_detected(from) != is_detected(to)) {
+    ++flipped;
+    detected_change += is_detected(to) ? 1 : -1;
+  }
+}
+
+}  // namespace
 
 void EdgeSampler::draw_color_order(std::uint64_t sweep) {
   // A random order of the colour classes per sweep, so that no direction of propagation is
@@ -130,10 +142,15 @@ void EdgeSampler::draw_color_order(std::uint64_t sweep) {
 
 SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
   draw_color_order(sweep);
-  SweepCounts c;
+  std::fill(delta_.begin(), delta_.end(), EdgeEnergy{});
   std::vector<double>& eps = field_.eps;
-  for (int color : order_)
-    for (int e : colors_.row(color)) {
+  int changed = 0, flipped = 0, detected_change = 0;
+  for (int color : order_) {
+    const auto members = colors_.row(color);
+    const int n = static_cast<int>(members.size());
+#pragma omp parallel for schedule(static) reduction(+ : changed, flipped, detected_change) if (n > 512)
+    for (int i = 0; i < n; ++i) {
+      const int e = members[i];
       const EdgeEnergy gap = field_.local_delta(e, 1.0, 0.0);  // U(0) - U(1)
       const double dU = gap.total();
       double to = eps[e];
@@ -143,18 +160,30 @@ SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
         to = dU < 0 ? 0.0 : 1.0;
       if (to == eps[e]) continue;
       const double sign = to == 0.0 ? 1.0 : -1.0;  // gap is the change 1 -> 0
-      record(c, eps[e], to, {sign * gap.sharpness, sign * gap.support});
+      count_change(changed, flipped, detected_change, eps[e], to);
+      delta_[e] = {sign * gap.sharpness, sign * gap.support};
       eps[e] = to;
     }
+  }
+  SweepCounts c;
+  c.changed = changed;
+  c.flipped = flipped;
+  c.detected_change = detected_change;
+  sum_deltas(c);
   return c;
 }
 
 SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
   draw_color_order(sweep);
-  SweepCounts c;
+  std::fill(delta_.begin(), delta_.end(), EdgeEnergy{});
   std::vector<double>& eps = field_.eps;
-  for (int color : order_)
-    for (int e : colors_.row(color)) {
+  int changed = 0, flipped = 0, detected_change = 0;
+  for (int color : order_) {
+    const auto members = colors_.row(color);
+    const int n = static_cast<int>(members.size());
+#pragma omp parallel for schedule(static) reduction(+ : changed, flipped, detected_change) if (n > 512)
+    for (int i = 0; i < n; ++i) {
+      const int e = members[i];
       // One counter-based draw per (sweep, edge) serves the whole update: lanes 0 and 1 give
       // one standard normal (Box-Muller, thesis App. A), lane 2 the acceptance test. Half the
       // cost of separate proposal and acceptance draws, which dominated this loop.
@@ -164,9 +193,16 @@ SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
       if (to == eps[e]) continue;
       const EdgeEnergy d = field_.local_delta(e, eps[e], to);
       if (!metropolis_accept(d.total(), T, u[2])) continue;
-      record(c, eps[e], to, d);
+      count_change(changed, flipped, detected_change, eps[e], to);
+      delta_[e] = d;
       eps[e] = to;
     }
+  }
+  SweepCounts c;
+  c.changed = changed;
+  c.flipped = flipped;
+  c.detected_change = detected_change;
+  sum_deltas(c);
   return c;
 }
 

@@ -74,7 +74,10 @@ struct SweepCounts {
 };
 
 /// The exact stochastic sweeps (thesis 8.5.1): colour classes in an order drawn per sweep;
-/// the edges of a class have disjoint local energies and update against the current state.
+/// the edges of a class have disjoint local energies and update against the current state,
+/// in parallel (OpenMP, the current thread-count setting), with the same result for any
+/// number of threads: draws are keyed by (seed, sweep, edge), and the energy changes are
+/// summed in a fixed order.
 class EdgeSampler {
  public:
   EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step);
@@ -89,6 +92,9 @@ class EdgeSampler {
 
  private:
   void draw_color_order(std::uint64_t sweep);
+  /// Adds the per-edge energy changes of this sweep in the serial visiting order (colour
+  /// order, then class order), so the sum is the same for any number of threads.
+  void sum_deltas(SweepCounts& c) const;
 
   EdgeField& field_;
   const Csr& colors_;
@@ -97,6 +103,7 @@ class EdgeSampler {
   RandomStream order_rng_;     ///< colour order of a sweep
   double step_;
   std::vector<int> order_;  ///< colour order of the current sweep
+  std::vector<EdgeEnergy> delta_;  ///< per edge: energy change of its accepted update this sweep (else 0)
 };
 
 /// Deterministic labeling with support (thesis 8.6): one synchronous (Jacobi) step

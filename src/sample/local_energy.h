@@ -12,6 +12,7 @@ namespace mrfmesh::sample {
 /// Work space for one proposal; one per thread, sized once (no allocation in a sweep).
 struct Scratch {
   std::vector<Vec3> normals;        ///< new unit normals of the vertex's faces
+  std::vector<double> areas;        ///< new |area normal| (twice the area) of the vertex's faces
   std::vector<double> potentials;   ///< new potentials of the vertex's stencil edges
   std::vector<double> lengths;      ///< new lengths of the vertex's stencil edges
 };
@@ -34,6 +35,8 @@ class LocalEnergy {
   Scratch make_scratch() const;
 
   const Vec3& face_normal(int f) const { return face_normal_[f]; }
+  /// |(b - a) x (c - a)| of face f: twice its area, also |cross| of every corner (proposal.cpp).
+  double face_area2(int f) const { return face_area2_[f]; }
   const Topology& topology() const { return topo_; }
   const Triangles& faces() const { return F_; }
   const std::vector<double>& weights() const { return eps_; }
@@ -44,6 +47,8 @@ class LocalEnergy {
 
  private:
   double potential(int e, const Vec3& n1, const Vec3& n2, double length) const;
+  template <Prior P>
+  double delta_for(int v, const Vec3& p, const Positions& V, Scratch& s) const;
 
   const Topology& topo_;
   const Triangles& F_;
@@ -53,6 +58,8 @@ class LocalEnergy {
   std::vector<double> eps_;
   // Caches of the current state.
   std::vector<Vec3> face_normal_;
+  std::vector<double> face_area2_;
+  bool uses_length_ = true;  ///< the prior reads edge lengths (else edge_length_ is not kept)
   std::vector<double> edge_length_;
   std::vector<double> edge_potential_;  ///< f(e), unweighted
   // Per stencil entry of vertex_stencil: local slot (in vertex_faces.row(v)) of the edge's

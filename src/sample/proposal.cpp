@@ -1,6 +1,7 @@
 #include "sample/proposal.h"
 
 #include "mrfmesh/geometry.h"
+#include "sample/fast_angle.h"
 
 namespace mrfmesh::sample {
 namespace {
@@ -11,18 +12,22 @@ Vec3 orthogonal(const Vec3& n) {
   return n.cross(a).normalized();
 }
 
-// Corner angle phi_f at v of face f.
-double corner_at(const Triangles& F, const Positions& V, int f, int v) {
-  int k = 0;
-  while (F(f, k) != v) ++k;
-  return corner_angle(V.row(v), V.row(F(f, (k + 1) % 3)), V.row(F(f, (k + 2) % 3)));
+// Corner angle phi_f at v of face f: atan2(|a x b|, a.b) with a, b the edges from v, where
+// |a x b| is the face's cached |area normal| (the same at every corner).
+double corner_at(const LocalEnergy& energy, const Positions& V, int f, int v) {
+  const Triangles& F = energy.faces();
+  const int k = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+  static constexpr int next[3] = {1, 2, 0}, prev[3] = {2, 0, 1};
+  const Vec3 p = V.row(v);
+  const Vec3 a = Vec3(V.row(F(f, next[k]))) - p, b = Vec3(V.row(F(f, prev[k]))) - p;
+  return atan2_nonneg(energy.face_area2(f), a.dot(b));
 }
 
 }  // namespace
 
 Vec3 vertex_normal(const LocalEnergy& energy, const Positions& V, int v) {
   Vec3 n = Vec3::Zero();
-  for (int f : energy.topology().vertex_faces.row(v)) n += corner_at(energy.faces(), V, f, v) * energy.face_normal(f);
+  for (int f : energy.topology().vertex_faces.row(v)) n += corner_at(energy, V, f, v) * energy.face_normal(f);
   const double len = n.norm();
   return len > 0 ? Vec3(n / len) : Vec3::Zero();
 }
@@ -46,7 +51,7 @@ Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions
       std::array<double, 4> zf{};
       for (int f : energy.topology().vertex_faces.row(v)) {
         if (i % 4 == 0) zf = rng.normals(sweep, static_cast<std::uint64_t>(v), 1 + i / 4);
-        const double phi = corner_at(energy.faces(), V, f, v);
+        const double phi = corner_at(energy, V, f, v);
         s += zf[i % 4] * phi * energy.face_normal(f);
         weight += phi;
         ++i;

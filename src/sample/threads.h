@@ -31,4 +31,28 @@ inline int resolve_threads(int requested) {
 #endif
 }
 
+/// Sets the thread count of parallel regions without a num_threads clause (the edge sweeps)
+/// for its lifetime: `requested` threads, or the runtime's default for 0; restores it after.
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int requested) {
+#ifdef _OPENMP
+    saved_ = omp_get_max_threads();
+    if (requested > 0) omp_set_num_threads(requested);
+#else
+    (void)requested;
+#endif
+  }
+  ~ScopedThreads() {
+#ifdef _OPENMP
+    omp_set_num_threads(saved_);
+#endif
+  }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+
+ private:
+  int saved_ = 1;
+};
+
 }  // namespace mrfmesh::sample

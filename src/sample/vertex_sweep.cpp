@@ -11,7 +11,8 @@ namespace mrfmesh::sample {
 int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   // A random order of the colour classes per sweep, so that no direction of propagation is
   // preferred (6.7.1: "not in some given order"). Fisher-Yates from counter-based draws.
-  std::vector<int> order(colors.rows());
+  std::vector<int>& order = color_order;  // reused: no allocation inside a sweep
+  order.resize(colors.rows());
   std::iota(order.begin(), order.end(), 0);
   for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) {
     const double u = order_rng.uniforms(sweep, static_cast<std::uint64_t>(i))[0];
@@ -30,7 +31,7 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
       Scratch& s = scratch[thread_index()];
       const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
       const double dU = energy.delta(v, p, V, s);
-      if (metropolis_accept(dU, T, accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0])) {
+      if (metropolis_accept_lazy(dU, T, [&] { return accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0]; })) {
         energy.commit(v, p, V, s);
         ++accepted;
       }
@@ -49,7 +50,7 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& n
     Scratch& s = scratch[thread_index()];
     const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
     const double dU = energy.delta(v, p, V, s);
-    if (metropolis_accept(dU, T, accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0])) {
+    if (metropolis_accept_lazy(dU, T, [&] { return accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0]; })) {
       next.row(v) = p.transpose();
       ++accepted;
     }

@@ -21,6 +21,7 @@ struct VertexSampler {
   const std::vector<std::uint8_t>& movable;  ///< 1 for vertices that may move
   int threads;                    ///< OpenMP threads for a sweep
   std::vector<Scratch> scratch;   ///< one work space per thread
+  std::vector<int> color_order = {};  ///< work space of colored_sweep (colour order of a sweep)
 
   /// Exact sweep: colour classes in an order drawn for this sweep; within a class every
   /// vertex moves against the current state (their stencils are disjoint). Returns the

@@ -10,6 +10,7 @@
 #include "io/atomic_file.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
+#include "sample/threads.h"
 #include "solve/vertex_process.h"
 
 namespace mrfmesh {
@@ -65,6 +66,7 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
   r.alpha = vo.alpha;
 
   solve::VertexProcess vp(mesh, topo, vo);
+  const sample::ScopedThreads edge_threads(vo.threads);  // the edge sweeps use the vertex process's count
   EdgeProcess ep(topo, o.edge);
   const bool deterministic =
       o.edge.formulation.solver == EdgeSolver::Threshold || o.edge.formulation.solver == EdgeSolver::Cutoff;

@@ -1,0 +1,6 @@
+// libFuzzer harness for the PLY reader (parse_ply + soup_to_mesh). Built and run by scripts/fuzz.sh.
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return mrfmesh::fuzz::run_one(mrfmesh::io::parse_ply, "fuzz.ply", 0, data, size);
+}

@@ -1,0 +1,454 @@
+// _mrfmesh: the C++ side of the Python package `mrfmesh` (python/mrfmesh/__init__.py).
+// Thin wrappers over the library: numpy arrays in (V float64 #V x 3 C-order, F int32 #F x 3
+// C-order, already checked and converted by __init__.py), numpy arrays out. Every option is
+// resolved in Python (names, presets, the CLI's rules), so each function here takes plain
+// values and does exactly what the matching branch of the `mrfmesh` command does.
+// The GIL is released around every call into the library.
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mrfmesh/coupled.h"
+#include "mrfmesh/distance.h"
+#include "mrfmesh/edge_labels.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/presets.h"
+#include "mrfmesh/ridges.h"
+#include "mrfmesh/shapes.h"
+#include "mrfmesh/smooth.h"
+#include "mrfmesh/topology.h"
+
+namespace py = pybind11;
+using namespace mrfmesh;
+
+namespace {
+
+using Varr = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using Farr = py::array_t<int, py::array::c_style | py::array::forcecast>;
+
+Mesh to_mesh(const Varr& V, const Farr& F) {
+  if (V.ndim() != 2 || V.shape(1) != 3) throw InputError("V must be an n x 3 array");
+  if (F.ndim() != 2 || F.shape(1) != 3) throw InputError("F must be an m x 3 array");
+  Mesh mesh;
+  mesh.V.resize(V.shape(0), 3);
+  mesh.F.resize(F.shape(0), 3);
+  if (V.size()) std::memcpy(mesh.V.data(), V.data(), sizeof(double) * V.size());
+  if (F.size()) std::memcpy(mesh.F.data(), F.data(), sizeof(int) * F.size());
+  for (int i = 0; i < mesh.F.size(); ++i)
+    if (mesh.F.data()[i] < 0 || mesh.F.data()[i] >= mesh.num_vertices())
+      throw InputError("F refers to vertex " + std::to_string(mesh.F.data()[i]) + ", but V has " +
+                       std::to_string(mesh.num_vertices()) + " rows");
+  return mesh;
+}
+
+py::array_t<double> from_positions(const Positions& V) {
+  py::array_t<double> a({static_cast<py::ssize_t>(V.rows()), py::ssize_t{3}});
+  if (V.size()) std::memcpy(a.mutable_data(), V.data(), sizeof(double) * V.size());
+  return a;
+}
+
+py::array_t<int> from_triangles(const Triangles& F) {
+  py::array_t<int> a({static_cast<py::ssize_t>(F.rows()), py::ssize_t{3}});
+  if (F.size()) std::memcpy(a.mutable_data(), F.data(), sizeof(int) * F.size());
+  return a;
+}
+
+py::array_t<int> from_edges(const std::vector<std::array<int, 2>>& e) {
+  py::array_t<int> a({static_cast<py::ssize_t>(e.size()), py::ssize_t{2}});
+  if (!e.empty()) std::memcpy(a.mutable_data(), e.data(), sizeof(int) * 2 * e.size());
+  return a;
+}
+
+template <class T>
+py::array_t<T> column(const std::vector<T>& v) {
+  py::array_t<T> a(static_cast<py::ssize_t>(v.size()));
+  if (!v.empty()) std::memcpy(a.mutable_data(), v.data(), sizeof(T) * v.size());
+  return a;
+}
+
+// Trace rows as a dict of numpy columns (the CSV columns of the CLI's --trace).
+template <class Row>
+py::dict trace_dict(const std::vector<Row>& rows,
+                    const std::vector<std::pair<const char*, double (*)(const Row&)>>& cols) {
+  py::dict d;
+  for (const auto& [name, get] : cols) {
+    std::vector<double> v;
+    v.reserve(rows.size());
+    for (const Row& r : rows) v.push_back(get(r));
+    d[name] = column(v);
+  }
+  return d;
+}
+
+std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh, const Topology& t) {
+  std::vector<int> pinned = pin;
+  for (int v : pinned)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw UsageError("pin: vertex " + std::to_string(v) + " does not exist (the mesh has " +
+                       std::to_string(mesh.num_vertices()) + " vertices)");
+  if (pin_boundary)
+    for (int v = 0; v < t.num_vertices; ++v)
+      if (t.vertex_boundary[v]) pinned.push_back(v);
+  return pinned;
+}
+
+py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) {
+  if (labels.empty()) return py::make_tuple(py::none(), py::none());
+  const EdgeLabels el = to_edge_labels(topo, labels);
+  return py::make_tuple(from_edges(el.edges), column(el.labels));
+}
+
+// Returns (V, edges, labels, trace): edges/labels None when there is no edge process.
+py::tuple smooth_normal_field(const Varr& Va, const Farr& Fa, int rounds, double lambda, std::optional<double> phi0,
+                              const std::vector<int>& pin, bool pin_boundary, int threads) {
+  const Mesh mesh = to_mesh(Va, Fa);
+  NormalMrfResult r;
+  std::optional<Topology> topo;
+  {
+    py::gil_scoped_release release;
+    topo = build_topology(mesh.F, mesh.num_vertices());
+    NormalMrfOptions n;
+    n.rounds = rounds;
+    n.lambda = lambda;
+    n.phi0 = phi0;
+    n.pinned = pinned_vertices(pin, pin_boundary, mesh, *topo);
+    n.threads = threads;
+    r = smooth_normal_mrf(mesh, *topo, n);
+  }
+  using R = NormalMrfRound;
+  py::dict trace = trace_dict<R>(r.trace, {{"round", [](const R& x) { return double(x.round); }},
+                                           {"phi0", [](const R& x) { return x.phi0; }},
+                                           {"normal_energy", [](const R& x) { return x.normal_energy; }},
+                                           {"ridge_edges", [](const R& x) { return double(x.ridge_edges); }},
+                                           {"mean_displacement", [](const R& x) { return x.mean_displacement; }}});
+  py::tuple l = labels_tuple(*topo, r.labels);
+  return py::make_tuple(from_positions(r.V), l[0], l[1], trace);
+}
+
+struct MetropolisArgs {
+  std::string prior, proposal, sweep, edges;
+  double phi0 = 0, alpha = 0;
+  bool auto_alpha = false;
+  int iterations = 0;
+  double k = 0;
+  std::optional<double> t0;
+  double p0 = 0, sigma_n = 0, sigma_t = 0, stop_fraction = 0;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  std::vector<int> pin;
+  bool pin_boundary = false;
+  double edge_phi0 = 0, theta0 = 0, beta = 0, edge_temperature = 0, edge_k = 0;
+  int vertex_only_sweeps = 0, edges_off_sweeps = 0;
+};
+
+// The metropolis branch of cmd_smooth.cpp, step by step. Returns (V, edges, labels, trace, info).
+py::tuple smooth_metropolis(const Varr& Va, const Farr& Fa, const MetropolisArgs& a) {
+  static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
+                                                   {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
+                                                   {"thresholded", Prior::Thresholded}};
+  static const std::map<std::string, Proposal> proposals{
+      {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
+  if (!priors.count(a.prior)) throw UsageError("unknown prior '" + a.prior + "'");
+  if (!proposals.count(a.proposal)) throw UsageError("unknown proposal '" + a.proposal + "'");
+  if (a.sweep != "colored" && a.sweep != "synchronous") throw UsageError("unknown sweep '" + a.sweep + "'");
+  const Mesh mesh = to_mesh(Va, Fa);
+  const bool coupled = a.edges != "none";
+  std::optional<Topology> topo;
+  CoupledResult cr;
+  SmoothResult sr;
+  {
+    py::gil_scoped_release release;
+    topo = build_topology(mesh.F, mesh.num_vertices());
+    SmoothOptions s;
+    s.alpha = a.alpha;
+    s.iterations = a.iterations;
+    s.k = a.k;
+    s.p0 = a.p0;
+    s.sigma_n = a.sigma_n;
+    s.sigma_t = a.sigma_t;
+    s.stop_fraction = a.stop_fraction;
+    s.seed = a.seed;
+    s.threads = a.threads;
+    s.prior = {priors.at(a.prior), a.phi0};
+    s.proposal = proposals.at(a.proposal);
+    s.sweep = a.sweep == "synchronous" ? SweepOrder::Synchronous : SweepOrder::Colored;
+    s.t0 = a.t0;
+    s.pinned = pinned_vertices(a.pin, a.pin_boundary, mesh, *topo);
+    if (coupled) {
+      CoupledOptions c;
+      c.vertex = s;
+      c.edge.beta = a.beta;
+      c.edge.temperature = a.edge_temperature;
+      c.edge.k = a.edge_k;
+      c.edge.formulation = parse_edge_method(a.edges);
+      c.edge.phi0 = a.edge_phi0;
+      c.edge.theta0 = a.theta0;
+      c.edge.seed = s.seed;
+      c.vertex_only_sweeps = a.vertex_only_sweeps;
+      c.edges_off_sweeps = a.edges_off_sweeps;
+      c.auto_alpha = a.auto_alpha;
+      cr = smooth_coupled(mesh, *topo, c);
+    } else {
+      if (a.auto_alpha) s.alpha = auto_alpha(mesh, *topo, s.prior);
+      sr = smooth(mesh, *topo, s);
+      cr.alpha = s.alpha;
+    }
+  }
+  py::dict info;
+  if (coupled) {
+    using R = CoupledSweepRecord;
+    py::dict trace = trace_dict<R>(cr.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
+                                              {"likelihood", [](const R& x) { return x.likelihood; }},
+                                              {"smoothness", [](const R& x) { return x.smoothness; }},
+                                              {"sharpness", [](const R& x) { return x.sharpness; }},
+                                              {"support", [](const R& x) { return x.support; }},
+                                              {"total", [](const R& x) { return x.total(); }},
+                                              {"updated_vertices", [](const R& x) { return double(x.updated_vertices); }},
+                                              {"changed_edges", [](const R& x) { return double(x.changed_edges); }},
+                                              {"detected", [](const R& x) { return double(x.detected); }},
+                                              {"t_v", [](const R& x) { return x.t_v; }},
+                                              {"t_e", [](const R& x) { return x.t_e; }}});
+    info["t0"] = cr.t0;
+    info["alpha"] = cr.alpha;
+    info["stopped_early"] = cr.stopped_early;
+    py::tuple l = labels_tuple(*topo, cr.labels);
+    return py::make_tuple(from_positions(cr.V), l[0], l[1], trace, info);
+  }
+  using R = SweepRecord;
+  py::dict trace = trace_dict<R>(sr.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
+                                            {"temperature", [](const R& x) { return x.temperature; }},
+                                            {"likelihood", [](const R& x) { return x.energy.likelihood; }},
+                                            {"smoothness", [](const R& x) { return x.energy.smoothness; }},
+                                            {"total", [](const R& x) { return x.energy.total(); }},
+                                            {"accepted", [](const R& x) { return double(x.accepted); }},
+                                            {"accepted_fraction", [](const R& x) { return x.accepted_fraction; }}});
+  info["t0"] = sr.t0;
+  info["alpha"] = cr.alpha;
+  info["stopped_early"] = sr.stopped_early;
+  return py::make_tuple(from_positions(sr.V), py::none(), py::none(), trace, info);
+}
+
+// `mrfmesh ridges`: returns (edges, labels, trace, converged, flickering).
+py::tuple ridges(const Varr& Va, const Farr& Fa, const std::string& method, double phi0, std::optional<double> theta0,
+                 double beta, double s, double gamma, double temperature, double k, int iterations, double step,
+                 std::uint64_t seed) {
+  EdgeOptions e;
+  e.formulation = parse_edge_method(method);
+  e.phi0 = phi0;
+  e.theta0 = theta0;
+  e.beta = beta;
+  e.s = s;
+  e.gamma = gamma;
+  e.temperature = temperature;
+  e.k = k;
+  e.iterations = iterations;
+  e.step = step;
+  e.seed = seed;
+  validate_edge_options(e);
+  const Mesh mesh = to_mesh(Va, Fa);
+  RidgeResult r;
+  {
+    py::gil_scoped_release release;
+    r = detect_ridges(mesh, e);
+  }
+  using R = EdgeSweepStats;
+  py::dict trace = trace_dict<R>(r.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
+                                           {"temperature", [](const R& x) { return x.temperature; }},
+                                           {"sharpness", [](const R& x) { return x.energy.sharpness; }},
+                                           {"support", [](const R& x) { return x.energy.support; }},
+                                           {"total", [](const R& x) { return x.energy.total(); }},
+                                           {"changed", [](const R& x) { return double(x.changed); }},
+                                           {"flipped", [](const R& x) { return double(x.flipped); }},
+                                           {"detected", [](const R& x) { return double(x.detected); }}});
+  return py::make_tuple(from_edges(r.labels.edges), column(r.labels.labels), trace, r.converged, r.flickering);
+}
+
+py::array_t<double> noise(const Varr& Va, const Farr& Fa, double sigma, std::uint64_t seed, const std::string& direction) {
+  if (direction != "iso" && direction != "normal")
+    throw UsageError("direction must be 'iso' or 'normal', not '" + direction + "'");
+  const Mesh mesh = to_mesh(Va, Fa);
+  Positions V;
+  {
+    py::gil_scoped_release release;
+    V = add_gaussian_noise(mesh, sigma, seed, direction == "normal" ? NoiseDirection::Normal : NoiseDirection::Isotropic);
+  }
+  return from_positions(V);
+}
+
+py::dict distances(const OneSidedDistance& d, double l) {
+  const double unit = l > 0 ? l : 1.0;
+  py::dict j;
+  j["hausdorff"] = d.hausdorff;
+  j["mean"] = d.mean;
+  j["rms"] = d.rms;
+  j["hausdorff_l"] = d.hausdorff / unit;
+  j["mean_l"] = d.mean / unit;
+  j["rms_l"] = d.rms / unit;
+  return j;
+}
+
+// The keys of `mrfmesh compare --json`.
+py::dict compare(const Varr& Vr, const Farr& Fr, const Varr& V, const Farr& F) {
+  const Mesh ref = to_mesh(Vr, Fr);
+  const Mesh res = to_mesh(V, F);
+  Comparison c;
+  {
+    py::gil_scoped_release release;
+    c = compare_meshes(ref, res);
+  }
+  py::dict j = distances(c.symmetric, c.reference_mean_edge);
+  j["reference_mean_edge"] = c.reference_mean_edge;
+  j["result_to_reference"] = distances(c.result_to_reference, c.reference_mean_edge);
+  j["reference_to_result"] = distances(c.reference_to_result, c.reference_mean_edge);
+  if (c.normal_error_deg) j["normal_error_deg"] = *c.normal_error_deg;
+  if (c.flipped_faces) j["flipped_faces"] = *c.flipped_faces;
+  return j;
+}
+
+// `mrfmesh generate`: (V, F, truth edges, truth labels).
+py::tuple generate(const std::string& model, int n, double angle) {
+  Shape s;
+  EdgeLabels truth;
+  {
+    py::gil_scoped_release release;
+    s = make_shape(model, n, angle);
+    truth = ridge_truth(s);
+  }
+  return py::make_tuple(from_positions(s.mesh.V), from_triangles(s.mesh.F), from_edges(truth.edges),
+                        column(truth.labels));
+}
+
+// read_mesh: (V, F, repairs, vertices_renumbered).
+py::tuple read(const std::string& path) {
+  Mesh mesh;
+  ReadReport report;
+  {
+    py::gil_scoped_release release;
+    mesh = read_mesh(path, &report);
+  }
+  return py::make_tuple(from_positions(mesh.V), from_triangles(mesh.F), report.repairs, report.vertices_renumbered);
+}
+
+void write(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding) {
+  if (encoding != "" && encoding != "ascii" && encoding != "binary")
+    throw UsageError("encoding must be None, 'ascii' or 'binary', not '" + encoding + "'");
+  const Mesh mesh = to_mesh(Va, Fa);
+  const Encoding e = encoding == "ascii" ? Encoding::Ascii : encoding == "binary" ? Encoding::Binary : Encoding::Default;
+  py::gil_scoped_release release;
+  write_mesh(path, mesh, e);
+}
+
+py::array_t<int> edges_of(const Farr& F, int num_vertices) {
+  if (F.ndim() != 2 || F.shape(1) != 3) throw InputError("F must be an m x 3 array");
+  Triangles T(F.shape(0), 3);
+  if (F.size()) std::memcpy(T.data(), F.data(), sizeof(int) * F.size());
+  for (int i = 0; i < T.size(); ++i)
+    if (T.data()[i] < 0 || T.data()[i] >= num_vertices) throw InputError("F refers to a vertex out of range");
+  return from_edges(unique_edges(T));
+}
+
+void write_labels(const std::string& path, py::array_t<int, py::array::c_style | py::array::forcecast> edges,
+                  py::array_t<double, py::array::c_style | py::array::forcecast> labels) {
+  if (edges.ndim() != 2 || edges.shape(1) != 2) throw InputError("edges must be an m x 2 array");
+  if (labels.ndim() != 1 || labels.shape(0) != edges.shape(0)) throw InputError("labels must have one value per edge");
+  EdgeLabels el;
+  el.edges.resize(edges.shape(0));
+  if (edges.size()) std::memcpy(el.edges.data(), edges.data(), sizeof(int) * edges.size());
+  el.labels.assign(labels.data(), labels.data() + labels.size());
+  py::gil_scoped_release release;
+  write_edge_labels(path, el);
+}
+
+py::tuple read_labels(const std::string& path) {
+  EdgeLabels el;
+  {
+    py::gil_scoped_release release;
+    el = read_edge_labels(path);
+  }
+  return py::make_tuple(from_edges(el.edges), column(el.labels));
+}
+
+py::dict presets() {
+  py::dict d;
+  for (const auto& [name, p] : smooth_presets()) {
+    py::dict q;
+    q["prior"] = p.prior;
+    q["alpha"] = p.alpha;
+    q["auto_alpha"] = p.auto_alpha;
+    q["sigma_n"] = p.sigma_n;
+    q["sigma_t"] = p.sigma_t;
+    q["iterations"] = p.iterations;
+    q["edges"] = p.edges;
+    q["edge_phi0"] = p.edge_phi0_deg;
+    q["theta0"] = p.theta0_deg;
+    q["beta"] = p.beta;
+    q["edge_temperature"] = p.edge_temperature;
+    q["edge_k"] = p.edge_k;
+    q["phi0"] = p.phi0_deg;
+    d[py::str(name)] = q;
+  }
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_mrfmesh, m) {
+  m.doc() = "C++ core of the mrfmesh package; use the functions of `mrfmesh` instead.";
+  py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
+  py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
+
+  m.def("smooth_normal_field", &smooth_normal_field, py::arg("V"), py::arg("F"), py::arg("rounds"),
+        py::arg("lambda_"), py::arg("phi0"), py::arg("pin"), py::arg("pin_boundary"), py::arg("threads"));
+  py::class_<MetropolisArgs>(m, "MetropolisArgs")
+      .def(py::init<>())
+      .def_readwrite("prior", &MetropolisArgs::prior)
+      .def_readwrite("proposal", &MetropolisArgs::proposal)
+      .def_readwrite("sweep", &MetropolisArgs::sweep)
+      .def_readwrite("edges", &MetropolisArgs::edges)
+      .def_readwrite("phi0", &MetropolisArgs::phi0)
+      .def_readwrite("alpha", &MetropolisArgs::alpha)
+      .def_readwrite("auto_alpha", &MetropolisArgs::auto_alpha)
+      .def_readwrite("iterations", &MetropolisArgs::iterations)
+      .def_readwrite("k", &MetropolisArgs::k)
+      .def_readwrite("t0", &MetropolisArgs::t0)
+      .def_readwrite("p0", &MetropolisArgs::p0)
+      .def_readwrite("sigma_n", &MetropolisArgs::sigma_n)
+      .def_readwrite("sigma_t", &MetropolisArgs::sigma_t)
+      .def_readwrite("stop_fraction", &MetropolisArgs::stop_fraction)
+      .def_readwrite("seed", &MetropolisArgs::seed)
+      .def_readwrite("threads", &MetropolisArgs::threads)
+      .def_readwrite("pin", &MetropolisArgs::pin)
+      .def_readwrite("pin_boundary", &MetropolisArgs::pin_boundary)
+      .def_readwrite("edge_phi0", &MetropolisArgs::edge_phi0)
+      .def_readwrite("theta0", &MetropolisArgs::theta0)
+      .def_readwrite("beta", &MetropolisArgs::beta)
+      .def_readwrite("edge_temperature", &MetropolisArgs::edge_temperature)
+      .def_readwrite("edge_k", &MetropolisArgs::edge_k)
+      .def_readwrite("vertex_only_sweeps", &MetropolisArgs::vertex_only_sweeps)
+      .def_readwrite("edges_off_sweeps", &MetropolisArgs::edges_off_sweeps);
+  m.def("smooth_metropolis", &smooth_metropolis, py::arg("V"), py::arg("F"), py::arg("args"));
+  m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
+        py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
+        py::arg("step"), py::arg("seed"));
+  m.def("noise", &noise, py::arg("V"), py::arg("F"), py::arg("sigma"), py::arg("seed"), py::arg("direction"));
+  m.def("compare", &compare, py::arg("V_ref"), py::arg("F_ref"), py::arg("V"), py::arg("F"));
+  m.def("generate", &generate, py::arg("model"), py::arg("n"), py::arg("angle"));
+  m.def("read", &read, py::arg("path"));
+  m.def("write", &write, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"));
+  m.def("unique_edges", &edges_of, py::arg("F"), py::arg("num_vertices"));
+  m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
+  m.def("read_labels", &read_labels, py::arg("path"));
+  m.def("presets", &presets);
+  m.def("edge_method_names", &edge_method_names);
+}
