@@ -98,3 +98,11 @@ target_link_libraries(default_quality PRIVATE mrfmesh_lib)
 add_executable(perf_sweeps bench/perf_sweeps.cpp)
 target_include_directories(perf_sweeps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(perf_sweeps PRIVATE mrfmesh_lib)
+
+# Python module, install rules and the CMake package (issue 8; python/, cmake/install.cmake).
+target_sources(mrfmesh_lib PRIVATE src/solve/presets.cpp)
+option(MRFMESH_BUILD_PYTHON "Build the Python module mrfmesh (python3-dev, pybind11-dev, python3-numpy)" ON)
+if(MRFMESH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)

@@ -100,6 +100,7 @@ void edge_table(const char* name, const Mesh& mesh, const Topology& topo, int th
     EdgeProcess ep(topo, eo);
     const double l = mean_edge_length(topo, mesh.V);
     const Positions W = mesh.V / l;
+    const Positions W2 = (W.array() + 1e-3).matrix();  // every vertex moved: full recomputation
     ep.init(W);
     std::vector<double> ts, tg;
     for (int r = 0; r < 3; ++r) {
@@ -107,7 +108,7 @@ void edge_table(const char* name, const Mesh& mesh, const Topology& topo, int th
       for (int i = 0; i < sweeps; ++i) ep.sweep(1 + r * sweeps + i, eo.temperature);
       ts.push_back(seconds_since(t0) / sweeps);
       t0 = Clock::now();
-      for (int i = 0; i < sweeps; ++i) ep.set_geometry(W);
+      for (int i = 0; i < sweeps; ++i) ep.set_geometry(i % 2 ? W : W2);
       tg.push_back(seconds_since(t0) / sweeps);
     }
     std::sort(ts.begin(), ts.end());

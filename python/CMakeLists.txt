@@ -6,6 +6,7 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 REQUIRED CONFIG)
+set(MRFMESH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the Python of the module")
 
 set(MRFMESH_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/mrfmesh)
 pybind11_add_module(_mrfmesh src/module.cpp)

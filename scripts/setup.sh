@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libcli11-dev librandom123-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib  # Python module, pictures
   libcgal-demo  # test data: fandisk, the thesis's 13k-face model (no GUI: recommends skipped)
 )
 missing=()

@@ -330,7 +330,7 @@ py::tuple generate(const std::string& model, int n, double angle) {
 }
 
 // read_mesh: (V, F, repairs, vertices_renumbered).
-py::tuple read(const std::string& path) {
+py::tuple read_file(const std::string& path) {
   Mesh mesh;
   ReadReport report;
   {
@@ -340,7 +340,7 @@ py::tuple read(const std::string& path) {
   return py::make_tuple(from_positions(mesh.V), from_triangles(mesh.F), report.repairs, report.vertices_renumbered);
 }
 
-void write(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding) {
+void write_file(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding) {
   if (encoding != "" && encoding != "ascii" && encoding != "binary")
     throw UsageError("encoding must be None, 'ascii' or 'binary', not '" + encoding + "'");
   const Mesh mesh = to_mesh(Va, Fa);
@@ -444,8 +444,8 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("noise", &noise, py::arg("V"), py::arg("F"), py::arg("sigma"), py::arg("seed"), py::arg("direction"));
   m.def("compare", &compare, py::arg("V_ref"), py::arg("F_ref"), py::arg("V"), py::arg("F"));
   m.def("generate", &generate, py::arg("model"), py::arg("n"), py::arg("angle"));
-  m.def("read", &read, py::arg("path"));
-  m.def("write", &write, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"));
+  m.def("read", &read_file, py::arg("path"));
+  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"));
   m.def("unique_edges", &edges_of, py::arg("F"), py::arg("num_vertices"));
   m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
   m.def("read_labels", &read_labels, py::arg("path"));

@@ -5,7 +5,7 @@
 //                           simulated annealing of one of the five smoothness priors; with
 //                           --edges METHOD the coupled model of ch. 10 (vertex process with the
 //                           piecewise smoothness prior, alternated with the edge process of ch. 8)
-// --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (presets() below).
+// --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (mrfmesh/presets.h).
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -17,6 +17,7 @@
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/presets.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/smooth.h"
 #include "mrfmesh/trace.h"
@@ -42,39 +43,11 @@ struct Opts {
   int vertex_only_sweeps = 0, edges_off_sweeps = 0;
 };
 
-// Parameters of the thesis's figures (captions of Figs. 11.5-11.9). Where a caption is silent:
-// 100 sweeps (11.6, 11.7, 11.8: "100 iterations"; 11.5 likewise), T_V = 0 and the steps of 11.5
-// for 11.8 and 11.9, alpha by the 7.5 rule (auto_alpha) for 11.8 and 11.9, and the first of the
-// thresholds the figures sweep (11.8: phi_0 85 of 85/95/105/115; 11.9: 65 of 65/75/85); give
-// --edge-phi0 / --phi0 for the others. The noise of the figure is not part of the preset.
-struct Preset {
-  std::string prior;
-  double alpha;  // ignored when auto_alpha
-  bool auto_alpha;
-  double sigma_n, sigma_t;
-  int iterations;
-  std::string edges;  // "none": pure vertex process
-  double edge_phi0_deg, theta0_deg, beta, edge_temperature, edge_k;
-  double phi0_deg;  // vertex: the thresholded prior's phi_0
-};
-
-const std::map<std::string, Preset>& presets() {
-  static const std::map<std::string, Preset> p{
-      // prior      alpha  auto   sN    sT    it   edges     phi0 th0 beta TE    kE  prior-phi0
-      {"thesis-11.5", {"quadratic", 0.5, false, 0.1, 0.05, 100, "linear", 60, 90, 0.5, 0.05, 1, 60}},
-      {"thesis-11.6", {"quadratic", 0.1, false, 0.05, 0.02, 100, "linear", 80, 90, 0.5, 0.05, 1, 60}},
-      {"thesis-11.7", {"quadratic", 0.2, false, 0.05, 0.02, 100, "linear", 70, 90, 0.5, 0.05, 1, 60}},
-      {"thesis-11.8", {"quadratic", 0.5, true, 0.1, 0.05, 100, "linear", 85, 90, 0.5, 0.05, 1, 60}},
-      {"thesis-11.9", {"thresholded", 0.5, true, 0.1, 0.05, 300, "none", 60, 90, 0.5, 0.05, 1, 65}},
-  };
-  return p;
-}
-
-std::vector<std::string> preset_names() {
-  std::vector<std::string> names;
-  for (const auto& [name, preset] : presets()) names.push_back(name);
-  return names;
-}
+// Parameters of the thesis's figures: the table is in the library (mrfmesh/presets.h), shared
+// with the Python module.
+using Preset = SmoothPreset;
+const std::map<std::string, Preset>& presets() { return smooth_presets(); }
+std::vector<std::string> preset_names() { return smooth_preset_names(); }
 
 // Applies a preset to every option the user did not give.
 void apply_preset(Opts& o, const CLI::App& cmd) {

@@ -30,17 +30,23 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
 
 void EdgeField::set_geometry(const Positions& V) {
   const Csr& nb = topo_.edge_neighbors;
+  const int nv = static_cast<int>(V.rows());
+  const bool incremental = last_V_.rows() == nv && nv == topo_.num_vertices;
+  moved_.resize(nv);
+#pragma omp parallel for schedule(static) if (nv > 4096)
+  for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
   // Every edge writes its own phi/h and the theta of its pairs with larger neighbours (in
   // both rows): disjoint writes, so the loop runs in parallel with a thread-independent result.
 #pragma omp parallel for schedule(static) if (topo_.num_edges > 2048)
   for (int e = 0; e < topo_.num_edges; ++e) {
     const auto [a, b] = topo_.edge_vertices[e];
-    double phi = 0;  // boundary edges are flat (thesis 6.3)
-    if (!topo_.is_boundary_edge(e)) {
-      const auto [v1, v4] = topo_.edge_opposite[e];
-      phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+    const bool boundary = topo_.is_boundary_edge(e);
+    const auto [v1, v4] = topo_.edge_opposite[e];
+    if (moved_[a] || moved_[b] || (!boundary && (moved_[v1] || moved_[v4]))) {
+      double phi = 0;  // boundary edges are flat (thesis 6.3)
+      if (!boundary) phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+      sharp_[e] = {phi, model::cutoff_h(phi, model_.phi0, model_.s)};
     }
-    sharp_[e] = {phi, model::cutoff_h(phi, model_.phi0, model_.s)};
     for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
       const int n = nb.indices[k];
       if (n < e) continue;  // theta is symmetric: each pair once, stored in both rows
@@ -48,9 +54,11 @@ void EdgeField::set_geometry(const Positions& V) {
       // The shared vertex v, e's other end p and the neighbour's other end q.
       const bool at_a = c == a || d == a;
       const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
-      theta_[k] = theta_[mirror_[k]] = model::support_angle(V.row(p), V.row(v), V.row(q));
+      if (moved_[v] || moved_[p] || moved_[q])
+        theta_[k] = theta_[mirror_[k]] = model::support_angle(V.row(p), V.row(v), V.row(q));
     }
   }
+  last_V_ = V;  // same size after the first call: no allocation
 }
 
 template <Support K>

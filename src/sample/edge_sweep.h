@@ -30,6 +30,9 @@ class EdgeField {
 
   /// Recomputes phi_e and h(phi_e) per edge and theta per entry of topo.edge_neighbors
   /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
+  /// Incremental: after the first call only the values whose vertices moved since the last
+  /// call are recomputed (the others are the same function of the same coordinates, so the
+  /// result is bit-identical to a full recomputation).
   void set_geometry(const Positions& V);
 
   /// Change of U_E, split into its two parts, when eps_e goes from `from` to `to` with every
@@ -63,6 +66,8 @@ class EdgeField {
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
   std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
   std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
+  Positions last_V_;                         ///< positions of the last set_geometry
+  std::vector<std::uint8_t> moved_;          ///< per vertex: moved since the last set_geometry
 };
 
 /// What one sweep did.

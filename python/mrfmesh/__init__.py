@@ -1,0 +1,346 @@
+"""mrfmesh: feature-preserving mesh denoising and ridge detection with Markov Random Fields
+(V. Andersen, *Smoothing 3D Meshes using Markov Random Fields*, 2007).
+
+Meshes are numpy arrays: ``V`` float64 of shape (n, 3) (positions) and ``F`` integer of shape
+(m, 3) (0-based vertex indices of each triangle, counter-clockwise seen from outside). Every
+function mirrors a subcommand of the ``mrfmesh`` command line, with the same option names
+(``--sigma-n`` is ``sigma_n``, ``--lambda`` is ``lambda_``) and defaults, and gives the same
+result for the same input, options and seed::
+
+    import mrfmesh
+    V, F = mrfmesh.read("scan.ply")
+    W = mrfmesh.smooth(V, F)                              # mrfmesh smooth scan.ply -o ...
+    W, edges, labels = mrfmesh.smooth(V, F, return_labels=True)
+    mrfmesh.write("clean.ply", W, F)
+
+Errors: :class:`InputError` (a file or mesh that cannot be used) and :class:`UsageError`
+(an option outside its domain), both subclasses of ``ValueError``. The C++ work runs with the
+GIL released, so several meshes can be processed by Python threads at once.
+
+Pictures: :mod:`mrfmesh.render` (matplotlib, headless).
+"""
+
+import math as _math
+
+import numpy as _np
+
+from . import _mrfmesh
+from ._mrfmesh import InputError, UsageError
+
+__all__ = ["smooth", "ridges", "noise", "compare", "generate", "read", "write", "read_labels", "write_labels",
+           "unique_edges", "presets", "edge_method_names", "InputError", "UsageError"]
+__version__ = "0.1.0"
+
+InputError.__doc__ = "A file or mesh that cannot be used (the CLI's exit code 1). A ValueError."
+UsageError.__doc__ = "An option outside its domain or an unknown name (the CLI's exit code 2). A ValueError."
+
+_DEG = _math.pi / 180.0
+
+
+def _vertices(V, name="V"):
+    try:
+        V = _np.ascontiguousarray(V, dtype=_np.float64)
+    except (TypeError, ValueError) as e:
+        raise InputError(f"{name} must be a numeric n x 3 array: {e}") from None
+    if V.ndim != 2 or V.shape[1] != 3:
+        raise InputError(f"{name} must be an n x 3 array, got shape {V.shape}")
+    if not _np.isfinite(V).all():
+        raise InputError(f"{name} has a NaN or infinite coordinate (row {int(_np.argwhere(~_np.isfinite(V))[0][0])})")
+    return V
+
+
+def _triangles(F, n, name="F"):
+    F = _np.asarray(F)
+    if F.size == 0:
+        F = _np.zeros((0, 3), dtype=_np.int32)
+    if F.dtype.kind not in "iu":
+        raise InputError(f"{name} must be an integer array, got dtype {F.dtype}")
+    if F.ndim != 2 or F.shape[1] != 3:
+        raise InputError(f"{name} must be an m x 3 array of vertex indices, got shape {F.shape}")
+    if F.size and (F.min() < 0 or F.max() >= n):
+        bad = F.min() if F.min() < 0 else F.max()
+        raise InputError(f"{name} refers to vertex {bad}, but V has {n} rows (indices are 0-based)")
+    return _np.ascontiguousarray(F, dtype=_np.int32)
+
+
+def _mesh(V, F, vname="V", fname="F"):
+    V = _vertices(V, vname)
+    return V, _triangles(F, V.shape[0], fname)
+
+
+def _choice(name, value, choices):
+    if value not in choices:
+        raise UsageError(f"{name} must be one of {', '.join(map(str, choices))}; got {value!r}")
+    return value
+
+
+def _number(name, value, lo=None, hi=None, positive=False):
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        raise UsageError(f"{name} must be a number, got {value!r}") from None
+    if not _math.isfinite(x) or (positive and x <= 0) or (lo is not None and x < lo) or (hi is not None and x > hi):
+        rng = "> 0" if positive else ""
+        if lo is not None:
+            rng += f" >= {lo}"
+        if hi is not None:
+            rng += f" <= {hi}"
+        raise UsageError(f"{name} = {value!r} is out of range: must be a finite number{rng}")
+    return x
+
+
+def _integer(name, value, lo=None):
+    if isinstance(value, bool) or not isinstance(value, (int, _np.integer)):
+        raise UsageError(f"{name} must be an integer, got {value!r}")
+    if lo is not None and value < lo:
+        raise UsageError(f"{name} = {value} is out of range: must be >= {lo}")
+    return int(value)
+
+
+# `mrfmesh smooth` options: name -> default, by the method they belong to.
+_NORMAL_FIELD = {"rounds": 10, "lambda_": 0.1}
+_METROPOLIS = {"prior": "curvature", "alpha": 0.5, "iterations": 100, "k": 0.9, "t0": None, "p0": 0.5,
+               "sigma_n": 0.1, "sigma_t": 0.05, "proposal": "normal", "sweep": "colored", "stop_fraction": 0.01,
+               "early_stop": True, "seed": 1, "auto_alpha": False, "edges": "none"}
+_EDGE = {"edge_phi0": 60.0, "theta0": 90.0, "beta": 0.5, "edge_temperature": 0.05, "edge_k": 1.0,
+         "vertex_only_sweeps": 0, "edges_off_sweeps": 0}
+_COMMON = {"phi0": None, "pin": None, "pin_boundary": False, "threads": 0}
+_PRIORS = ("curvature", "angle", "quadratic", "sqrt", "thresholded")
+
+
+def presets():
+    """The parameter sets of ``smooth(preset=...)`` / ``mrfmesh smooth --preset``: a dict from
+    name ("thesis-11.5" ... "thesis-11.9", thesis Figs. 11.5-11.9) to the smooth() options it
+    sets (angles in degrees). A preset also sets t0 = 0 and k = 1 unless they are given."""
+    return _mrfmesh.presets()
+
+
+def edge_method_names():
+    """Every accepted edge-process name (``ridges(method=...)``, ``smooth(edges=...)``)."""
+    return list(_mrfmesh.edge_method_names())
+
+
+def _apply_preset(name, o, given):
+    table = _mrfmesh.presets()
+    _choice("preset", name, sorted(table))
+    p = table[name]
+    for key in ("prior", "sigma_n", "sigma_t", "iterations", "phi0", "edges", "edge_phi0", "theta0", "beta",
+                "edge_temperature", "edge_k"):
+        if key not in given:
+            o[key] = p[key]
+    if "alpha" not in given:
+        o["alpha"] = p["alpha"]
+        if p["auto_alpha"]:
+            o["auto_alpha"] = True
+    if "t0" not in given and "p0" not in given:
+        o["t0"] = 0.0  # T_V = 0 in every caption
+    if "k" not in given:
+        o["k"] = 1.0
+
+
+def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=False, **options):
+    """Denoises a mesh while keeping its sharp features; ``mrfmesh smooth``.
+
+    Returns the new positions (float64, n x 3, the input's vertex order). With
+    ``return_labels=True`` returns ``(V, edges, labels)``: every edge (m x 2 int, v0 < v1,
+    sorted) with its final label in [0, 1] (0 = ridge; detected when < 0.5). With
+    ``return_trace=True`` the trace (a dict of numpy columns, the CSV columns of ``--trace``)
+    is appended: ``(V, trace)`` or ``(V, edges, labels, trace)``.
+
+    method: "normal-field" (default): the coupled MRF on face normals, no parameters needed;
+        options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
+        (degrees: a fixed feature threshold instead of the automatic one).
+        Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement.
+    method="metropolis": the thesis's vertex process (ch. 6), defaults of thesis 7.1:
+        ``prior`` "curvature"|"angle"|"quadratic"|"sqrt"|"thresholded", ``phi0`` (degrees, the
+        thresholded prior's threshold, 60), ``alpha`` (0.5) or ``auto_alpha=True`` (7.5),
+        ``iterations`` (100), ``k`` (0.9), ``t0`` (None: estimated with ``p0`` = 0.5),
+        ``sigma_n`` (0.1), ``sigma_t`` (0.05), ``proposal`` "normal"|"iso"|"face",
+        ``sweep`` "colored"|"synchronous", ``stop_fraction`` (0.01), ``early_stop`` (True;
+        False = the CLI's --no-early-stop), ``seed`` (1). Trace columns: sweep, temperature,
+        likelihood, smoothness, total, accepted, accepted_fraction.
+        ``edges=METHOD`` (see edge_method_names(); "none" default) couples it with the edge
+        process (thesis ch. 10): ``edge_phi0`` (60), ``theta0`` (90), ``beta`` (0.5),
+        ``edge_temperature`` (0.05), ``edge_k`` (1), ``vertex_only_sweeps`` (0),
+        ``edges_off_sweeps`` (0). Trace columns: sweep, likelihood, smoothness, sharpness,
+        support, total, updated_vertices, changed_edges, detected, t_v, t_e.
+    preset: "thesis-11.5" ... "thesis-11.9" (see presets()): the parameters of that thesis
+        figure; implies method="metropolis"; options given explicitly override it.
+    Common: ``pin`` (vertex indices that never move), ``pin_boundary`` (False), ``threads``
+        (0 = all cores; the result does not depend on it).
+
+    An option of the other method, an unknown option or a value outside its domain raises
+    UsageError; a mesh that cannot be used raises InputError.
+    """
+    V, F = _mesh(V, F)
+    known = {**_NORMAL_FIELD, **_METROPOLIS, **_EDGE, **_COMMON}
+    if "lambda" in options:  # smooth(V, F, **{"lambda": 0.2})
+        options["lambda_"] = options.pop("lambda")
+    for key in options:
+        if key not in known:
+            raise TypeError(f"smooth() got an unexpected keyword argument {key!r}")
+    given = set(options)
+    if preset is not None:
+        if method is not None and method != "metropolis":
+            raise UsageError(f"preset {preset} runs the thesis's model: use it with method='metropolis'")
+        method = "metropolis"
+    method = _choice("method", "normal-field" if method is None else method, ("normal-field", "metropolis"))
+    foreign = _NORMAL_FIELD if method == "metropolis" else {**_METROPOLIS, **_EDGE}
+    for key in options:
+        if key in foreign:
+            other = "normal-field" if method == "metropolis" else "metropolis"
+            raise UsageError(f"{key} applies to method={other!r}, not to method={method!r}")
+    o = {**known, **options}
+    if preset is not None:
+        _apply_preset(preset, o, given)
+    pin = [] if o["pin"] is None else [int(v) for v in _np.asarray(o["pin"]).ravel()]
+    threads = _integer("threads", o["threads"], 0)
+    phi0 = o["phi0"]
+    if phi0 is not None:
+        phi0 = _number("phi0", phi0, hi=179.0, positive=True)
+    if method == "normal-field":
+        rounds = _integer("rounds", o["rounds"], 1)
+        lam = _number("lambda_", o["lambda_"], lo=0.0)
+        W, edges, labels, trace = _mrfmesh.smooth_normal_field(V, F, rounds, lam, None if phi0 is None else phi0 * _DEG,
+                                                               pin, bool(o["pin_boundary"]), threads)
+    else:
+        edges_method = _choice("edges", o["edges"], ["none"] + edge_method_names())
+        if edges_method == "none":
+            for key in _EDGE:
+                if key in given:
+                    raise UsageError(f"{key} needs an edge process: give edges=METHOD")
+            if return_labels:
+                raise UsageError("return_labels needs an edge process: give edges=METHOD or use method='normal-field'")
+        if "alpha" in given and o["auto_alpha"]:
+            raise UsageError("alpha and auto_alpha=True exclude each other")
+        if "t0" in given and "p0" in given and o["t0"] is not None:
+            raise UsageError("t0 and p0 exclude each other")
+        a = _mrfmesh.MetropolisArgs()
+        a.prior = _choice("prior", o["prior"], _PRIORS)
+        a.proposal = _choice("proposal", o["proposal"], ("normal", "iso", "face"))
+        a.sweep = _choice("sweep", o["sweep"], ("colored", "synchronous"))
+        a.edges = edges_method
+        a.phi0 = (60.0 if phi0 is None else phi0) * _DEG
+        a.alpha = _number("alpha", o["alpha"], lo=0.0)
+        a.auto_alpha = bool(o["auto_alpha"])
+        a.iterations = _integer("iterations", o["iterations"], 1)
+        a.k = _number("k", o["k"], hi=1.0, positive=True)
+        a.t0 = None if o["t0"] is None else _number("t0", o["t0"], lo=0.0)
+        a.p0 = _number("p0", o["p0"], hi=1.0, positive=True)
+        a.sigma_n = _number("sigma_n", o["sigma_n"], positive=True)
+        a.sigma_t = _number("sigma_t", o["sigma_t"], lo=0.0)
+        a.stop_fraction = 0.0 if not o["early_stop"] else _number("stop_fraction", o["stop_fraction"], lo=0.0, hi=1.0)
+        seed = _integer("seed", o["seed"], 0)
+        if seed >= 2**64:
+            raise UsageError(f"seed = {seed} is out of range: must be < 2**64")
+        a.seed = seed
+        a.threads = threads
+        a.pin = pin
+        a.pin_boundary = bool(o["pin_boundary"])
+        a.edge_phi0 = _number("edge_phi0", o["edge_phi0"], hi=180.0, positive=True) * _DEG
+        a.theta0 = _number("theta0", o["theta0"], lo=0.0, hi=180.0) * _DEG
+        a.beta = _number("beta", o["beta"], lo=0.0)
+        a.edge_temperature = _number("edge_temperature", o["edge_temperature"], lo=0.0)
+        a.edge_k = _number("edge_k", o["edge_k"], hi=1.0, positive=True)
+        a.vertex_only_sweeps = _integer("vertex_only_sweeps", o["vertex_only_sweeps"], 0)
+        a.edges_off_sweeps = _integer("edges_off_sweeps", o["edges_off_sweeps"], 0)
+        W, edges, labels, trace, _info = _mrfmesh.smooth_metropolis(V, F, a)
+    out = (W,)
+    if return_labels:
+        out += (edges, labels)
+    if return_trace:
+        out += (trace,)
+    return out[0] if len(out) == 1 else out
+
+
+def ridges(V, F, *, method="linear", phi0=60.0, theta0=None, beta=0.5, s=4.0, gamma=_math.pi, temperature=0.05,
+           k=1.0, iterations=10, step=0.25, seed=1, return_trace=False):
+    """Detects ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9); ``mrfmesh ridges``.
+
+    Returns ``(edges, labels)``: every edge (m x 2 int32, v0 < v1, sorted) and its label in
+    [0, 1] (0 = ridge; an edge is detected when its label is < 0.5). With ``return_trace=True``
+    also the trace dict (sweep, temperature, sharpness, support, total, changed, flipped, detected).
+
+    method: see edge_method_names(): threshold, cutoff, support, or SHARPNESS-SUPPORT[-binary]
+    (default "linear" = linear-linear, the edge process of Fig. 11.5). phi0 / theta0 in degrees
+    (theta0 None: 90 for linear support, 40 for difference support); beta support weight; s, gamma
+    steepness of h and g; temperature T_E of the first sweep with cooling k; iterations sweeps at
+    most; step the Metropolis step of continuous labels; seed.
+    """
+    V, F = _mesh(V, F)
+    method = _choice("method", method, edge_method_names())
+    th = None if theta0 is None else _number("theta0", theta0, lo=0.0, hi=180.0) * _DEG
+    edges, labels, trace, _converged, _flickering = _mrfmesh.ridges(
+        V, F, method, _number("phi0", phi0, hi=180.0, positive=True) * _DEG, th, _number("beta", beta, lo=0.0),
+        _number("s", s, positive=True), _number("gamma", gamma, positive=True),
+        _number("temperature", temperature, lo=0.0), _number("k", k, hi=1.0, positive=True),
+        _integer("iterations", iterations, 0), _number("step", step, positive=True), _integer("seed", seed, 0))
+    return (edges, labels, trace) if return_trace else (edges, labels)
+
+
+def noise(V, F, sigma, *, seed=1, direction="iso"):
+    """Returns V plus Gaussian noise of standard deviation ``sigma`` mean edge lengths
+    (thesis 7.1); ``mrfmesh noise``. direction: "iso" (each coordinate) or "normal" (along the
+    vertex normal). The noise of vertex i depends only on (seed, i)."""
+    V, F = _mesh(V, F)
+    return _mrfmesh.noise(V, F, _number("sigma", sigma, lo=0.0), _integer("seed", seed, 0),
+                          _choice("direction", direction, ("iso", "normal")))
+
+
+def compare(V_ref, F_ref, V, F=None):
+    """Distances of a result (V, F; F defaults to F_ref) to a reference mesh, thesis App. B;
+    ``mrfmesh compare --json``. Returns a dict: hausdorff, mean, rms (symmetric: the max of both
+    directions) and the same divided by the reference's mean edge length (``*_l``),
+    reference_mean_edge, result_to_reference and reference_to_result (dicts of the same keys),
+    and with the same connectivity normal_error_deg and flipped_faces."""
+    V_ref, F_ref = _mesh(V_ref, F_ref, "V_ref", "F_ref")
+    V, F = _mesh(V, F_ref if F is None else F)
+    return _mrfmesh.compare(V_ref, F_ref, V, F)
+
+
+def generate(model, *, n=10, angle=60.0, return_labels=False):
+    """A thesis test model; ``mrfmesh generate``. model: "cube" (n x n x n, Fig. 7.1), "ridge"
+    (dihedral ``angle`` degrees, Figs. 7.13/7.14), "edgy" (Fig. 11.8), "zigzag" (Fig. 9.3),
+    "sphere". Returns ``(V, F)``; with ``return_labels=True`` ``(V, F, edges, labels)``: the
+    ground truth, every edge with label 0 on the model's ridges and 1 elsewhere."""
+    _choice("model", model, ("cube", "ridge", "edgy", "zigzag", "sphere"))
+    n = _integer("n", n, 1)
+    if n > 1000:
+        raise UsageError(f"n = {n} is out of range: must be <= 1000")
+    V, F, edges, labels = _mrfmesh.generate(model, n, _number("angle", angle, lo=0.0, hi=179.0))
+    return (V, F, edges, labels) if return_labels else (V, F)
+
+
+def read(path, *, return_report=False):
+    """Reads and validates a mesh (OBJ, OFF, PLY, STL by extension; polygons are
+    triangulated). Returns ``(V, F)``; with ``return_report=True`` ``(V, F, report)``, report a
+    dict: repairs (list of what was repaired), vertices_renumbered (bool). Raises InputError
+    naming the file and the problem when it cannot be used (docs/input.md)."""
+    V, F, repairs, renumbered = _mrfmesh.read(str(path))
+    return (V, F, {"repairs": list(repairs), "vertices_renumbered": renumbered}) if return_report else (V, F)
+
+
+def write(path, V, F, *, encoding=None):
+    """Writes a mesh, the format from the extension, atomically (temporary file + rename).
+    encoding: None (binary PLY with exact float64 and binary STL; OBJ/OFF text, exact),
+    "ascii" or "binary". Raises InputError when the file cannot be written."""
+    V, F = _mesh(V, F)
+    _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")))
+
+
+def unique_edges(F, num_vertices=None):
+    """Every undirected edge of F once as (lo, hi), sorted (m x 2 int32): the order of the
+    edges/labels returned by smooth() and ridges()."""
+    F = _np.asarray(F)
+    n = int(F.max()) + 1 if num_vertices is None and F.size else (num_vertices or 0)
+    return _mrfmesh.unique_edges(_triangles(F, n), n)
+
+
+def read_labels(path):
+    """Reads an edge-labels CSV ("v0,v1,label", as written by --labels): ``(edges, labels)``."""
+    return _mrfmesh.read_labels(str(path))
+
+
+def write_labels(path, edges, labels):
+    """Writes edges (m x 2) and labels (m) as the CSV of ``--labels`` ("v0,v1,label")."""
+    _mrfmesh.write_labels(str(path), _np.asarray(edges, dtype=_np.int32), _np.asarray(labels, dtype=_np.float64))
