@@ -10,8 +10,11 @@ LocalEnergy::LocalEnergy(const Topology& topo, const Triangles& F, const Positio
                          double alpha, std::vector<double> eps)
     : topo_(topo), F_(F), V0_(V0), prior_(prior), alpha_(alpha), eps_(std::move(eps)) {
   if (eps_.empty()) eps_.assign(topo.num_edges, 1.0);
+  // Edge lengths and the endpoint opposite v are kept only for the priors that read lengths
+  // (curvature, thresholded): 72 bytes per vertex less on a 1M-vertex mesh otherwise.
+  uses_length_ = model::uses_length(prior_.prior);
   stencil_slot_.resize(topo.vertex_stencil.indices.size());
-  stencil_other_.resize(topo.vertex_stencil.indices.size());
+  if (uses_length_) stencil_other_.resize(topo.vertex_stencil.indices.size());
   for (int v = 0; v < topo.num_vertices; ++v) {
     const auto faces = topo.vertex_faces.row(v);
     max_faces_ = std::max(max_faces_, static_cast<int>(faces.size()));
@@ -24,13 +27,12 @@ LocalEnergy::LocalEnergy(const Topology& topo, const Triangles& F, const Positio
         stencil_slot_[j][side] = (f >= 0 && it != faces.end()) ? static_cast<int>(it - faces.begin()) : -1;
       }
       const auto [a, b] = topo.edge_vertices[e];
-      stencil_other_[j] = a == v ? b : b == v ? a : -1;
+      if (uses_length_) stencil_other_[j] = a == v ? b : b == v ? a : -1;
     }
   }
   face_normal_.resize(topo.num_faces);
   face_area2_.resize(topo.num_faces);
-  uses_length_ = model::uses_length(prior_.prior);
-  edge_length_.resize(topo.num_edges);
+  if (uses_length_) edge_length_.resize(topo.num_edges);
   edge_potential_.resize(topo.num_edges);
 }
 
@@ -58,9 +60,9 @@ void LocalEnergy::reset(const Positions& V) {
   }
   for (int e = 0; e < topo_.num_edges; ++e) {
     const auto [a, b] = topo_.edge_vertices[e];
-    edge_length_[e] = (V.row(a) - V.row(b)).norm();
+    const double length = uses_length_ ? (edge_length_[e] = (V.row(a) - V.row(b)).norm()) : 0.0;
     const auto [f0, f1] = topo_.edge_faces[e];
-    edge_potential_[e] = f1 < 0 ? 0.0 : potential(e, face_normal_[f0], face_normal_[f1], edge_length_[e]);
+    edge_potential_[e] = f1 < 0 ? 0.0 : potential(e, face_normal_[f0], face_normal_[f1], length);
   }
 }
 
