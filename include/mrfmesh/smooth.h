@@ -3,6 +3,7 @@
 // simulated annealing.
 
 #include <cstdint>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -39,6 +40,22 @@ enum class SweepOrder {
   Synchronous,  ///< the thesis's: every proposal scored against the previous sweep's positions
 };
 
+/// Energies of one state, on the mesh scaled to l = 1 (thesis 6.6).
+struct EnergyTerms {
+  double likelihood = 0;  ///< U_L = alpha sum |v0 - v|^2
+  double smoothness = 0;  ///< U_V = sum eps_e f(e)
+  double total() const { return likelihood + smoothness; }
+};
+
+/// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
+struct SweepRecord {
+  int sweep = 0;
+  double temperature = 0;
+  EnergyTerms energy;
+  int accepted = 0;
+  double accepted_fraction = 0;
+};
+
 /// Parameters of `smooth`. Lengths are in mean edge lengths l of the input and alpha is
 /// defined on the mesh scaled to l = 1, so the values transfer between meshes of any size.
 /// Defaults: the "typical smoothing" of thesis 7.1 / Fig. 7.2.
@@ -58,22 +75,8 @@ struct SmoothOptions {
   int threads = 0;                   ///< 0 = all cores; the result does not depend on it
   std::vector<double> edge_weights;  ///< eps_e per topology edge in [0, 1]; empty = all 1 (no edge process)
   std::vector<int> pinned;           ///< vertices that never move
-};
-
-/// Energies of one state, on the mesh scaled to l = 1 (thesis 6.6).
-struct EnergyTerms {
-  double likelihood = 0;  ///< U_L = alpha sum |v0 - v|^2
-  double smoothness = 0;  ///< U_V = sum eps_e f(e)
-  double total() const { return likelihood + smoothness; }
-};
-
-/// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
-struct SweepRecord {
-  int sweep = 0;
-  double temperature = 0;
-  EnergyTerms energy;
-  int accepted = 0;
-  double accepted_fraction = 0;
+  /// Called after every sweep with its trace row (progress displays); may be empty.
+  std::function<void(const SweepRecord&)> on_sweep;
 };
 
 struct SmoothResult {

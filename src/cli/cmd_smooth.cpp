@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "cli/progress.h"
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/normal_mrf.h"
@@ -276,6 +277,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       if (t0->count()) s.t0 = o->t0;
       if (o->no_early_stop) s.stop_fraction = 0;
       s.pinned = pinned;
+      Progress progress(g.quiet, s.iterations);
+      s.on_sweep = [&progress](const SweepRecord& r) { progress(r); };
       if (coupled) {
         CoupledOptions c;
         c.vertex = s;

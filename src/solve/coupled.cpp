@@ -99,6 +99,8 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
     row.t_e = t_e;
     row.edge_sweep = edge_sweep;
     r.trace.push_back(row);
+    if (sweep > 0 && o.vertex.on_sweep)
+      o.vertex.on_sweep({sweep, t_v, {row.likelihood, row.smoothness}, updated, vp.fraction(updated)});
   };
 
   if (o.vertex_only_sweeps == 0 && edges_to >= 1) start_edges();

@@ -104,6 +104,7 @@ SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions&
     const int accepted = vp.sweep(i, T);
     const double fraction = vp.fraction(accepted);
     r.trace.push_back({i, T, vp.energy(), accepted, fraction});
+    if (o.on_sweep) o.on_sweep(r.trace.back());
     T *= o.k;
     if (fraction < o.stop_fraction) {
       r.stopped_early = i < o.iterations;
