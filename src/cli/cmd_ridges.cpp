@@ -68,7 +68,7 @@ void add_ridges(CLI::App& root, Globals& g) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd->add_option("--iterations", o->e.iterations, "Sweeps after the initial threshold labeling, at most")
-      ->check(CLI::NonNegativeNumber)
+      ->check(integer_at_least(0))
       ->capture_default_str();
   cmd->add_option("--step", o->e.step, "Continuous labels: standard deviation of the Metropolis proposal")
       ->check(finite_positive())

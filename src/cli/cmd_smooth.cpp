@@ -123,7 +123,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   // normal-field
   m.normal_field.push_back(cmd->add_option("--rounds", o->n.rounds, "normal-field: rounds of normal smoothing and "
                                                                     "vertex fitting")
-                               ->check(CLI::PositiveNumber)
+                               ->check(integer_at_least(1))
                                ->capture_default_str());
   m.normal_field.push_back(cmd->add_option("--lambda", o->n.lambda, "normal-field: data weight on the face normals")
                                ->check(finite_at_least(0))
@@ -136,7 +136,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   m.metropolis.push_back(
       cmd->add_option("--alpha", o->s.alpha, "metropolis: data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str());
   m.metropolis.push_back(cmd->add_option("--iterations", o->s.iterations, "metropolis: number of sweeps at most")
-                             ->check(CLI::PositiveNumber)
+                             ->check(integer_at_least(1))
                              ->capture_default_str());
   m.metropolis.push_back(cmd->add_option("--k", o->s.k, "metropolis: annealing constant, T_i = k T_(i-1) (6.7.2)")
                              ->check(finite_positive())
@@ -216,12 +216,12 @@ void add_smooth(CLI::App& root, Globals& g) {
   m.edge.push_back(cmd->add_option("--vertex-only-sweeps", o->vertex_only_sweeps,
                                    "--edges: sweeps of the vertex process alone before the edge process starts "
                                    "(11.2: for very noisy input)")
-                       ->check(CLI::NonNegativeNumber)
+                       ->check(integer_at_least(0))
                        ->capture_default_str());
   m.edge.push_back(cmd->add_option("--edges-off-sweeps", o->edges_off_sweeps,
                                    "--edges: final sweeps with the edge process off (labels frozen at their last "
                                    "values, 11.2)")
-                       ->check(CLI::NonNegativeNumber)
+                       ->check(integer_at_least(0))
                        ->capture_default_str());
   m.metropolis.insert(m.metropolis.end(), m.edge.begin(), m.edge.end());
   cmd->add_option("--preset", o->preset,
@@ -238,7 +238,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   cmd->add_option("--ridges", o->ridges, "normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
                                          "'l' lines");
   cmd->add_option("--threads", o->s.threads, "Threads (0 = all cores); the output does not depend on it")
-      ->check(CLI::NonNegativeNumber)
+      ->check(integer_at_least(0))
       ->capture_default_str();
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);

@@ -1,5 +1,6 @@
 #include "cli/common.h"
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -67,6 +68,18 @@ CLI::Validator finite_at_least(double lo) {
 
 CLI::Validator finite_positive() {
   return finite_number([](double x) { return x > 0; }, "> 0");
+}
+
+CLI::Validator integer_at_least(long long lo) {
+  return CLI::Validator(
+      [lo](std::string& s) -> std::string {
+        long long x = 0;
+        const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+        if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return "'" + s + "' is not an integer";
+        if (x < lo) return s + " is out of range: must be an integer >= " + std::to_string(lo);
+        return {};
+      },
+      fmt::format("INTEGER >= {}", lo));
 }
 
 CLI::Validator existing_file() {

@@ -36,6 +36,9 @@ void info(const Globals& g, const std::string& message);
 CLI::Validator finite_at_least(double lo);
 CLI::Validator finite_positive();
 
+/// An integer option of at least `lo` (CLI11's PositiveNumber prints a range up to 1.8e308).
+CLI::Validator integer_at_least(long long lo);
+
 /// Input file must exist (as CLI::ExistingFile, with our wording).
 CLI::Validator existing_file();
 
