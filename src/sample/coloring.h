@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mrfmesh/topology.h"
+#include "sample/random.h"
 
 namespace mrfmesh::sample {
 
@@ -32,6 +33,20 @@ Csr greedy_coloring(int n, ForEachConflict&& for_each_conflict) {
   return build_csr(colors, [&](auto&& emit) {
     for (int i = 0; i < n; ++i) emit(color[i], i);
   });
+}
+
+/// A random order of the colour classes for one sweep, so that no direction of propagation
+/// is preferred (thesis 6.7.1: "not in some given order"): Fisher-Yates on counter-based
+/// draws of (sweep, position, block). `order` is resized to `colors` and reused, so a sweep
+/// allocates nothing after its first call.
+inline void shuffle_color_order(std::vector<int>& order, int colors, const RandomStream& rng, std::uint64_t sweep,
+                                std::uint64_t block) {
+  order.resize(colors);
+  for (int i = 0; i < colors; ++i) order[i] = i;
+  for (int i = colors - 1; i > 0; --i) {
+    const double u = rng.uniforms(sweep, static_cast<std::uint64_t>(i), block)[0];
+    std::swap(order[i], order[std::min(i, static_cast<int>(u * (i + 1)))]);
+  }
 }
 
 /// Vertex classes: u and v conflict when their energy stencils share an edge.

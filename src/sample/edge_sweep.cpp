@@ -1,5 +1,7 @@
 #include "sample/edge_sweep.h"
 
+#include "sample/coloring.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -138,14 +140,8 @@ void count_change(int& changed, int& flipped, int& detected_change, double from,
 }  // namespace
 
 void EdgeSampler::draw_color_order(std::uint64_t sweep) {
-  // A random order of the colour classes per sweep, so that no direction of propagation is
-  // preferred (as the vertex sweep, 6.7.1). Block 1 keeps these draws apart from the vertex
-  // sweep's colour order, which uses the same purpose.
-  std::iota(order_.begin(), order_.end(), 0);
-  for (int i = static_cast<int>(order_.size()) - 1; i > 0; --i) {
-    const double u = order_rng_.uniforms(sweep, static_cast<std::uint64_t>(i), 1)[0];
-    std::swap(order_[i], order_[std::min(i, static_cast<int>(u * (i + 1)))]);
-  }
+  // Block 1 keeps these draws apart from the vertex sweep's colour order (same purpose).
+  shuffle_color_order(order_, static_cast<int>(order_.size()), order_rng_, sweep, 1);
 }
 
 SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {

@@ -3,21 +3,15 @@
 #include <algorithm>
 #include <numeric>
 
+#include "sample/coloring.h"
 #include "sample/metropolis.h"
 #include "sample/threads.h"
 
 namespace mrfmesh::sample {
 
 int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
-  // A random order of the colour classes per sweep, so that no direction of propagation is
-  // preferred (6.7.1: "not in some given order"). Fisher-Yates from counter-based draws.
-  std::vector<int>& order = color_order;  // reused: no allocation inside a sweep
-  order.resize(colors.rows());
-  std::iota(order.begin(), order.end(), 0);
-  for (int i = static_cast<int>(order.size()) - 1; i > 0; --i) {
-    const double u = order_rng.uniforms(sweep, static_cast<std::uint64_t>(i))[0];
-    std::swap(order[i], order[std::min(i, static_cast<int>(u * (i + 1)))]);
-  }
+  std::vector<int>& order = color_order;
+  shuffle_color_order(order, colors.rows(), order_rng, sweep, 0);
   int accepted = 0;
   for (int c : order) {
     const auto members = colors.row(c);
