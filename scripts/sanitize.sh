@@ -13,5 +13,7 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build build-asan -j"$(nproc)" --target mrfmesh mrfmesh_tests
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-asan --output-on-failure -j"$(nproc)" --timeout 1500
+# install_downstream_find_package imports the installed Python module, which an uninstrumented
+# /usr/bin/python3 cannot load when it is built with ASan; the plain build runs that test.
+ctest --test-dir build-asan --output-on-failure -j"$(nproc)" --timeout 1500 -E '^install_downstream_find_package$'
 echo "sanitize: passed in $(( $(date +%s) - start )) s"
