@@ -144,7 +144,13 @@ void EdgeSampler::draw_color_order(std::uint64_t sweep) {
   shuffle_color_order(order_, static_cast<int>(order_.size()), order_rng_, sweep, 1);
 }
 
-SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
+// The loop shared by the stochastic sweeps: colour classes in a drawn order, the edges of
+// one class in parallel (neighbours never share a colour, so each update reads labels that
+// no other thread writes). `propose(e, to, delta)` returns whether edge e changes, with its
+// new label and energy change; deltas are summed afterwards in edge order, so the result
+// does not depend on the thread count.
+template <class Propose>
+SweepCounts EdgeSampler::colored_sweep(std::uint64_t sweep, Propose&& propose) {
   draw_color_order(sweep);
   std::fill(delta_.begin(), delta_.end(), EdgeEnergy{});
   std::vector<double>& eps = field_.eps;
@@ -155,48 +161,9 @@ SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
 #pragma omp parallel for schedule(static) reduction(+ : changed, flipped, detected_change) if (n > 512)
     for (int i = 0; i < n; ++i) {
       const int e = members[i];
-      const EdgeEnergy gap = field_.local_delta(e, 1.0, 0.0);  // U(0) - U(1)
-      const double dU = gap.total();
       double to = eps[e];
-      if (T > 0)
-        to = accept_rng_.uniforms(sweep, static_cast<std::uint64_t>(e))[0] < model::gibbs_p0(dU, T) ? 0.0 : 1.0;
-      else if (dU != 0)
-        to = dU < 0 ? 0.0 : 1.0;
-      if (to == eps[e]) continue;
-      const double sign = to == 0.0 ? 1.0 : -1.0;  // gap is the change 1 -> 0
-      count_change(changed, flipped, detected_change, eps[e], to);
-      delta_[e] = {sign * gap.sharpness, sign * gap.support};
-      eps[e] = to;
-    }
-  }
-  SweepCounts c;
-  c.changed = changed;
-  c.flipped = flipped;
-  c.detected_change = detected_change;
-  sum_deltas(c);
-  return c;
-}
-
-SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
-  draw_color_order(sweep);
-  std::fill(delta_.begin(), delta_.end(), EdgeEnergy{});
-  std::vector<double>& eps = field_.eps;
-  int changed = 0, flipped = 0, detected_change = 0;
-  for (int color : order_) {
-    const auto members = colors_.row(color);
-    const int n = static_cast<int>(members.size());
-#pragma omp parallel for schedule(static) reduction(+ : changed, flipped, detected_change) if (n > 512)
-    for (int i = 0; i < n; ++i) {
-      const int e = members[i];
-      // One counter-based draw per (sweep, edge) serves the whole update: lanes 0 and 1 give
-      // one standard normal (Box-Muller, thesis App. A), lane 2 the acceptance test. Half the
-      // cost of separate proposal and acceptance draws, which dominated this loop.
-      const auto u = proposal_rng_.uniforms(sweep, static_cast<std::uint64_t>(e));
-      const double z = std::sqrt(-2.0 * std::log(u[0])) * std::cos(2.0 * std::numbers::pi * u[1]);
-      const double to = model::reflect_unit(eps[e] + step_ * z);
-      if (to == eps[e]) continue;
-      const EdgeEnergy d = field_.local_delta(e, eps[e], to);
-      if (!metropolis_accept(d.total(), T, u[2])) continue;
+      EdgeEnergy d;
+      if (!propose(e, to, d)) continue;
       count_change(changed, flipped, detected_change, eps[e], to);
       delta_[e] = d;
       eps[e] = to;
@@ -208,6 +175,37 @@ SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
   c.detected_change = detected_change;
   sum_deltas(c);
   return c;
+}
+
+SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
+  const std::vector<double>& eps = field_.eps;
+  return colored_sweep(sweep, [&](int e, double& to, EdgeEnergy& d) {
+    const EdgeEnergy gap = field_.local_delta(e, 1.0, 0.0);  // U(0) - U(1)
+    const double dU = gap.total();
+    if (T > 0)
+      to = accept_rng_.uniforms(sweep, static_cast<std::uint64_t>(e))[0] < model::gibbs_p0(dU, T) ? 0.0 : 1.0;
+    else if (dU != 0)
+      to = dU < 0 ? 0.0 : 1.0;
+    if (to == eps[e]) return false;
+    const double sign = to == 0.0 ? 1.0 : -1.0;  // gap is the change 1 -> 0
+    d = {sign * gap.sharpness, sign * gap.support};
+    return true;
+  });
+}
+
+SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
+  const std::vector<double>& eps = field_.eps;
+  return colored_sweep(sweep, [&](int e, double& to, EdgeEnergy& d) {
+    // One counter-based draw per (sweep, edge) serves the whole update: lanes 0 and 1 give
+    // one standard normal (Box-Muller, thesis App. A), lane 2 the acceptance test. Half the
+    // cost of separate proposal and acceptance draws, which dominated this loop.
+    const auto u = proposal_rng_.uniforms(sweep, static_cast<std::uint64_t>(e));
+    const double z = std::sqrt(-2.0 * std::log(u[0])) * std::cos(2.0 * std::numbers::pi * u[1]);
+    to = model::reflect_unit(eps[e] + step_ * z);
+    if (to == eps[e]) return false;
+    d = field_.local_delta(e, eps[e], to);
+    return metropolis_accept(d.total(), T, u[2]);
+  });
 }
 
 SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next, double& max_change) {

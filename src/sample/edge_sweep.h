@@ -96,6 +96,9 @@ class EdgeSampler {
   SweepCounts metropolis_sweep(std::uint64_t sweep, double T);
 
  private:
+  /// The colour-class loop both sweeps share (edge_sweep.cpp).
+  template <class Propose>
+  SweepCounts colored_sweep(std::uint64_t sweep, Propose&& propose);
   void draw_color_order(std::uint64_t sweep);
   /// Adds the per-edge energy changes of this sweep in the serial visiting order (colour
   /// order, then class order), so the sum is the same for any number of threads.
