@@ -1,15 +1,36 @@
 #pragma once
-// The per-sweep trace as CSV, like the plots of thesis Figs. 7.2-7.11.
+// Per-sweep traces, like the plots of thesis Figs. 7.2-7.11, 9.1-9.2 and 11.6. Each trace has
+// one column table (name + value); the CSV writers and the Python module both read it, so a
+// column is named and computed in one place.
 
 #include <string>
 #include <vector>
 
+#include "mrfmesh/coupled.h"
+#include "mrfmesh/ridges.h"
 #include "mrfmesh/smooth.h"
 
 namespace mrfmesh {
 
-/// Columns: sweep,temperature,likelihood,smoothness,total,accepted,accepted_fraction.
-/// Row 0 is the input state. Written atomically; throws InputError on failure.
+template <class Row>
+struct TraceColumn {
+  const char* name;
+  double (*value)(const Row&);
+};
+
+/// sweep,temperature,likelihood,smoothness,total,accepted,accepted_fraction (vertex process).
+const std::vector<TraceColumn<SweepRecord>>& vertex_trace_columns();
+/// sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,changed_edges,detected,t_v,t_e.
+const std::vector<TraceColumn<CoupledSweepRecord>>& coupled_trace_columns();
+/// sweep,temperature,sharpness,support,total,changed,flipped,detected (edge process).
+const std::vector<TraceColumn<EdgeSweepStats>>& ridge_trace_columns();
+
+/// Writes rows as CSV with a header line, every value with 17 significant digits (counts print
+/// as integers). Atomic; throws InputError on failure.
+template <class Row>
+void write_trace_csv(const std::string& path, const std::vector<Row>& rows, const std::vector<TraceColumn<Row>>& columns);
+
+/// The vertex-process trace as CSV (vertex_trace_columns). Row 0 is the input state.
 void write_trace_csv(const std::string& path, const std::vector<SweepRecord>& trace);
 
 }  // namespace mrfmesh

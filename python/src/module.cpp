@@ -25,6 +25,7 @@
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/presets.h"
 #include "mrfmesh/ridges.h"
+#include "mrfmesh/trace.h"
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/smooth.h"
 #include "mrfmesh/topology.h"
@@ -79,8 +80,7 @@ py::array_t<T> column(const std::vector<T>& v) {
 
 // Trace rows as a dict of numpy columns (the CSV columns of the CLI's --trace).
 template <class Row>
-py::dict trace_dict(const std::vector<Row>& rows,
-                    const std::vector<std::pair<const char*, double (*)(const Row&)>>& cols) {
+py::dict trace_dict(const std::vector<Row>& rows, const std::vector<TraceColumn<Row>>& cols) {
   py::dict d;
   for (const auto& [name, get] : cols) {
     std::vector<double> v;
@@ -207,32 +207,14 @@ py::tuple smooth_metropolis(const Varr& Va, const Farr& Fa, const MetropolisArgs
   }
   py::dict info;
   if (coupled) {
-    using R = CoupledSweepRecord;
-    py::dict trace = trace_dict<R>(cr.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
-                                              {"likelihood", [](const R& x) { return x.likelihood; }},
-                                              {"smoothness", [](const R& x) { return x.smoothness; }},
-                                              {"sharpness", [](const R& x) { return x.sharpness; }},
-                                              {"support", [](const R& x) { return x.support; }},
-                                              {"total", [](const R& x) { return x.total(); }},
-                                              {"updated_vertices", [](const R& x) { return double(x.updated_vertices); }},
-                                              {"changed_edges", [](const R& x) { return double(x.changed_edges); }},
-                                              {"detected", [](const R& x) { return double(x.detected); }},
-                                              {"t_v", [](const R& x) { return x.t_v; }},
-                                              {"t_e", [](const R& x) { return x.t_e; }}});
+    py::dict trace = trace_dict(cr.trace, coupled_trace_columns());
     info["t0"] = cr.t0;
     info["alpha"] = cr.alpha;
     info["stopped_early"] = cr.stopped_early;
     py::tuple l = labels_tuple(*topo, cr.labels);
     return py::make_tuple(from_positions(cr.V), l[0], l[1], trace, info);
   }
-  using R = SweepRecord;
-  py::dict trace = trace_dict<R>(sr.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
-                                            {"temperature", [](const R& x) { return x.temperature; }},
-                                            {"likelihood", [](const R& x) { return x.energy.likelihood; }},
-                                            {"smoothness", [](const R& x) { return x.energy.smoothness; }},
-                                            {"total", [](const R& x) { return x.energy.total(); }},
-                                            {"accepted", [](const R& x) { return double(x.accepted); }},
-                                            {"accepted_fraction", [](const R& x) { return x.accepted_fraction; }}});
+  py::dict trace = trace_dict(sr.trace, vertex_trace_columns());
   info["t0"] = sr.t0;
   info["alpha"] = cr.alpha;
   info["stopped_early"] = sr.stopped_early;
@@ -262,15 +244,7 @@ py::tuple ridges(const Varr& Va, const Farr& Fa, const std::string& method, doub
     py::gil_scoped_release release;
     r = detect_ridges(mesh, e);
   }
-  using R = EdgeSweepStats;
-  py::dict trace = trace_dict<R>(r.trace, {{"sweep", [](const R& x) { return double(x.sweep); }},
-                                           {"temperature", [](const R& x) { return x.temperature; }},
-                                           {"sharpness", [](const R& x) { return x.energy.sharpness; }},
-                                           {"support", [](const R& x) { return x.energy.support; }},
-                                           {"total", [](const R& x) { return x.energy.total(); }},
-                                           {"changed", [](const R& x) { return double(x.changed); }},
-                                           {"flipped", [](const R& x) { return double(x.flipped); }},
-                                           {"detected", [](const R& x) { return double(x.detected); }}});
+  py::dict trace = trace_dict(r.trace, ridge_trace_columns());
   return py::make_tuple(from_edges(r.labels.edges), column(r.labels.labels), trace, r.converged, r.flickering);
 }
 

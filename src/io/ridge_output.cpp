@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "mrfmesh/trace.h"
+
 #include "io/atomic_file.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/ridges.h"
@@ -35,12 +37,7 @@ void write_ridges_obj(const std::string& path, const Positions& V, const EdgeLab
 }
 
 void write_ridge_trace_csv(const std::string& path, const std::vector<EdgeSweepStats>& trace) {
-  io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "sweep,temperature,sharpness,support,total,changed,flipped,detected\n";
-    for (const EdgeSweepStats& r : trace)
-      out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{}\n", r.sweep, r.temperature, r.energy.sharpness,
-                         r.energy.support, r.energy.total(), r.changed, r.flipped, r.detected);
-  });
+  write_trace_csv(path, trace, ridge_trace_columns());
 }
 
 }  // namespace mrfmesh

@@ -1,6 +1,7 @@
 // Driver of the coupled model (thesis ch. 10): alternates the vertex process (solve/
 // vertex_process.h, shared with smooth()) and the edge process (EdgeProcess).
 #include "mrfmesh/coupled.h"
+#include "mrfmesh/trace.h"
 
 #include <cmath>
 #include <string>
@@ -145,13 +146,7 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
 }
 
 void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace) {
-  io::write_file_atomically(path, [&](std::ostream& out) {
-    out << "sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,changed_edges,detected,t_v,t_e\n";
-    for (const CoupledSweepRecord& r : trace)
-      out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{:.17g},{:.17g}\n", r.sweep,
-                         r.likelihood, r.smoothness, r.sharpness, r.support, r.total(), r.updated_vertices,
-                         r.changed_edges, r.detected, r.t_v, r.t_e);
-  });
+  write_trace_csv(path, trace, coupled_trace_columns());
 }
 
 }  // namespace mrfmesh
