@@ -29,7 +29,18 @@ struct NormalMrfOptions {
   double alpha = 0.0;           ///< weight of the likelihood alpha |v0 - v|^2 (6.5) in the vertex fit
   double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
   double threshold_factor = 2.5;  ///< phi_0 = max(min_phi0, factor * median dihedral angle)
-  double min_phi0 = 11.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0 (9 wins fandisk 0.1 a little but invents 12 ridges on the sigma 0.3 sphere)
+  double min_phi0 = 8.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0 (docs/defaults.md; 7 invents ridges on the sigma 0.3 sphere)
+  /// Adaptive labels read each edge's angle averaged along its feature line: with the edges
+  /// that continue it straight on at either end (thesis 8.4: ridges are continuous lines).
+  /// Noise is independent from edge to edge, a ridge is not, so the average keeps ridges and
+  /// damps noise. Applies to the adaptive threshold only; a fixed phi0 reads each edge alone.
+  bool line_support = true;
+  /// Radians: an edge continues another at a shared vertex when the two make at least this
+  /// angle there (pi = exactly straight).
+  double line_straightness = 160.0 * 3.14159265358979323846 / 180.0;
+  /// A face whose three edges are all labelled ridges keeps only its own, noisy, normal; it
+  /// is joined to the neighbour nearest in normal instead (adaptive labels only).
+  bool connect_isolated_faces = true;
   /// Radians: a fixed feature threshold (Fig. 11.8's sharpness control), used in the second
   /// half of the rounds after the first half denoised with the adaptive threshold. Its labels
   /// are the thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off

@@ -27,6 +27,8 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   require(std::isfinite(o.min_phi0) && o.min_phi0 > 0 && o.min_phi0 < std::numbers::pi, "phi0 must be in (0, 180) degrees");
   require(!o.phi0 || (std::isfinite(*o.phi0) && *o.phi0 > 0 && *o.phi0 < std::numbers::pi),
           "phi0 must be in (0, 180) degrees");
+  require(std::isfinite(o.line_straightness) && o.line_straightness > 0 && o.line_straightness <= std::numbers::pi,
+          "the line straightness must be in (0, 180] degrees");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
@@ -45,6 +47,31 @@ double median_angle(const Topology& t, const Positions& N, std::vector<double>& 
   return work[work.size() / 2];
 }
 
+// The edges continuing each edge along a line: at each end vertex a, the other edge of a
+// most nearly opposite to e, if the two make at least `straightness` there (else -1).
+// Boundary edges are never continuations (their angle is 0 by convention, not measured).
+std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Positions& V, double straightness) {
+  const double max_cos = std::cos(straightness);
+  std::vector<std::array<int, 2>> cont(t.num_edges, {-1, -1});
+  for (int e = 0; e < t.num_edges; ++e) {
+    for (int k = 0; k < 2; ++k) {
+      const int a = t.edge_vertices[e][k], b = t.edge_vertices[e][1 - k];
+      const Vec3 along = (Vec3(V.row(b)) - Vec3(V.row(a))).normalized();
+      double best = max_cos;
+      for (int c : t.vertex_edges.row(a)) {
+        if (c == e || t.is_boundary_edge(c)) continue;
+        const auto [x, y] = t.edge_vertices[c];
+        const double cos_c = along.dot((Vec3(V.row(x == a ? y : x)) - Vec3(V.row(a))).normalized());
+        if (cos_c < best) {
+          best = cos_c;
+          cont[e][k] = c;
+        }
+      }
+    }
+  }
+  return cont;
+}
+
 struct NormalField {
   const Topology& t;
   Positions m;                // data normals of this round
@@ -52,16 +79,67 @@ struct NormalField {
   Positions n, next;
   std::vector<double> eps;
   int threads;
+  std::vector<std::array<int, 2>> continuation;  // line_continuations of this round, or empty
+  std::vector<double> phi;                       // dihedral angles of the field n
 
-  void update_labels(double phi0, double s, bool binary) {
+  // Labels from the field's dihedral angles. `adaptive` labels use the cut-off h of 8.3 on
+  // the line-averaged angle and join isolated faces; fixed-threshold labels are binary on
+  // each edge's own angle (see NormalMrfOptions::phi0).
+  void update_labels(double phi0, double s, bool binary, bool connect_isolated) {
+    phi.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e) {
       const auto [f0, f1] = t.edge_faces[e];
       // A boundary edge has no face across to smooth with, and it is no ridge either: label 1
       // (phi_e = 0 on the border, thesis 6.3), so that --labels and --ridges do not report the
       // border as a feature.
-      const double phi = f1 < 0 ? 0.0 : angle_between(n.row(f0), n.row(f1));
-      eps[e] = f1 < 0 ? 1.0 : binary ? (phi > phi0 ? 0.0 : 1.0) : cutoff(phi, phi0, s);
+      phi[e] = f1 < 0 ? 0.0 : angle_between(n.row(f0), n.row(f1));
+    }
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int e = 0; e < t.num_edges; ++e) {
+      if (t.is_boundary_edge(e)) {
+        eps[e] = 1.0;
+      } else if (binary) {
+        eps[e] = phi[e] > phi0 ? 0.0 : 1.0;
+      } else {
+        eps[e] = cutoff(line_average(e), phi0, s);
+      }
+    }
+    if (connect_isolated && !binary) join_isolated_faces();
+  }
+
+  // The mean angle of e and the edges continuing it. On fandisk (sigma 0.1) a 22-degree
+  // crease edge read 4 degrees in the noisy field while its neighbours along the crease read
+  // 20-45: alone it was smoothed away, and the crease next to it grew to 76 degrees instead.
+  double line_average(int e) const {
+    if (continuation.empty()) return phi[e];
+    double sum = phi[e];
+    int count = 1;
+    for (int c : continuation[e])
+      if (c >= 0) {
+        sum += phi[c];
+        ++count;
+      }
+    return sum / count;
+  }
+
+  // A face with all three labels below 1/2 is smoothed with nothing and keeps its noisy
+  // normal; at a cube corner (sigma 0.1, seed 1) such a face pulled the corner vertex 0.4 l
+  // off. A real feature rarely cuts a single triangle out on all sides, so the edge to the
+  // neighbour nearest in normal is made smooth. Serial: a face reads labels another face
+  // may set, and the order must not depend on the thread count.
+  void join_isolated_faces() {
+    for (int f = 0; f < t.num_faces; ++f) {
+      int nearest = -1;
+      bool isolated = true;
+      for (int e : t.face_edges[f]) {
+        if (eps[e] >= 0.5) {
+          isolated = false;
+          break;
+        }
+        if (!t.is_boundary_edge(e) && (nearest < 0 || phi[e] < phi[nearest])) nearest = e;
+      }
+      if (isolated && nearest >= 0) eps[nearest] = 1.0;
     }
   }
 
@@ -190,11 +268,12 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
 
   NormalMrfResult r;
   Positions V = mesh.V, next;
-  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads};
+  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads, {}, {}};
   std::vector<double> work;
   std::vector<std::uint8_t> folded;
   for (int round = 1; round <= o.rounds; ++round) {
     field.m = face_normals(V, mesh.F);
+    if (o.line_support) field.continuation = line_continuations(t, V, o.line_straightness);
     double mean_area = 0;
     for (int f = 0; f < t.num_faces; ++f) {
       field.w[f] = triangle_area_normal(V.row(mesh.F(f, 0)), V.row(mesh.F(f, 1)), V.row(mesh.F(f, 2))).norm();
@@ -212,7 +291,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       // of denoising and labeling matters on noisy input).
       const bool fixed = o.phi0 && 2 * round > o.rounds;
       phi0 = fixed ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
-      field.update_labels(phi0, o.s, fixed);
+      field.update_labels(phi0, o.s, fixed, o.connect_isolated_faces);
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
     const Positions before = V;
