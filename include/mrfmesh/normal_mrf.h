@@ -41,6 +41,14 @@ struct NormalMrfOptions {
   /// A face whose three edges are all labelled ridges keeps only its own, noisy, normal; it
   /// is joined to the neighbour nearest in normal instead (adaptive labels only).
   bool connect_isolated_faces = true;
+  /// Smoothing the normals flattens curved parts (on fandisk, sigma 0.1, vertices in curved
+  /// regions ended 0.03 l on the concave side on average). After each round's smoothing the
+  /// residual (data - smoothed normals) is smoothed again with the same labels and added
+  /// back ("twicing"), on the faces where it stands out from the noise: gain
+  /// max(0, 1 - (bias_gate * median |r| / |r_f|)^2), times the smallest label of the face's
+  /// edges (no correction next to ridges, where it would sharpen noise into false ridges).
+  bool bias_correction = true;
+  double bias_gate = 2.0;  ///< multiple of the median smoothed residual below which nothing is added back
   /// Radians: a fixed feature threshold (Fig. 11.8's sharpness control), used in the second
   /// half of the rounds after the first half denoised with the adaptive threshold. Its labels
   /// are the thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off

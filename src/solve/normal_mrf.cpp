@@ -29,6 +29,7 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
           "phi0 must be in (0, 180) degrees");
   require(std::isfinite(o.line_straightness) && o.line_straightness > 0 && o.line_straightness <= std::numbers::pi,
           "the line straightness must be in (0, 180] degrees");
+  require(std::isfinite(o.bias_gate) && o.bias_gate >= 0, "the bias gate must be a finite number >= 0");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
@@ -140,6 +141,51 @@ struct NormalField {
         if (!t.is_boundary_edge(e) && (nearest < 0 || phi[e] < phi[nearest])) nearest = e;
       }
       if (isolated && nearest >= 0) eps[nearest] = 1.0;
+    }
+  }
+
+  // Twicing (Tukey) against the flattening of curved parts: the part of the residual
+  // d = m - n that survives the same smoothing again is the signal the smoothing removed
+  // (noise averages out, curvature does not); it is added back where it stands out from
+  // the median face, which lies in a flat or evenly curved part where smoothing is unbiased.
+  void restore_smoothing_bias(double gate, int sweeps, std::vector<double>& work) {
+    const Positions d = m - n;
+    Positions x = d, y(t.num_faces, 3);
+    for (int it = 0; it < sweeps; ++it) {
+      // Linear Jacobi sweep of (w + sum eps) x_f = w d_f + sum_g eps x_g: the smoothing of
+      // the normal field without the unit-length constraint (a residual is not a direction).
+#pragma omp parallel for schedule(static) num_threads(threads)
+      for (int f = 0; f < t.num_faces; ++f) {
+        Vec3 acc = w[f] * Vec3(d.row(f));
+        double weight = w[f];
+        for (int e : t.face_edges[f]) {
+          const auto [f0, f1] = t.edge_faces[e];
+          const int g = f0 == f ? f1 : f0;
+          if (g < 0) continue;
+          acc += eps[e] * Vec3(x.row(g));
+          weight += eps[e];
+        }
+        if (weight > 0) {
+          y.row(f) = (acc / weight).transpose();
+        } else {
+          y.row(f) = x.row(f);
+        }
+      }
+      x.swap(y);
+    }
+    work.resize(t.num_faces);
+    for (int f = 0; f < t.num_faces; ++f) work[f] = x.row(f).norm();
+    std::vector<double> sorted = work;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double floor = gate * sorted[sorted.size() / 2];
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int f = 0; f < t.num_faces; ++f) {
+      if (!(work[f] > floor)) continue;
+      double gain = 1 - (floor / work[f]) * (floor / work[f]);
+      double smallest = 1;
+      for (int e : t.face_edges[f]) smallest = std::min(smallest, eps[e]);
+      const Vec3 corrected = Vec3(n.row(f)) + gain * smallest * Vec3(x.row(f));
+      if (corrected.norm() > 0) n.row(f) = corrected.normalized().transpose();
     }
   }
 
@@ -294,6 +340,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       field.update_labels(phi0, o.s, fixed, o.connect_isolated_faces);
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
+    if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.label_updates * o.normal_iterations, work);
     const Positions before = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
       untangle_folds(t, mesh.F, field.n, movable, V, folded);
