@@ -24,7 +24,7 @@ struct NormalMrfOptions {
   int rounds = 10;              ///< outer rounds: normals from the current mesh, smoothed, vertices fitted
   int label_updates = 5;        ///< edge-label updates per round
   int normal_iterations = 5;    ///< Jacobi sweeps of the normal field per label update
-  int vertex_iterations = 5;    ///< vertex-update sweeps per round
+  int vertex_iterations = 6;    ///< vertex-update sweeps per round (docs/defaults.md)
   double lambda = 0.1;          ///< weight of the data term on the normals
   double alpha = 0.0;           ///< weight of the likelihood alpha |v0 - v|^2 (6.5) in the vertex fit
   double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
