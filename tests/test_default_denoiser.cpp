@@ -34,7 +34,9 @@ Outcome denoise(const Shape& s, double sigma, std::uint64_t seed, const NormalMr
 }
 }  // namespace
 
-// A smooth surface has no ridges: the default must not invent any (issue 5).
+// A smooth surface has no ridges: the default must not invent any (issue 5). Measured: 0
+// ridge labels at every sigma (also for noise seeds 1, 2, 3, 6, 7 and the 642-vertex sphere;
+// the 10242-vertex sphere at sigma 0.3 gets 0-5, docs/defaults.md).
 TEST(DefaultDenoiser, NoisySphereGetsNoRidges) {
   const Shape sphere = make_sphere(4);  // 2562 vertices, mean edge ~0.6 of radius 10
   for (double sigma : {0.1, 0.2, 0.3}) {
@@ -129,6 +131,31 @@ TEST(DefaultDenoiser, RejectsBadOptions) {
   o = {};
   o.pinned = {99};
   EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.bias_gate = -1;
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.line_straightness = 0;
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+}
+
+// The corner defect of the sigma 0.1 cube, noise seed 1: noise pushed the corner (5,5,-5)
+// 0.26 l out of one face, so a corner triangle's normal disagreed with all three
+// neighbours and, labelled off on every edge, kept its noisy normal; the fit pulled the
+// corner 0.3-0.4 l off. Joining such isolated faces to their nearest neighbour: mean distance
+// 0.0220 -> 0.0198 l, Hausdorff 0.44 -> 0.25 l.
+TEST(DefaultDenoiser, IsolatedFacesAreJoinedAtTheCubeCorner) {
+  const Shape cube = make_cube(10);
+  NormalMrfOptions without;
+  without.connect_isolated_faces = false;
+  const Outcome joined = denoise(cube, 0.1, 1), alone = denoise(cube, 0.1, 1, without);
+  const double l = joined.result_vs_clean.reference_mean_edge;
+  std::printf("cube 0.1 seed 1: mean %.4f l, Hausdorff %.3f l joined; %.4f l, %.3f l without\n",
+              joined.result_vs_clean.symmetric.mean / l, joined.result_vs_clean.symmetric.hausdorff / l,
+              alone.result_vs_clean.symmetric.mean / l, alone.result_vs_clean.symmetric.hausdorff / l);
+  EXPECT_LT(joined.result_vs_clean.symmetric.mean, 0.95 * alone.result_vs_clean.symmetric.mean);
+  EXPECT_LT(joined.result_vs_clean.symmetric.hausdorff, 0.8 * alone.result_vs_clean.symmetric.hausdorff);
+  EXPECT_EQ(*joined.result_vs_clean.flipped_faces, 0);
 }
 
 // The border of an open mesh is not a feature: only the ridge model's ridge is labeled.

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/distance.h"
@@ -65,7 +66,8 @@ TEST(Fandisk, CoupledModelBeatsPureQuadraticAndFindsTheRidges) {
 }
 
 // The default beats the best peer of bench/README.md (MeshLab Taubin: 6.6 deg, 0.065 l) by
-// far, in well under a second.
+// far, and the best published numbers of issue 5 for this case (1.62 deg / 0.025 l), in
+// well under a second. Measured: 1.34 deg, 0.0244 l, 0 flipped, recall 0.999.
 TEST(Fandisk, DefaultDenoiserIsCloseToTheCleanModel) {
   const Fandisk* f = fandisk();
   if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";
@@ -74,8 +76,33 @@ TEST(Fandisk, DefaultDenoiserIsCloseToTheCleanModel) {
   const RidgeScore s = score_ridges(to_edge_labels(f->topo, r.labels), f->truth);
   std::printf("fandisk 0.1 default: normal error %.2f deg, mean distance %.4f l, flipped %d, ridge recall %.3f\n",
               *c.normal_error_deg, c.symmetric.mean / c.reference_mean_edge, *c.flipped_faces, s.recall);
-  EXPECT_LT(*c.normal_error_deg, 2.0);
-  EXPECT_LT(c.symmetric.mean / c.reference_mean_edge, 0.04);
+  EXPECT_LT(*c.normal_error_deg, 1.62);
+  EXPECT_LT(c.symmetric.mean / c.reference_mean_edge, 0.025);
   EXPECT_EQ(*c.flipped_faces, 0);
   EXPECT_GT(s.recall, 0.9);
+}
+
+// The two label/normal refinements of the default each pay for themselves on fandisk (the
+// reasons in docs/defaults.md): without the line-averaged label angles 1.43 deg / 0.0254 l,
+// without the bias correction 1.51 deg / 0.0306 l, against 1.34 / 0.0244 with both.
+TEST(Fandisk, LineSupportAndBiasCorrectionEachHelp) {
+  const Fandisk* f = fandisk();
+  if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";
+  const auto run = [&](const NormalMrfOptions& o) {
+    const Comparison c = compare_meshes(f->clean, Mesh{smooth_normal_mrf(f->noisy, f->topo, o).V, f->clean.F});
+    return std::pair{*c.normal_error_deg, c.symmetric.mean / c.reference_mean_edge};
+  };
+  const auto both = run({});
+  NormalMrfOptions o;
+  o.line_support = false;
+  const auto no_line = run(o);
+  o = {};
+  o.bias_correction = false;
+  const auto no_bias = run(o);
+  std::printf("fandisk 0.1: default %.3f / %.4f, no line support %.3f / %.4f, no bias correction %.3f / %.4f\n",
+              both.first, both.second, no_line.first, no_line.second, no_bias.first, no_bias.second);
+  EXPECT_LT(both.first, no_line.first);
+  EXPECT_LT(both.second, no_line.second);
+  EXPECT_LT(both.first, no_bias.first);
+  EXPECT_LT(both.second, 0.9 * no_bias.second);
 }
