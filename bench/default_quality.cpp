@@ -1,6 +1,9 @@
 // The default denoiser on the six benchmark cases of issue 5 (cube and fandisk, sigma 0.1,
-// 0.2, 0.3), for several noise seeds, against the published reference numbers.
+// 0.2, 0.3), for several noise seeds, against the published reference numbers; then the
+// false ridges it labels on noisy spheres (642, 2562 and 10242 vertices, noise seed 5 as
+// in tests/test_default_denoiser.cpp), which a default must not invent.
 // Usage: default_quality FANDISK.off [seed ...]   (bench/quality.py runs the peers too)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -54,5 +57,17 @@ int main(int argc, char** argv) {
                   *r.flipped_faces, ms, c.target_nerr, c.target_mean, win ? "yes" : "no");
     }
   std::printf("beats both reference numbers in %d of %d runs\n", wins, runs);
+  std::printf("\nridge labels (< 0.5) on the noisy sphere, noise seed 5\n%8s %6s %6s %6s\n", "vertices", "0.1", "0.2", "0.3");
+  for (int levels : {3, 4, 5}) {
+    const Mesh sphere = make_sphere(levels).mesh;
+    std::printf("%8d", sphere.num_vertices());
+    for (double sigma : {0.1, 0.2, 0.3}) {
+      Mesh noisy = sphere;
+      noisy.V = add_gaussian_noise(sphere, sigma, 5);
+      const auto labels = smooth_normal_mrf(noisy, build_topology(noisy.F, noisy.num_vertices()), {}).labels;
+      std::printf(" %6d", static_cast<int>(std::count_if(labels.begin(), labels.end(), [](double e) { return e < 0.5; })));
+    }
+    std::printf("\n");
+  }
   return 0;
 }
