@@ -4,6 +4,8 @@
 //   perf_sweeps FANDISK.off [max_cube_n=408] [sweeps=20]   all tables
 //   perf_sweeps --mem N SWEEPS THREADS                       only SWEEPS vertex sweeps on make_cube(N)
 //                                                           (for /usr/bin/time -v), prints RSS stages
+//   perf_sweeps --vertex FANDISK.off [sweeps=20]             only the proposals/s table
+//   perf_sweeps --coupled FANDISK.off [reps=5]               only 100 coupled sweeps and the default
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -186,6 +188,28 @@ int mem_mode(int n, int sweeps, int threads) {
   return 0;
 }
 
+void vertex_table(const Mesh& fandisk, const Topology& ftopo, int sweeps) {
+  std::printf("## Vertex proposals per second (fandisk, noise 0.2 l, colored sweep, T = dummy-sweep T0)\n\n");
+  std::printf("| prior       | threads | ms/sweep | M proposals/s | per core | accepted |\n|---|---|---|---|---|---|\n");
+  for (Prior p : {Prior::Quadratic, Prior::Sqrt, Prior::Angle, Prior::Curvature, Prior::Thresholded})
+    for (int th : {1, 2}) {
+      const VertexTiming t = time_vertex(fandisk, ftopo, p, th, sweeps * 5);
+      const double rate = t.movable / t.seconds_per_sweep / 1e6;
+      std::printf("| %-11s | %7d | %8.3f | %13.2f | %8.2f | %8.3f |\n", prior_name(p), th, t.seconds_per_sweep * 1e3,
+                  rate, rate / th, t.accepted);
+    }
+}
+
+void end_to_end_table(const Mesh& fandisk, const Topology& ftopo, int reps) {
+  std::printf("## fandisk end to end (library calls, median of %d)\n\n| run | threads | seconds |\n|---|---|---|\n", reps);
+  for (int th : {1, 2}) {
+    set_edge_threads(th);
+    std::printf("| 100 coupled sweeps (--edges linear) | %d | %.4f |\n", th, time_coupled(fandisk, ftopo, th, reps));
+  }
+  for (int th : {1, 2})
+    std::printf("| default pipeline (normal-field) | %d | %.4f |\n", th, time_default(fandisk, ftopo, th, reps));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,20 +221,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: perf_sweeps FANDISK.off [max_cube_n] [sweeps] | --mem N SWEEPS THREADS\n");
     return 2;
   }
+  const std::string mode = argv[1];
+  if (mode == "--vertex" || mode == "--coupled") {
+    if (argc < 3) return 2;
+    const Mesh fandisk = noisy(read_mesh(argv[2]));
+    const Topology ftopo = build_topology(fandisk.F, fandisk.num_vertices());
+    const int n = argc > 3 ? std::atoi(argv[3]) : mode == "--vertex" ? 20 : 5;
+    if (mode == "--vertex") vertex_table(fandisk, ftopo, n);
+    else end_to_end_table(fandisk, ftopo, n);
+    return 0;
+  }
   const int max_n = argc > 2 ? std::atoi(argv[2]) : 408;
   const int sweeps = argc > 3 ? std::atoi(argv[3]) : 20;
   const Mesh fandisk = noisy(read_mesh(argv[1]));
   const Topology ftopo = build_topology(fandisk.F, fandisk.num_vertices());
 
-  std::printf("## Vertex proposals per second (fandisk, noise 0.2 l, colored sweep, T = dummy-sweep T0)\n\n");
-  std::printf("| prior       | threads | ms/sweep | M proposals/s | per core | accepted |\n|---|---|---|---|---|---|\n");
-  for (Prior p : {Prior::Quadratic, Prior::Sqrt, Prior::Angle, Prior::Curvature, Prior::Thresholded})
-    for (int th : {1, 2}) {
-      const VertexTiming t = time_vertex(fandisk, ftopo, p, th, sweeps * 5);
-      const double rate = t.movable / t.seconds_per_sweep / 1e6;
-      std::printf("| %-11s | %7d | %8.3f | %13.2f | %8.2f | %8.3f |\n", prior_name(p), th, t.seconds_per_sweep * 1e3,
-                  rate, rate / th, t.accepted);
-    }
+  vertex_table(fandisk, ftopo, sweeps);
   {
     std::printf("\nsynchronous sweep, quadratic:\n\n| threads | ms/sweep | M proposals/s |\n|---|---|---|\n");
     for (int th : {1, 2}) {
@@ -250,11 +276,7 @@ int main(int argc, char** argv) {
   }
   set_edge_threads(2);
 
-  std::printf("\n## fandisk end to end (library calls, median of 5)\n\n| run | threads | seconds |\n|---|---|---|\n");
-  for (int th : {1, 2}) {
-    set_edge_threads(th);
-    std::printf("| 100 coupled sweeps (--edges linear) | %d | %.4f |\n", th, time_coupled(fandisk, ftopo, th));
-  }
-  for (int th : {1, 2}) std::printf("| default pipeline (normal-field) | %d | %.4f |\n", th, time_default(fandisk, ftopo, th));
+  std::printf("\n");
+  end_to_end_table(fandisk, ftopo, 5);
   return 0;
 }

@@ -3,8 +3,9 @@
 // vertex normal (thesis 6.7.1). A profile of the vertex sweep (bench/README-perf.md) showed
 // half of the time in glibc's correctly rounded atan2 (~60 ns a call); this is the Cephes
 // atan rational approximation (relative error about 1e-16, a few ulp) after reducing
-// atan2(s, c), s >= 0, to atan of a ratio in [0, 1]. Used only where the angle is a weight
-// of a proposal direction; the energies keep angle_between() of geometry.h.
+// atan2(s, c), s >= 0, to atan of a ratio in [0, 1]. The proposals now use the cheaper
+// fast::atan2_nonneg of fast_math.h (2e-5 rad); this near-exact version is kept (and
+// tested) for uses that need full precision. The energies keep angle_between() of geometry.h.
 #include <cmath>
 #include <numbers>
 

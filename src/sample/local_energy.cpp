@@ -13,27 +13,56 @@ LocalEnergy::LocalEnergy(const Topology& topo, const Triangles& F, const Positio
   // Edge lengths and the endpoint opposite v are kept only for the priors that read lengths
   // (curvature, thresholded): 72 bytes per vertex less on a 1M-vertex mesh otherwise.
   uses_length_ = model::uses_length(prior_.prior);
-  stencil_slot_.resize(topo.vertex_stencil.indices.size());
-  if (uses_length_) stencil_other_.resize(topo.vertex_stencil.indices.size());
-  for (int v = 0; v < topo.num_vertices; ++v) {
-    const auto faces = topo.vertex_faces.row(v);
-    max_faces_ = std::max(max_faces_, static_cast<int>(faces.size()));
-    max_stencil_ = std::max(max_stencil_, topo.vertex_stencil.row_size(v));
-    for (int j = topo.vertex_stencil.offsets[v]; j < topo.vertex_stencil.offsets[v + 1]; ++j) {
-      const int e = topo.vertex_stencil.indices[j];
-      for (int side = 0; side < 2; ++side) {
-        const int f = topo.edge_faces[e][side];
-        const auto it = std::find(faces.begin(), faces.end(), f);
-        stencil_slot_[j][side] = (f >= 0 && it != faces.end()) ? static_cast<int>(it - faces.begin()) : -1;
-      }
-      const auto [a, b] = topo.edge_vertices[e];
-      if (uses_length_) stencil_other_[j] = a == v ? b : b == v ? a : -1;
-    }
-  }
+  build_stencils();
   face_normal_.resize(topo.num_faces);
   face_area2_.resize(topo.num_faces);
   if (uses_length_) edge_length_.resize(topo.num_edges);
   edge_potential_.resize(topo.num_edges);
+}
+
+void LocalEnergy::build_stencils() {
+  const Topology& topo = topo_;
+  ring_.resize(topo.vertex_faces.indices.size());
+  stencil_begin_.assign(topo.num_vertices + 1, 0);
+  inner_end_.assign(topo.num_vertices, 0);
+  stencil_.clear();
+  stencil_.reserve(topo.vertex_stencil.indices.size());
+  std::vector<StencilEdge> outer;
+  for (int v = 0; v < topo.num_vertices; ++v) {
+    const auto faces = topo.vertex_faces.row(v);
+    max_faces_ = std::max(max_faces_, static_cast<int>(faces.size()));
+    max_stencil_ = std::max(max_stencil_, topo.vertex_stencil.row_size(v));
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const int f = faces[i];
+      const int k = F_(f, 0) == v ? 0 : F_(f, 1) == v ? 1 : 2;
+      ring_[topo.vertex_faces.offsets[v] + i] = {f, F_(f, (k + 1) % 3), F_(f, (k + 2) % 3)};
+    }
+    auto slot_of = [&](int f) {
+      const auto it = std::find(faces.begin(), faces.end(), f);
+      return (f >= 0 && it != faces.end()) ? static_cast<int>(it - faces.begin()) : -1;
+    };
+    stencil_begin_[v] = static_cast<int>(stencil_.size());
+    outer.clear();
+    for (int e : topo.vertex_stencil.row(v)) {
+      const auto [f0, f1] = topo.edge_faces[e];
+      if (f1 < 0 || topo.is_boundary_edge(e)) continue;  // no smoothness potential on the border (6.3)
+      const int s0 = slot_of(f0), s1 = slot_of(f1);
+      if (s0 >= 0 && s1 >= 0) {
+        stencil_.push_back({e, s0, s1});
+        if (uses_length_) {
+          const auto [a, b] = topo.edge_vertices[e];
+          stencil_far_.resize(stencil_.size());
+          stencil_far_.back() = a == v ? b : a;
+        }
+      } else if (s0 >= 0 || s1 >= 0) {
+        outer.push_back(s0 >= 0 ? StencilEdge{e, s0, f1} : StencilEdge{e, s1, f0});
+      }
+    }
+    inner_end_[v] = static_cast<int>(stencil_.size());
+    stencil_.insert(stencil_.end(), outer.begin(), outer.end());
+  }
+  stencil_begin_[topo.num_vertices] = static_cast<int>(stencil_.size());
+  stencil_.shrink_to_fit();
 }
 
 void LocalEnergy::set_weights(std::vector<double> eps) { eps_ = std::move(eps); }
@@ -79,36 +108,32 @@ inline double potential_of(const PriorParams& prior, const Vec3& n1, const Vec3&
 template <Prior P>
 double LocalEnergy::delta_for(int v, const Vec3& p, const Positions& V, Scratch& s) const {
   constexpr bool kLength = P == Prior::Curvature || P == Prior::Thresholded;  // model::uses_length
-  const auto faces = topo_.vertex_faces.row(v);
-  for (size_t i = 0; i < faces.size(); ++i) {
-    const int f = faces[i];
-    auto corner = [&](int k) -> Vec3 { return F_(f, k) == v ? p : Vec3(V.row(F_(f, k))); };
-    // triangle_unit_normal(), keeping the length for the proposal's corner angles.
-    const Vec3 n = triangle_area_normal(corner(0), corner(1), corner(2));
+  // New normals of the ring faces. n * (1 / len) instead of n / len (triangle_unit_normal):
+  // one division instead of three; the values differ in the last bit at most.
+  const auto ring = this->ring(v);
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    const Vec3 n = (Vec3(V.row(ring[i].a)) - p).cross(Vec3(V.row(ring[i].b)) - p);
     const double len = n.norm();
     s.areas[i] = len;
-    s.normals[i] = len > 0 ? Vec3(n / len) : Vec3::Zero();
+    s.normals[i] = len > 0 ? Vec3(n * (1.0 / len)) : Vec3::Zero();
   }
   double d = 0;
-  const int first = topo_.vertex_stencil.offsets[v];
-  const auto stencil = topo_.vertex_stencil.row(v);
-  for (size_t j = 0; j < stencil.size(); ++j) {
-    const int e = stencil[j];
+  const int first = stencil_begin_[v], inner_end = inner_end_[v], last = stencil_begin_[v + 1];
+  for (int j = first; j < inner_end; ++j) {  // incident edges: both normals new
+    const StencilEdge& t = stencil_[j];
     double length = 0;
-    if constexpr (kLength) {
-      const int other = stencil_other_[first + j];
-      length = s.lengths[j] = other >= 0 ? (p - Vec3(V.row(other))).norm() : edge_length_[e];
-    }
-    const auto [f0, f1] = topo_.edge_faces[e];
-    if (f1 < 0 || topo_.is_boundary_edge(e)) {  // no smoothness potential on the border (6.3)
-      s.potentials[j] = 0.0;
-      continue;
-    }
-    const auto [s0, s1] = stencil_slot_[first + j];
-    const Vec3& n1 = s0 >= 0 ? s.normals[s0] : face_normal_[f0];
-    const Vec3& n2 = s1 >= 0 ? s.normals[s1] : face_normal_[f1];
-    s.potentials[j] = potential_of<P>(prior_, n1, n2, length);
-    d += eps_[e] * (s.potentials[j] - edge_potential_[e]);
+    if constexpr (kLength) length = s.lengths[j - first] = (p - Vec3(V.row(stencil_far_[j]))).norm();
+    const double f = potential_of<P>(prior_, s.normals[t.slot], s.normals[t.other], length);
+    s.potentials[j - first] = f;
+    d += eps_[t.e] * (f - edge_potential_[t.e]);
+  }
+  for (int j = inner_end; j < last; ++j) {  // opposite edges: one new normal, same length
+    const StencilEdge& t = stencil_[j];
+    double length = 0;
+    if constexpr (kLength) length = edge_length_[t.e];
+    const double f = potential_of<P>(prior_, s.normals[t.slot], face_normal_[t.other], length);
+    s.potentials[j - first] = f;
+    d += eps_[t.e] * (f - edge_potential_[t.e]);
   }
   const Vec3 v0 = V0_.row(v);
   return d + model::likelihood(alpha_, v0, p) - model::likelihood(alpha_, v0, V.row(v));
@@ -127,16 +152,15 @@ double LocalEnergy::delta(int v, const Vec3& p, const Positions& V, Scratch& s) 
 
 void LocalEnergy::commit(int v, const Vec3& p, Positions& V, const Scratch& s) {
   V.row(v) = p.transpose();
-  const auto faces = topo_.vertex_faces.row(v);
-  for (size_t i = 0; i < faces.size(); ++i) {
-    face_normal_[faces[i]] = s.normals[i];
-    face_area2_[faces[i]] = s.areas[i];
+  const auto ring = this->ring(v);
+  for (std::size_t i = 0; i < ring.size(); ++i) {
+    face_normal_[ring[i].f] = s.normals[i];
+    face_area2_[ring[i].f] = s.areas[i];
   }
-  const auto stencil = topo_.vertex_stencil.row(v);
-  for (size_t j = 0; j < stencil.size(); ++j) {
-    if (uses_length_) edge_length_[stencil[j]] = s.lengths[j];  // else never read
-    edge_potential_[stencil[j]] = s.potentials[j];
-  }
+  const int first = stencil_begin_[v], inner_end = inner_end_[v], last = stencil_begin_[v + 1];
+  for (int j = first; j < last; ++j) edge_potential_[stencil_[j].e] = s.potentials[j - first];
+  if (uses_length_)  // else never read
+    for (int j = first; j < inner_end; ++j) edge_length_[stencil_[j].e] = s.lengths[j - first];
 }
 
 EnergyTerms LocalEnergy::cached_energy(const Positions& V) const {

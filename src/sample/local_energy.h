@@ -3,6 +3,7 @@
 // when one vertex moves, from cached face normals, edge lengths and edge potentials, touching
 // only the vertex's faces and its stencil edges (incident and opposite).
 
+#include <span>
 #include <vector>
 
 #include "mrfmesh/smooth.h"
@@ -14,7 +15,21 @@ struct Scratch {
   std::vector<Vec3> normals;        ///< new unit normals of the vertex's faces
   std::vector<double> areas;        ///< new |area normal| (twice the area) of the vertex's faces
   std::vector<double> potentials;   ///< new potentials of the vertex's stencil edges
-  std::vector<double> lengths;      ///< new lengths of the vertex's stencil edges
+  std::vector<double> lengths;      ///< new lengths of the vertex's inner stencil edges
+};
+
+/// Face f of a vertex's ring with its other two corners in orientation order: the face's
+/// area normal is (V[a] - v) x (V[b] - v). Parallel to Topology::vertex_faces.
+struct RingFace {
+  int f, a, b;
+};
+
+/// A stencil edge of a vertex whose potential can change when the vertex moves. Inner edges
+/// (incident to v) have both faces in v's ring: local slots `slot` and `other`. Outer edges
+/// (opposite v) have one: local slot `slot` and the cached face `other`. Border edges and
+/// edges with no face in the ring carry no changing potential and are left out.
+struct StencilEdge {
+  int e, slot, other;
 };
 
 class LocalEnergy {
@@ -34,6 +49,12 @@ class LocalEnergy {
 
   Scratch make_scratch() const;
 
+  /// The faces around v, parallel to topology().vertex_faces.row(v) (proposal.cpp).
+  std::span<const RingFace> ring(int v) const {
+    const auto& o = topo_.vertex_faces.offsets;
+    return {ring_.data() + o[v], static_cast<std::size_t>(o[v + 1] - o[v])};
+  }
+
   const Vec3& face_normal(int f) const { return face_normal_[f]; }
   /// |(b - a) x (c - a)| of face f: twice its area, also |cross| of every corner (proposal.cpp).
   double face_area2(int f) const { return face_area2_[f]; }
@@ -47,6 +68,7 @@ class LocalEnergy {
 
  private:
   double potential(int e, const Vec3& n1, const Vec3& n2, double length) const;
+  void build_stencils();
   template <Prior P>
   double delta_for(int v, const Vec3& p, const Positions& V, Scratch& s) const;
 
@@ -62,11 +84,15 @@ class LocalEnergy {
   bool uses_length_ = true;  ///< the prior reads edge lengths (else edge_length_ is not kept)
   std::vector<double> edge_length_;
   std::vector<double> edge_potential_;  ///< f(e), unweighted
-  // Per stencil entry of vertex_stencil: local slot (in vertex_faces.row(v)) of the edge's
-  // face 0 and face 1, or -1 when that face does not contain v; the endpoint opposite v on
-  // an incident edge, or -1 for an opposite edge. Precomputed so delta() does no searching.
-  std::vector<std::array<int, 2>> stencil_slot_;
-  std::vector<int> stencil_other_;
+  // Per-vertex stencil data, precomputed contiguously so that delta() reads one array and
+  // neither searches nor branches on the border (bench/README.md, profile): the ring faces,
+  // then v's inner stencil edges [stencil_begin_[v], inner_end_[v]) and its outer ones
+  // [inner_end_[v], stencil_begin_[v + 1]); for the length priors the endpoint of each inner
+  // edge opposite v (parallel to stencil_, unused entries for outer edges).
+  std::vector<RingFace> ring_;
+  std::vector<StencilEdge> stencil_;
+  std::vector<int> stencil_begin_, inner_end_;
+  std::vector<int> stencil_far_;
   int max_faces_ = 0, max_stencil_ = 0;
 };
 

@@ -1,7 +1,7 @@
 #include "sample/proposal.h"
 
 #include "mrfmesh/geometry.h"
-#include "sample/fast_angle.h"
+#include "sample/fast_math.h"
 
 namespace mrfmesh::sample {
 namespace {
@@ -9,33 +9,31 @@ namespace {
 // Any unit vector orthogonal to the unit vector n (for the tangent plane of the proposal).
 Vec3 orthogonal(const Vec3& n) {
   const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
-  return n.cross(a).normalized();
+  const Vec3 t = n.cross(a);
+  return t * (1.0 / t.norm());  // |n x a| >= sqrt(1 - 0.81) for a unit n
 }
 
-// Corner angle phi_f at v of face f: atan2(|a x b|, a.b) with a, b the edges from v, where
-// |a x b| is the face's cached |area normal| (the same at every corner).
-double corner_at(const LocalEnergy& energy, const Positions& V, int f, int v) {
-  const Triangles& F = energy.faces();
-  const int k = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
-  static constexpr int next[3] = {1, 2, 0}, prev[3] = {2, 0, 1};
-  const Vec3 p = V.row(v);
-  const Vec3 a = Vec3(V.row(F(f, next[k]))) - p, b = Vec3(V.row(F(f, prev[k]))) - p;
-  return atan2_nonneg(energy.face_area2(f), a.dot(b));
+// Corner angle phi_f at v of ring face r: atan2(|a x b|, a.b) with a, b the edges from v,
+// where |a x b| is the face's cached |area normal| (the same at every corner). The cheap
+// atan2 of fast_math.h (2e-5 rad): the angle is only a weight of the proposal direction.
+double corner_at(const LocalEnergy& energy, const Positions& V, const RingFace& r, const Vec3& p) {
+  const Vec3 a = Vec3(V.row(r.a)) - p, b = Vec3(V.row(r.b)) - p;
+  return fast::atan2_nonneg(energy.face_area2(r.f), a.dot(b));
 }
 
 }  // namespace
 
 Vec3 vertex_normal(const LocalEnergy& energy, const Positions& V, int v) {
+  const Vec3 p = V.row(v);
   Vec3 n = Vec3::Zero();
-  for (int f : energy.topology().vertex_faces.row(v)) n += corner_at(energy, V, f, v) * energy.face_normal(f);
+  for (const RingFace& r : energy.ring(v)) n += corner_at(energy, V, r, p) * energy.face_normal(r.f);
   const double len = n.norm();
-  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+  return len > 0 ? Vec3(n * (1.0 / len)) : Vec3::Zero();
 }
 
-Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions& V, int v, const RandomStream& rng,
-             std::uint64_t sweep) {
+Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions& V, int v,
+             const std::array<double, 4>& z, const RandomStream& rng, std::uint64_t sweep) {
   const Vec3 here = V.row(v);
-  const auto z = rng.normals(sweep, static_cast<std::uint64_t>(v));
   switch (p.kind) {
     case Proposal::Normal: {
       const Vec3 n = vertex_normal(energy, V, v);
@@ -49,10 +47,10 @@ Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions
       double weight = 0;
       int i = 0;
       std::array<double, 4> zf{};
-      for (int f : energy.topology().vertex_faces.row(v)) {
+      for (const RingFace& r : energy.ring(v)) {
         if (i % 4 == 0) zf = rng.normals(sweep, static_cast<std::uint64_t>(v), 1 + i / 4);
-        const double phi = corner_at(energy, V, f, v);
-        s += zf[i % 4] * phi * energy.face_normal(f);
+        const double phi = corner_at(energy, V, r, here);
+        s += zf[i % 4] * phi * energy.face_normal(r.f);
         weight += phi;
         ++i;
       }

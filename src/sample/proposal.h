@@ -1,6 +1,7 @@
 #pragma once
 // Candidate positions for the Metropolis sampler (thesis 6.7.1, Figs. 6.7 and 6.8).
 
+#include <array>
 #include <cstdint>
 
 #include "mrfmesh/smooth.h"
@@ -20,8 +21,10 @@ struct ProposalParams {
 /// sum_f phi_f n_f normalised; zero when it vanishes.
 Vec3 vertex_normal(const LocalEnergy& energy, const Positions& V, int v);
 
-/// Draws v' for vertex v in sweep `sweep`: a pure function of (seed, sweep, v) and the state.
-Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions& V, int v, const RandomStream& rng,
-             std::uint64_t sweep);
+/// Draws v' for vertex v in sweep `sweep` from the standard normals `z` of
+/// RandomStream::proposal_numbers(sweep, v) (the face proposal draws more from `rng`): a pure
+/// function of (seed, sweep, v) and the state.
+Vec3 propose(const ProposalParams& p, const LocalEnergy& energy, const Positions& V, int v,
+             const std::array<double, 4>& z, const RandomStream& rng, std::uint64_t sweep);
 
 }  // namespace mrfmesh::sample

@@ -11,7 +11,15 @@
 #include <cstdint>
 #include <numbers>
 
+#include "sample/fast_math.h"
+
 namespace mrfmesh {
+
+/// Everything one vertex proposal and its acceptance test draw (thesis 6.7.1, 4.1).
+struct ProposalNumbers {
+  std::array<double, 4> z;  ///< standard normals (Box-Muller on 32-bit uniforms, fast log/sincos)
+  double u;                 ///< uniform in (0, 1) for the Metropolis test, 53-bit resolution
+};
 
 /// What a stream is used for; distinct purposes never share numbers.
 enum class Purpose : std::uint64_t {
@@ -47,6 +55,28 @@ class RandomStream {
       z[i + 1] = r * std::sin(t);
     }
     return z;
+  }
+
+  /// The numbers of one vertex proposal from a single Philox call: lanes 0 and 1 split into
+  /// four 32-bit uniforms for two Box-Muller pairs, lane 2 is the acceptance uniform. The
+  /// transcendental functions are the cheap ones of fast_math.h (errors ~1e-9, irrelevant
+  /// for a proposal; thesis App. A); the profile had Philox, log and sincos at ~25% of a
+  /// quadratic proposal with normals() and a separate acceptance draw.
+  ProposalNumbers proposal_numbers(std::uint64_t sweep, std::uint64_t site) const {
+    const r123::Philox4x64::ctr_type ctr = {{site, sweep, 0, 0}};
+    const auto bits = r123::Philox4x64()(ctr, key_);
+    ProposalNumbers n;
+    for (int i = 0; i < 2; ++i) {
+      const double u1 = (static_cast<double>(bits[i] >> 32) + 0.5) * 0x1p-32;  // in (0, 1): log finite
+      const double u2 = static_cast<double>(bits[i] & 0xffffffffULL) * 0x1p-32;
+      const double r = std::sqrt(-2.0 * sample::fast::log(u1));
+      double c, s;
+      sample::fast::sincos_2pi(u2, c, s);
+      n.z[2 * i] = r * c;
+      n.z[2 * i + 1] = r * s;
+    }
+    n.u = (static_cast<double>(bits[2] >> 11) + 0.5) * 0x1p-53;
+    return n;
   }
 
  private:

@@ -9,26 +9,34 @@
 
 namespace mrfmesh::sample {
 
+// One proposal and Metropolis test at v against the current state; the numbers of both come
+// from one Philox call keyed by (sweep, v) (RandomStream::proposal_numbers).
+int VertexSampler::try_move(int v, std::uint64_t sweep, double T, Scratch& s) {
+  if (!movable[v]) return 0;
+  const ProposalNumbers r = proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(v));
+  const Vec3 p = propose(proposal, energy, V, v, r.z, proposal_rng, sweep);
+  if (!metropolis_accept(energy.delta(v, p, V, s), T, r.u)) return 0;
+  energy.commit(v, p, V, s);
+  return 1;
+}
+
 int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
-  std::vector<int>& order = color_order;
-  shuffle_color_order(order, colors.rows(), order_rng, sweep, 0);
+  shuffle_color_order(color_order, colors.rows(), order_rng, sweep, 0);
   int accepted = 0;
-  for (int c : order) {
-    const auto members = colors.row(c);
-    const int n = static_cast<int>(members.size());
-    // Vertices of one colour have disjoint stencils: their deltas and commits touch disjoint
-    // caches, so they run in parallel and give the same result for any number of threads.
-#pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > 256)
-    for (int i = 0; i < n; ++i) {
-      const int v = members[i];
-      if (!movable[v]) continue;
-      Scratch& s = scratch[thread_index()];
-      const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
-      const double dU = energy.delta(v, p, V, s);
-      if (metropolis_accept_lazy(dU, T, [&] { return accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0]; })) {
-        energy.commit(v, p, V, s);
-        ++accepted;
-      }
+  // One parallel region per sweep and a work-shared loop per colour class: the barrier at
+  // the end of each `omp for` keeps the classes in order, without starting a region per
+  // class. Vertices of one colour have disjoint stencils: their deltas and commits touch
+  // disjoint caches, so the static split gives the same result for any number of threads.
+  // Small classes are not worth a barrier: serial below 256 vertices per class on average.
+  const bool parallel = threads > 1 && colors.indices.size() > 256 * static_cast<std::size_t>(colors.rows());
+#pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
+  {
+    Scratch& s = scratch[thread_index()];
+    for (int c : color_order) {
+      const auto members = colors.row(c);
+      const int n = static_cast<int>(members.size());
+#pragma omp for schedule(static)
+      for (int i = 0; i < n; ++i) accepted += try_move(members[i], sweep, T, s);
     }
   }
   return accepted;
@@ -42,9 +50,9 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& n
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
     Scratch& s = scratch[thread_index()];
-    const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
-    const double dU = energy.delta(v, p, V, s);
-    if (metropolis_accept_lazy(dU, T, [&] { return accept_rng.uniforms(sweep, static_cast<std::uint64_t>(v))[0]; })) {
+    const ProposalNumbers r = proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(v));
+    const Vec3 p = propose(proposal, energy, V, v, r.z, proposal_rng, sweep);
+    if (metropolis_accept(energy.delta(v, p, V, s), T, r.u)) {
       next.row(v) = p.transpose();
       ++accepted;
     }
@@ -61,7 +69,8 @@ double VertexSampler::max_dummy_increase(std::uint64_t sweep) {
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
     Scratch& s = scratch[thread_index()];
-    const Vec3 p = propose(proposal, energy, V, v, proposal_rng, sweep);
+    const ProposalNumbers r = proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(v));
+    const Vec3 p = propose(proposal, energy, V, v, r.z, proposal_rng, sweep);
     worst = std::max(worst, energy.delta(v, p, V, s));
   }
   return worst;

@@ -15,7 +15,7 @@ struct VertexSampler {
   Positions& V;
   ProposalParams proposal;
   RandomStream proposal_rng;
-  RandomStream accept_rng;
+  RandomStream accept_rng;   ///< not drawn from: proposal_numbers() also gives the acceptance uniform
   RandomStream order_rng;
   const Csr& colors;                   ///< colour classes (coloring.h); used by the coloured sweep
   const std::vector<std::uint8_t>& movable;  ///< 1 for vertices that may move
@@ -35,6 +35,9 @@ struct VertexSampler {
   /// Largest energy increase over one proposal per movable vertex against the current state
   /// (the dummy sweep of thesis 6.7.2); the state is not changed.
   double max_dummy_increase(std::uint64_t sweep);
+
+  /// One Metropolis update of vertex v in sweep `sweep`; 1 when the move was accepted.
+  int try_move(int v, std::uint64_t sweep, double T, Scratch& s);
 };
 
 }  // namespace mrfmesh::sample
