@@ -8,7 +8,10 @@
 //   U_N = lambda sum_f (a_f / mean a) |n_f - m_f|^2 + sum_e eps_e |n_f - n_g|^2
 // (the quadratic prior f2 of 6.4.1 with the data term of 6.5 moved to the normals), with
 // eps_e = h(phi_e) the cut-off labels of thesis 8.3 on the current normals, and phi_0 set
-// from the data (a multiple of the median dihedral angle: the noise level).
+// from the data (a multiple of the median dihedral angle: the noise level). Three
+// refinements, each with its option below and its measurement in docs/defaults.md: labels
+// read angles averaged along feature lines, faces cut off on all sides are joined to a
+// neighbour, and the flattening of curved parts by the smoothing is added back (twicing).
 
 #include <optional>
 #include <vector>
@@ -61,7 +64,7 @@ struct NormalMrfOptions {
 struct NormalMrfRound {
   int round = 0;
   double phi0 = 0;               ///< radians, the threshold of the last label update
-  double normal_energy = 0;      ///< U_N after the round's normal smoothing
+  double normal_energy = 0;      ///< U_N after the round's normal smoothing (and bias correction)
   int ridge_edges = 0;           ///< edges with label < 0.5
   double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
 };
