@@ -143,7 +143,7 @@ TEST(DefaultDenoiser, RejectsBadOptions) {
 // 0.26 l out of one face, so a corner triangle's normal disagreed with all three
 // neighbours and, labelled off on every edge, kept its noisy normal; the fit pulled the
 // corner 0.3-0.4 l off. Joining such isolated faces to their nearest neighbour: mean distance
-// 0.0220 -> 0.0198 l, Hausdorff 0.44 -> 0.25 l.
+// 0.0221 -> 0.0199 l, Hausdorff 0.45 -> 0.25 l.
 TEST(DefaultDenoiser, IsolatedFacesAreJoinedAtTheCubeCorner) {
   const Shape cube = make_cube(10);
   NormalMrfOptions without;

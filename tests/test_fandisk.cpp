@@ -67,7 +67,7 @@ TEST(Fandisk, CoupledModelBeatsPureQuadraticAndFindsTheRidges) {
 
 // The default beats the best peer of bench/README.md (MeshLab Taubin: 6.6 deg, 0.065 l) by
 // far, and the best published numbers of issue 5 for this case (1.62 deg / 0.025 l), in
-// well under a second. Measured: 1.34 deg, 0.0244 l, 0 flipped, recall 0.999.
+// well under a second. Measured: 1.29 deg, 0.0222 l, 0 flipped, recall 0.999.
 TEST(Fandisk, DefaultDenoiserIsCloseToTheCleanModel) {
   const Fandisk* f = fandisk();
   if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";
@@ -83,8 +83,8 @@ TEST(Fandisk, DefaultDenoiserIsCloseToTheCleanModel) {
 }
 
 // The two label/normal refinements of the default each pay for themselves on fandisk (the
-// reasons in docs/defaults.md): without the line-averaged label angles 1.43 deg / 0.0254 l,
-// without the bias correction 1.51 deg / 0.0306 l, against 1.34 / 0.0244 with both.
+// reasons in docs/defaults.md): without the line-averaged label angles 1.36 deg / 0.0233 l,
+// without the bias correction 1.51 deg / 0.0306 l, against 1.29 / 0.0222 with both.
 TEST(Fandisk, LineSupportAndBiasCorrectionEachHelp) {
   const Fandisk* f = fandisk();
   if (!f) GTEST_SKIP() << "fandisk not installed (" << MRFMESH_FANDISK << ")";

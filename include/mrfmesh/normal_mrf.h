@@ -48,10 +48,15 @@ struct NormalMrfOptions {
   /// regions ended 0.03 l on the concave side on average). After each round's smoothing the
   /// residual (data - smoothed normals) is smoothed again with the same labels and added
   /// back ("twicing"), on the faces where it stands out from the noise: gain
-  /// max(0, 1 - (bias_gate * median |r| / |r_f|)^2), times the smallest label of the face's
+  /// bias_gain max(0, 1 - (bias_gate * median |r| / |r_f|)^2), times the smallest label of the face's
   /// edges (no correction next to ridges, where it would sharpen noise into false ridges).
   bool bias_correction = true;
   double bias_gate = 2.0;  ///< multiple of the median smoothed residual below which nothing is added back
+  /// Scale of the residual added back: one smoothing S of the residual (I - S) m returns
+  /// S (I - S) m, less than the (I - S) m the smoothing removed, so a gain above 1 stands for
+  /// further twicing passes (docs/defaults.md: 1 -> 1.5 brought fandisk 0.1 from 0.0244-0.0262 l
+  /// to 0.0219-0.0237 l).
+  double bias_gain = 1.5;
   /// Radians: a fixed feature threshold (Fig. 11.8's sharpness control), used in the second
   /// half of the rounds after the first half denoised with the adaptive threshold. Its labels
   /// are the thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off

@@ -30,6 +30,7 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   require(std::isfinite(o.line_straightness) && o.line_straightness > 0 && o.line_straightness <= std::numbers::pi,
           "the line straightness must be in (0, 180] degrees");
   require(std::isfinite(o.bias_gate) && o.bias_gate >= 0, "the bias gate must be a finite number >= 0");
+  require(std::isfinite(o.bias_gain) && o.bias_gain >= 0, "the bias gain must be a finite number >= 0");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
@@ -148,7 +149,7 @@ struct NormalField {
   // d = m - n that survives the same smoothing again is the signal the smoothing removed
   // (noise averages out, curvature does not); it is added back where it stands out from
   // the median face, which lies in a flat or evenly curved part where smoothing is unbiased.
-  void restore_smoothing_bias(double gate, int sweeps, std::vector<double>& work) {
+  void restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work) {
     const Positions d = m - n;
     Positions x = d, y(t.num_faces, 3);
     for (int it = 0; it < sweeps; ++it) {
@@ -181,7 +182,7 @@ struct NormalField {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
       if (!(work[f] > floor)) continue;
-      double gain = 1 - (floor / work[f]) * (floor / work[f]);
+      double gain = scale * (1 - (floor / work[f]) * (floor / work[f]));
       double smallest = 1;
       for (int e : t.face_edges[f]) smallest = std::min(smallest, eps[e]);
       const Vec3 corrected = Vec3(n.row(f)) + gain * smallest * Vec3(x.row(f));
@@ -340,7 +341,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       field.update_labels(phi0, o.s, fixed, o.connect_isolated_faces);
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
-    if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.label_updates * o.normal_iterations, work);
+    if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.bias_gain, o.label_updates * o.normal_iterations, work);
     const Positions before = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
       untangle_folds(t, mesh.F, field.n, movable, V, folded);
