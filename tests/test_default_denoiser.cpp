@@ -137,6 +137,9 @@ TEST(DefaultDenoiser, RejectsBadOptions) {
   o = {};
   o.line_straightness = 0;
   EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
+  o = {};
+  o.bias_gain = std::nan("");
+  EXPECT_THROW(smooth_normal_mrf(cube.mesh, t, o), UsageError);
 }
 
 // The corner defect of the sigma 0.1 cube, noise seed 1: noise pushed the corner (5,5,-5)
