@@ -7,6 +7,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "sample/fast_math.h"
 #include "sample/metropolis.h"
 #include "sample/threads.h"
 
@@ -20,47 +21,71 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
       model_(model),
       sharp_(topo.num_edges, {0.0, 1.0}),
       theta_(topo.edge_neighbors.indices.size(), 0.0),
-      mirror_(topo.edge_neighbors.indices.size(), -1) {
+      mirror_(topo.edge_neighbors.indices.size(), -1),
+      sharp_change_(topo.num_edges, 0.0) {
   const Csr& nb = topo.edge_neighbors;
   for (int e = 0; e < topo.num_edges; ++e)
     for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
       const int n = nb.indices[k];
       for (int j = nb.offsets[n]; j < nb.offsets[n + 1]; ++j)
         if (nb.indices[j] == e) mirror_[k] = j;
+      if (n < e) continue;
+      // The shared vertex v, e's other end p and the neighbour's other end q.
+      const auto [a, b] = topo.edge_vertices[e];
+      const auto [c, d] = topo.edge_vertices[n];
+      const bool at_a = c == a || d == a;
+      const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
+      pairs_.push_back({k, e, n, p, v, q});
     }
+  support_change_.assign(pairs_.size(), 0.0);
 }
 
-void EdgeField::set_geometry(const Positions& V) {
-  const Csr& nb = topo_.edge_neighbors;
+EdgeEnergy EdgeField::set_geometry(const Positions& V) {
   const int nv = static_cast<int>(V.rows());
   const bool incremental = last_V_.rows() == nv && nv == topo_.num_vertices;
   moved_.resize(nv);
-#pragma omp parallel for schedule(static) if (nv > 4096)
-  for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
-  // Every edge writes its own phi/h and the theta of its pairs with larger neighbours (in
-  // both rows): disjoint writes, so the loop runs in parallel with a thread-independent result.
-#pragma omp parallel for schedule(static) if (topo_.num_edges > 2048)
-  for (int e = 0; e < topo_.num_edges; ++e) {
-    const auto [a, b] = topo_.edge_vertices[e];
-    const bool boundary = topo_.is_boundary_edge(e);
-    const auto [v1, v4] = topo_.edge_opposite[e];
-    if (moved_[a] || moved_[b] || (!boundary && (moved_[v1] || moved_[v4]))) {
-      double phi = 0;  // boundary edges are flat (thesis 6.3)
-      if (!boundary) phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
-      sharp_[e] = {phi, model::cutoff_h(phi, model_.phi0, model_.s)};
+  const EdgeModel& m = model_;
+  // Three parallel loops with disjoint writes (a vertex flag, an edge's phi/h, a pair's theta
+  // in both rows), so the result does not depend on the thread count. Each recomputed value
+  // also stores its energy change under the current labels; the changes are summed serially
+  // in a fixed order below, so that the energy can be updated without a full evaluation.
+#pragma omp parallel if (topo_.num_edges > 2048)
+  {
+#pragma omp for schedule(static)
+    for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
+#pragma omp for schedule(static) nowait
+    for (int e = 0; e < topo_.num_edges; ++e) {
+      const auto [a, b] = topo_.edge_vertices[e];
+      const bool boundary = topo_.is_boundary_edge(e);
+      const auto [v1, v4] = topo_.edge_opposite[e];
+      sharp_change_[e] = 0.0;
+      if (moved_[a] || moved_[b] || (!boundary && (moved_[v1] || moved_[v4]))) {
+        double phi = 0;  // boundary edges are flat (thesis 6.3)
+        if (!boundary) phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+        const model::EdgeSharpness now{phi, model::cutoff_h(phi, m.phi0, m.s)};
+        sharp_change_[e] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
+                           model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
+        sharp_[e] = now;
+      }
     }
-    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
-      const int n = nb.indices[k];
-      if (n < e) continue;  // theta is symmetric: each pair once, stored in both rows
-      const auto [c, d] = topo_.edge_vertices[n];
-      // The shared vertex v, e's other end p and the neighbour's other end q.
-      const bool at_a = c == a || d == a;
-      const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
-      if (moved_[v] || moved_[p] || moved_[q])
-        theta_[k] = theta_[mirror_[k]] = model::support_angle(V.row(p), V.row(v), V.row(q));
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < pairs_.size(); ++i) {
+      const Pair& t = pairs_[i];
+      support_change_[i] = 0.0;
+      if (!(moved_[t.v] || moved_[t.p] || moved_[t.q])) continue;
+      const double theta = model::support_angle(V.row(t.p), V.row(t.v), V.row(t.q));
+      support_change_[i] = model::support(m.support, theta, m.theta0, eps[t.e], eps[t.n]) -
+                           model::support(m.support, theta_[t.k], m.theta0, eps[t.e], eps[t.n]);
+      theta_[t.k] = theta_[mirror_[t.k]] = theta;
     }
   }
   last_V_ = V;  // same size after the first call: no allocation
+  EdgeEnergy change;
+  for (double x : sharp_change_) change.sharpness += x;
+  double support = 0;
+  for (double x : support_change_) support += x;
+  change.support = m.beta * support;
+  return change;
 }
 
 template <Support K>
@@ -92,19 +117,34 @@ EdgeEnergy EdgeField::local_delta(int e, double from, double to) const {
   return d;
 }
 
-EdgeEnergy EdgeField::full_energy() const {
-  const Csr& nb = topo_.edge_neighbors;
+// full_energy() for potentials known at compile time: the switches of model::sharpness and
+// model::support fold away in the loops. The same terms in the same order as the generic
+// form (sharpness, then support pairs in (e, k) order), so the result is bit-identical to it.
+template <Sharpness S, Support K>
+EdgeEnergy EdgeField::full_energy_for() const {
   EdgeEnergy u;
   double support = 0;
   for (int e = 0; e < topo_.num_edges; ++e) {
-    u.sharpness += model::sharpness(model_.sharpness, sharp_[e], model_.phi0, eps[e]);
-    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
-      const int n = nb.indices[k];
-      if (n > e) support += model::support(model_.support, theta_[k], model_.theta0, eps[e], eps[n]);
-    }
+    u.sharpness += model::sharpness(S, sharp_[e], model_.phi0, eps[e]);
   }
+  // pairs_ lists the unordered pairs in the order of the loop over (e, k) with n > e.
+  if constexpr (K != Support::None)
+    for (const Pair& t : pairs_) support += model::support(K, theta_[t.k], model_.theta0, eps[t.e], eps[t.n]);
   u.support = model_.beta * support;
   return u;
+}
+
+EdgeEnergy EdgeField::full_energy() const {
+  auto with = [&]<Sharpness S>() {
+    switch (model_.support) {
+      case Support::None: return full_energy_for<S, Support::None>();
+      case Support::Linear: return full_energy_for<S, Support::Linear>();
+      case Support::Difference: return full_energy_for<S, Support::Difference>();
+    }
+    return EdgeEnergy{};
+  };
+  return model_.sharpness == Sharpness::Linear ? with.template operator()<Sharpness::Linear>()
+                                               : with.template operator()<Sharpness::Quadratic>();
 }
 
 
@@ -155,10 +195,14 @@ SweepCounts EdgeSampler::colored_sweep(std::uint64_t sweep, Propose&& propose) {
   std::fill(delta_.begin(), delta_.end(), EdgeEnergy{});
   std::vector<double>& eps = field_.eps;
   int changed = 0, flipped = 0, detected_change = 0;
+  // One parallel region per sweep, a work-shared loop per class (its closing barrier keeps
+  // the classes in order); serial when the classes are small on average.
+  const bool parallel = colors_.indices.size() > 512 * static_cast<std::size_t>(colors_.rows());
+#pragma omp parallel reduction(+ : changed, flipped, detected_change) if (parallel)
   for (int color : order_) {
     const auto members = colors_.row(color);
     const int n = static_cast<int>(members.size());
-#pragma omp parallel for schedule(static) reduction(+ : changed, flipped, detected_change) if (n > 512)
+#pragma omp for schedule(static)
     for (int i = 0; i < n; ++i) {
       const int e = members[i];
       double to = eps[e];
@@ -198,9 +242,12 @@ SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
   return colored_sweep(sweep, [&](int e, double& to, EdgeEnergy& d) {
     // One counter-based draw per (sweep, edge) serves the whole update: lanes 0 and 1 give
     // one standard normal (Box-Muller, thesis App. A), lane 2 the acceptance test. Half the
-    // cost of separate proposal and acceptance draws, which dominated this loop.
+    // cost of separate proposal and acceptance draws, which dominated this loop. The step is
+    // a proposal, so the cheap log and cos of fast_math.h serve (errors ~1e-9).
     const auto u = proposal_rng_.uniforms(sweep, static_cast<std::uint64_t>(e));
-    const double z = std::sqrt(-2.0 * std::log(u[0])) * std::cos(2.0 * std::numbers::pi * u[1]);
+    double c, s;
+    fast::sincos_2pi(u[1], c, s);
+    const double z = std::sqrt(-2.0 * fast::log(u[0])) * c;
     to = model::reflect_unit(eps[e] + step_ * z);
     if (to == eps[e]) return false;
     d = field_.local_delta(e, eps[e], to);

@@ -32,8 +32,9 @@ class EdgeField {
   /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
   /// Incremental: after the first call only the values whose vertices moved since the last
   /// call are recomputed (the others are the same function of the same coordinates, so the
-  /// result is bit-identical to a full recomputation).
-  void set_geometry(const Positions& V);
+  /// result is bit-identical to a full recomputation). Returns the change of U_E under the
+  /// current labels (meaningless on the first call, which has no previous geometry).
+  EdgeEnergy set_geometry(const Positions& V);
 
   /// Change of U_E, split into its two parts, when eps_e goes from `from` to `to` with every
   /// other label as it is: the sharpness term of e and its 2-cliques with its neighbours
@@ -60,12 +61,23 @@ class EdgeField {
  private:
   template <Support K>
   double support_delta(int e, double from, double to) const;
+  template <Sharpness S, Support K>
+  EdgeEnergy full_energy_for() const;
 
   const Topology& topo_;
   EdgeModel model_;
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
   std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
   std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
+  /// An unordered neighbour pair (e, n), n > e, at entry k of e's row: shared vertex v, e's
+  /// other end p, n's other end q (theta = support_angle(p, v, q)). Precomputed so that
+  /// set_geometry and full_energy do not search per pair (bench/README.md, profile).
+  struct Pair {
+    int k, e, n, p, v, q;
+  };
+  std::vector<Pair> pairs_;
+  std::vector<double> sharp_change_;    ///< per edge: energy change of the last set_geometry
+  std::vector<double> support_change_;  ///< per pair: (unweighted) support change of the last set_geometry
   Positions last_V_;                         ///< positions of the last set_geometry
   std::vector<std::uint8_t> moved_;          ///< per vertex: moved since the last set_geometry
 };

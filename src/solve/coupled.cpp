@@ -79,10 +79,13 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
 
   // The initial labeling of the current geometry: threshold on phi_e (Cutoff: h(phi_e)),
   // "iteration 1, based only on sharpness" of Fig. 11.6.
+  // The edge energy ee comes from the stats of init() and sweep() (a full evaluation after
+  // init, the tracked sum of the sweep's local changes after a stochastic sweep), not from
+  // another EdgeProcess::energy(): a full pass over every neighbour pair per sweep was ~10%
+  // of a coupled run (bench/README.md, profile).
   auto start_edges = [&] {
-    ep.init(vp.scaled());
+    ee = ep.init(vp.scaled()).energy;
     vp.set_weights(ep.labels());
-    ee = ep.energy();
     labeled = true;
   };
   auto record = [&](int sweep, int updated, int changed, double t_v, double t_e, bool edge_sweep) {
@@ -119,13 +122,14 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
       if (deterministic) {
         // Threshold and Cutoff labels are a function of the geometry: relabel it.
         const std::vector<double> before = ep.labels();
-        ep.init(vp.scaled());
+        ee = ep.init(vp.scaled()).energy;
         for (std::size_t e = 0; e < before.size(); ++e) changed += std::abs(before[e] - ep.labels()[e]) > 1e-9;
       } else {
-        changed = ep.sweep(vp.scaled(), i, T_E).changed;
+        const EdgeSweepStats st = ep.sweep(vp.scaled(), i, T_E);
+        changed = st.changed;
+        ee = st.energy;
       }
       vp.set_weights(ep.labels());
-      ee = ep.energy();
       t_e = T_E;
       T_E *= o.edge.k;
     } else if (labeled) {

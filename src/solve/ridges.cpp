@@ -138,9 +138,16 @@ void EdgeProcess::set_geometry(const Positions& V) {
   if (V.rows() != s.topo.num_vertices)
     throw InputError("the positions have " + std::to_string(V.rows()) + " vertices, the topology " +
                      std::to_string(s.topo.num_vertices));
-  s.field.set_geometry(V);
+  // After the first geometry the energy follows from the recomputed terms alone (their
+  // changes summed in a fixed order); a full evaluation per coupled sweep was ~8% of the run.
+  const EdgeEnergy change = s.field.set_geometry(V);
+  if (s.has_geometry) {
+    s.energy.sharpness += change.sharpness;
+    s.energy.support += change.support;
+  } else {
+    s.energy = s.field.full_energy();
+  }
   s.has_geometry = true;
-  s.energy = s.field.full_energy();
 }
 
 EdgeSweepStats EdgeProcess::init(const Positions& V) {
