@@ -98,12 +98,11 @@ def _integer(name, value, lo=None):
 
 
 # `mrfmesh smooth` options: name -> default, by the method they belong to.
-_NORMAL_FIELD = {"rounds": 10, "lambda_": 0.1}
-_METROPOLIS = {"prior": "curvature", "alpha": 0.5, "iterations": 100, "k": 0.9, "t0": None, "p0": 0.5,
-               "sigma_n": 0.1, "sigma_t": 0.05, "proposal": "normal", "sweep": "colored", "stop_fraction": 0.01,
-               "early_stop": True, "seed": 1, "auto_alpha": False, "edges": "none"}
-_EDGE = {"edge_phi0": 60.0, "theta0": 90.0, "beta": 0.5, "edge_temperature": 0.05, "edge_k": 1.0,
-         "vertex_only_sweeps": 0, "edges_off_sweeps": 0}
+_DEFAULTS = _mrfmesh.smooth_defaults()  # numbers from the C++ option structs (one source)
+_NORMAL_FIELD = dict(_DEFAULTS["normal_field"])
+_METROPOLIS = {"prior": "curvature", **_DEFAULTS["metropolis"], "proposal": "normal", "sweep": "colored",
+               "early_stop": True, "auto_alpha": False, "edges": "none"}
+_EDGE = dict(_DEFAULTS["edge"])
 _COMMON = {"phi0": None, "pin": None, "pin_boundary": False, "threads": 0}
 _PRIORS = ("curvature", "angle", "quadratic", "sqrt", "thresholded")
 

@@ -377,11 +377,46 @@ py::dict presets() {
 
 }  // namespace
 
+// The numeric defaults of `mrfmesh smooth`, read from the option structs so that the Python
+// functions and the command line cannot drift apart: {"normal_field": {...}, "metropolis":
+// {...}, "edge": {...}}, angles in degrees, keys as the Python keyword arguments.
+py::dict smooth_defaults() {
+  constexpr double deg = 180 / std::numbers::pi;
+  const NormalMrfOptions n;
+  const SmoothOptions s;
+  const EdgeOptions e;
+  const CoupledOptions c;
+  py::dict normal, metropolis, edge, out;
+  normal["rounds"] = n.rounds;
+  normal["lambda_"] = n.lambda;
+  metropolis["alpha"] = s.alpha;
+  metropolis["iterations"] = s.iterations;
+  metropolis["k"] = s.k;
+  metropolis["t0"] = s.t0 ? py::cast(*s.t0) : py::none();
+  metropolis["p0"] = s.p0;
+  metropolis["sigma_n"] = s.sigma_n;
+  metropolis["sigma_t"] = s.sigma_t;
+  metropolis["stop_fraction"] = s.stop_fraction;
+  metropolis["seed"] = s.seed;
+  edge["edge_phi0"] = e.phi0 * deg;
+  edge["theta0"] = e.support_threshold() * deg;
+  edge["beta"] = e.beta;
+  edge["edge_temperature"] = e.temperature;
+  edge["edge_k"] = e.k;
+  edge["vertex_only_sweeps"] = c.vertex_only_sweeps;
+  edge["edges_off_sweeps"] = c.edges_off_sweeps;
+  out["normal_field"] = normal;
+  out["metropolis"] = metropolis;
+  out["edge"] = edge;
+  return out;
+}
+
 PYBIND11_MODULE(_mrfmesh, m) {
   m.doc() = "C++ core of the mrfmesh package; use the functions of `mrfmesh` instead.";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
 
+  m.def("smooth_defaults", &smooth_defaults);
   m.def("smooth_normal_field", &smooth_normal_field, py::arg("V"), py::arg("F"), py::arg("rounds"),
         py::arg("lambda_"), py::arg("phi0"), py::arg("pin"), py::arg("pin_boundary"), py::arg("threads"));
   py::class_<MetropolisArgs>(m, "MetropolisArgs")
