@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Speed benchmark of the sweeps (issue 6; results and profile in bench/README-perf.md).
+# Speed benchmark of the sweeps (issue 6; results and profile in bench/README.md, "Speed of the sweeps").
 #   bench/perf.sh [--quick]     --quick: no 1M-vertex runs, 3 repetitions instead of 5
 # Builds build-perf (Release), runs bench/perf_sweeps (proposals/s, scaling, edge updates/s,
 # coupled and default on fandisk), the 1M-vertex memory run under /usr/bin/time -v, and the
@@ -33,6 +33,17 @@ fi
 echo "# machine: $(nproc) cores, $(uptime | sed 's/.*load/load/')"
 echo
 if ((quick)); then "$build/perf_sweeps" "$fandisk" 129 10; else "$build/perf_sweeps" "$fandisk" 408 20; fi
+
+# Instructions per quadratic proposal (load-independent): callgrind totals of 50 sweeps
+# minus 0 sweeps on make_cube(30), over 50 x its vertices.
+if command -v valgrind >/dev/null; then
+  count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/perf_sweeps" --mem 30 "$1" 1 2>&1 |
+    sed -n 's/.*refs: *//p' | tr -d ','; }
+  i50=$(count 50); i0=$(count 0)
+  nv=$("$build/perf_sweeps" --mem 30 0 1 | sed -n 's/^cube n=30: \([0-9]*\) vertices.*/\1/p')
+  echo
+  echo "instructions per quadratic proposal (callgrind): $(((i50 - i0) / (50 * nv)))"
+fi
 
 if ((!quick)); then
   echo

@@ -1,6 +1,6 @@
 #pragma once
 // Angle between two vectors without libm's atan2, for the angle weights of the proposal's
-// vertex normal (thesis 6.7.1). A profile of the vertex sweep (bench/README-perf.md) showed
+// vertex normal (thesis 6.7.1). A profile of the vertex sweep (bench/README.md) showed
 // half of the time in glibc's correctly rounded atan2 (~60 ns a call); this is the Cephes
 // atan rational approximation (relative error about 1e-16, a few ulp) after reducing
 // atan2(s, c), s >= 0, to atan of a ratio in [0, 1]. The proposals now use the cheaper
