@@ -83,6 +83,8 @@ struct NormalField {
   int threads;
   std::vector<std::array<int, 2>> continuation;  // line_continuations of this round, or empty
   std::vector<double> phi;                       // dihedral angles of the field n
+  std::vector<std::uint8_t> unfolded;            // faces whose data normal this round's unfold turned over
+  bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
 
   // Labels from the field's dihedral angles. `adaptive` labels use the cut-off h of 8.3 on
   // the line-averaged angle and join isolated faces; fixed-threshold labels are binary on
@@ -130,6 +132,13 @@ struct NormalField {
   // off. A real feature rarely cuts a single triangle out on all sides, so the edge to the
   // neighbour nearest in normal is made smooth. Serial: a face reads labels another face
   // may set, and the order must not depend on the thread count.
+  //
+  // An isolated face that the unfold turned over (undo_isolated_unfolds, the first round) is
+  // turned back first: an unfolded face should agree with the neighbours it was turned
+  // towards, and one that agrees with none of them was no fold. The unfold's reference, the
+  // sum of three neighbours' normals, fails where they lie on different planes: at the cube
+  // corner (5,5,-5) of sigma 0.1, seed 1, it turned a face 35 degrees off its plane to 145,
+  // which was then joined to the bottom face and cut the corner (docs/defaults.md).
   void join_isolated_faces() {
     for (int f = 0; f < t.num_faces; ++f) {
       int nearest = -1;
@@ -141,7 +150,19 @@ struct NormalField {
         }
         if (!t.is_boundary_edge(e) && (nearest < 0 || phi[e] < phi[nearest])) nearest = e;
       }
-      if (isolated && nearest >= 0) eps[nearest] = 1.0;
+      if (!isolated) continue;
+      if (undo_isolated_unfolds && unfolded[f]) {
+        unfolded[f] = 0;  // once: the face is now joined in its original orientation
+        m.row(f) = -m.row(f);
+        n.row(f) = -n.row(f);
+        nearest = -1;
+        for (int e : t.face_edges[f]) {
+          if (t.is_boundary_edge(e)) continue;
+          phi[e] = std::numbers::pi - phi[e];
+          if (nearest < 0 || phi[e] < phi[nearest]) nearest = e;
+        }
+      }
+      if (nearest >= 0) eps[nearest] = 1.0;
     }
   }
 
@@ -215,7 +236,8 @@ struct NormalField {
   // (noise pushed a vertex through the surface; no feature turns the surface back on itself
   // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
   int unfold_data_normals() {
-    int unfolded = 0;
+    unfolded.assign(t.num_faces, 0);
+    int count = 0;
     for (int f = 0; f < t.num_faces; ++f) {
       Vec3 around = Vec3::Zero();
       for (int e : t.face_edges[f]) {
@@ -225,13 +247,14 @@ struct NormalField {
       }
       if (Vec3(m.row(f)).dot(around) < 0) {
         next.row(f) = -m.row(f);
-        ++unfolded;
+        unfolded[f] = 1;
+        ++count;
       } else {
         next.row(f) = m.row(f);
       }
     }
     m = next;
-    return unfolded;
+    return count;
   }
 
   double energy() const {
@@ -315,7 +338,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
 
   NormalMrfResult r;
   Positions V = mesh.V, next;
-  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads, {}, {}};
+  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads, {}, {}, {}, false};
   std::vector<double> work;
   std::vector<std::uint8_t> folded;
   for (int round = 1; round <= o.rounds; ++round) {
@@ -329,6 +352,9 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
     mean_area /= std::max(1, t.num_faces);
     for (double& w : field.w) w = mean_area > 0 ? o.lambda * w / mean_area : o.lambda;
     field.unfold_data_normals();
+    // Only in the first round, on the raw noisy normals: undoing in later rounds as well
+    // added flipped faces (27 against 22 on the 36 benchmark runs) for the same quality.
+    field.undo_isolated_unfolds = o.undo_isolated_unfolds && round == 1;
     field.n = field.m;
     double phi0 = 0;
     for (int k = 0; k < o.label_updates; ++k) {
