@@ -146,7 +146,8 @@ TEST(DefaultDenoiser, RejectsBadOptions) {
 // 0.26 l out of one face, so a corner triangle's normal disagreed with all three
 // neighbours and, labelled off on every edge, kept its noisy normal; the fit pulled the
 // corner 0.3-0.4 l off. Joining such isolated faces to their nearest neighbour: mean distance
-// 0.0221 -> 0.0199 l, Hausdorff 0.45 -> 0.25 l.
+// 0.0221 -> 0.0199 l, Hausdorff 0.45 -> 0.25 l (0.0193 l and 0.116 l with the unfold undone,
+// the next test).
 TEST(DefaultDenoiser, IsolatedFacesAreJoinedAtTheCubeCorner) {
   const Shape cube = make_cube(10);
   NormalMrfOptions without;
@@ -159,6 +160,26 @@ TEST(DefaultDenoiser, IsolatedFacesAreJoinedAtTheCubeCorner) {
   EXPECT_LT(joined.result_vs_clean.symmetric.mean, 0.95 * alone.result_vs_clean.symmetric.mean);
   EXPECT_LT(joined.result_vs_clean.symmetric.hausdorff, 0.8 * alone.result_vs_clean.symmetric.hausdorff);
   EXPECT_EQ(*joined.result_vs_clean.flipped_faces, 0);
+}
+
+// The rest of that corner defect: the raw normal of the corner face (4,5,-5)(5,5,-4)(5,5,-5)
+// was 35 degrees off its plane y = 5, but pointed against the sum of its three neighbours'
+// normals (on the planes x = 5, y = 5 and z = -5), so the unfold turned it to 145 degrees off;
+// it then agreed with no neighbour and was joined to the bottom face, and the corner was cut.
+// Turning such a face back before joining it: 0.718 -> 0.563 deg, Hausdorff 0.246 -> 0.116 l.
+TEST(DefaultDenoiser, IsolatedUnfoldedFaceIsTurnedBackAtTheCubeCorner) {
+  const Shape cube = make_cube(10);
+  NormalMrfOptions keep_unfold;
+  keep_unfold.undo_isolated_unfolds = false;
+  const Outcome undone = denoise(cube, 0.1, 1), kept = denoise(cube, 0.1, 1, keep_unfold);
+  const double l = undone.result_vs_clean.reference_mean_edge;
+  std::printf("cube 0.1 seed 1: %.3f deg, Hausdorff %.3f l undone; %.3f deg, %.3f l kept\n",
+              *undone.result_vs_clean.normal_error_deg, undone.result_vs_clean.symmetric.hausdorff / l,
+              *kept.result_vs_clean.normal_error_deg, kept.result_vs_clean.symmetric.hausdorff / l);
+  EXPECT_LT(*undone.result_vs_clean.normal_error_deg, 0.85 * *kept.result_vs_clean.normal_error_deg);
+  EXPECT_LT(undone.result_vs_clean.symmetric.hausdorff, 0.6 * kept.result_vs_clean.symmetric.hausdorff);
+  EXPECT_LT(undone.result_vs_clean.symmetric.mean, kept.result_vs_clean.symmetric.mean);
+  EXPECT_EQ(*undone.result_vs_clean.flipped_faces, 0);
 }
 
 // The border of an open mesh is not a feature: only the ridge model's ridge is labeled.
