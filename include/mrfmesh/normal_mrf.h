@@ -47,8 +47,9 @@ struct NormalMrfOptions {
   /// In the first round, a face that the unfold of folded data normals turned over and that
   /// then comes out isolated is turned back before it is joined: an unfolded face should
   /// agree with the neighbours it was turned towards. The unfold's reference (the sum of the
-  /// three neighbours' normals) is wrong for 32-45% of the faces it turns at sigma 0.2-0.3
-  /// near ridges and corners (docs/defaults.md). Needs connect_isolated_faces.
+  /// three neighbours' normals) fails where they lie on different planes: of the faces it
+  /// turns on the noisy cube, fandisk and sphere at sigma 0.2-0.3, 28-44% were not folded
+  /// (docs/defaults.md). Needs connect_isolated_faces.
   bool undo_isolated_unfolds = true;
   /// Smoothing the normals flattens curved parts (on fandisk, sigma 0.1, vertices in curved
   /// regions ended 0.03 l on the concave side on average). After each round's smoothing the
