@@ -11,7 +11,9 @@
 // from the data (a multiple of the median dihedral angle: the noise level). Three
 // refinements, each with its option below and its measurement in docs/defaults.md: labels
 // read angles averaged along feature lines, faces cut off on all sides are joined to a
-// neighbour, and the flattening of curved parts by the smoothing is added back (twicing).
+// neighbour (in the first round turned back first if the unfold of folded data normals had
+// turned them over), and the flattening of curved parts by the smoothing is added back
+// (twicing).
 
 #include <optional>
 #include <vector>
