@@ -2,6 +2,8 @@
 #include "mrfmesh/normal_mrf.h"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -38,32 +40,75 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
 // Cut-off function of thesis 8.3: the label of an edge of dihedral angle phi.
 double cutoff(double phi, double phi0, double s) { return 1.0 / (1.0 + std::pow(phi / phi0, s)); }
 
-// Median dihedral angle of the interior edges of the normal field N: most edges lie in
-// smooth parts, so this measures the noise left in the normals.
-double median_angle(const Topology& t, const Positions& N, std::vector<double>& work) {
+// The element at index count/2 of the sorted values[i] with keep(i) (the median the code
+// always took: nth_element's middle element), or 0 when none is kept. All values must be
+// >= +0 and not NaN (angles, norms): then their bit patterns sort like the values, and a
+// parallel histogram of the top 16 bits (sign, exponent, 4 mantissa bits) finds the bucket
+// that holds the median; nth_element then runs on that bucket only. A serial nth_element
+// over the 3M edges of the 1M-vertex cube took a tenth of the run time, 50 times a round.
+// The value is the order statistic, so it is the same as before and for any thread count.
+template <class Keep>
+double median_of_nonnegative(const std::vector<double>& values, Keep keep, int threads, std::vector<double>& work) {
+  constexpr int kBuckets = 1 << 16;
+  const auto bucket = [](double x) { return static_cast<int>(std::bit_cast<std::uint64_t>(x) >> 48); };
+  const int size = static_cast<int>(values.size());
+  std::vector<long long> hist(kBuckets, 0);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<long long> local(kBuckets, 0);
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < size; ++i)
+      if (keep(i)) ++local[bucket(values[i])];
+#pragma omp critical
+    for (int b = 0; b < kBuckets; ++b) hist[b] += local[b];  // integer sums: exact in any order
+  }
+  long long count = 0;
+  for (long long h : hist) count += h;
+  if (count == 0) return 0;
+  long long rank = count / 2;
+  int b = 0;
+  while (rank >= hist[b]) rank -= hist[b++];
   work.clear();
-  for (int e = 0; e < t.num_edges; ++e)
-    if (!t.is_boundary_edge(e)) work.push_back(angle_between(N.row(t.edge_faces[e][0]), N.row(t.edge_faces[e][1])));
-  if (work.empty()) return 0;
-  std::nth_element(work.begin(), work.begin() + work.size() / 2, work.end());
-  return work[work.size() / 2];
+  for (int i = 0; i < size; ++i)
+    if (keep(i) && bucket(values[i]) == b) work.push_back(values[i]);
+  std::nth_element(work.begin(), work.begin() + rank, work.end());
+  return work[rank];
+}
+
+// Median dihedral angle of the interior edges, phi the angles of the normal field
+// (NormalField::compute_angles; they were computed twice before, once here): most edges
+// lie in smooth parts, so this measures the noise left in the normals.
+double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work) {
+  return median_of_nonnegative(phi, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
 }
 
 // The edges continuing each edge along a line: at each end vertex a, the other edge of a
 // most nearly opposite to e, if the two make at least `straightness` there (else -1).
 // Boundary edges are never continuations (their angle is 0 by convention, not measured).
-std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Positions& V, double straightness) {
+// Each edge writes only its own entry: parallel, and the same for any thread count.
+std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Positions& V, double straightness,
+                                                   int threads) {
   const double max_cos = std::cos(straightness);
+  // The unit vector of each edge once, instead of once per edge end it is compared at (a
+  // dozen times). Seen from the other end it is the exact negation: q - p = -(p - q) and
+  // the norm and the division are symmetric in sign, so the cosines are the same bits.
+  std::vector<Vec3> unit(t.num_edges);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int e = 0; e < t.num_edges; ++e) {
+    const auto [x, y] = t.edge_vertices[e];
+    unit[e] = (Vec3(V.row(y)) - Vec3(V.row(x))).normalized();
+  }
   std::vector<std::array<int, 2>> cont(t.num_edges, {-1, -1});
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int e = 0; e < t.num_edges; ++e) {
     for (int k = 0; k < 2; ++k) {
-      const int a = t.edge_vertices[e][k], b = t.edge_vertices[e][1 - k];
-      const Vec3 along = (Vec3(V.row(b)) - Vec3(V.row(a))).normalized();
+      const int a = t.edge_vertices[e][k];
+      const Vec3 along = k == 0 ? unit[e] : Vec3(-unit[e]);
       double best = max_cos;
       for (int c : t.vertex_edges.row(a)) {
         if (c == e || t.is_boundary_edge(c)) continue;
-        const auto [x, y] = t.edge_vertices[c];
-        const double cos_c = along.dot((Vec3(V.row(x == a ? y : x)) - Vec3(V.row(a))).normalized());
+        const int x = t.edge_vertices[c][0];
+        const double cos_c = along.dot(x == a ? unit[c] : Vec3(-unit[c]));
         if (cos_c < best) {
           best = cos_c;
           cont[e][k] = c;
@@ -76,20 +121,46 @@ std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Posi
 
 struct NormalField {
   const Topology& t;
-  Positions m;                // data normals of this round
-  std::vector<double> w;      // lambda * a_f / mean a
-  Positions n, next;
-  std::vector<double> eps;
-  int threads;
-  std::vector<std::array<int, 2>> continuation;  // line_continuations of this round, or empty
-  std::vector<double> phi;                       // dihedral angles of the field n
-  std::vector<std::uint8_t> unfolded;            // faces whose data normal this round's unfold turned over
+  Positions m{};              // data normals of this round
+  std::vector<double> w{};    // lambda * a_f / mean a
+  Positions n{}, next{};
+  std::vector<double> eps{};
+  int threads = 1;
+  std::vector<std::array<int, 2>> continuation{};  // line_continuations of this round, or empty
+  std::vector<double> phi{};                       // dihedral angles of the field n
+  std::vector<std::uint8_t> unfolded{};            // faces whose data normal this round's unfold turned over
   bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
 
-  // Labels from the field's dihedral angles. `adaptive` labels use the cut-off h of 8.3 on
-  // the line-averaged angle and join isolated faces; fixed-threshold labels are binary on
-  // each edge's own angle (see NormalMrfOptions::phi0).
-  void update_labels(double phi0, double s, bool binary, bool connect_isolated) {
+  // Per-face copies of the edge structure, for the sweeps (50 per round): the face across
+  // each edge of f (-1 on the border) once per call, and the labels of f's edges after each
+  // label update. The sweeps then read two contiguous rows per face instead of chasing
+  // face_edges -> edge_faces -> eps. Same values, same order of summation: same result.
+  std::vector<std::array<int, 3>> across{};
+  std::vector<std::array<double, 3>> face_eps{};
+  // Scratch reused across rounds (fresh 50 MB buffers each round cost page faults).
+  Positions d{}, x{}, y{};
+  std::vector<double> sorted{};
+  std::vector<std::uint8_t> candidate{};
+
+  void build_across() {
+    across.resize(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int f = 0; f < t.num_faces; ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto [f0, f1] = t.edge_faces[t.face_edges[f][k]];
+        across[f][k] = f0 == f ? f1 : f0;
+      }
+  }
+
+  void refresh_face_eps() {
+    face_eps.resize(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int f = 0; f < t.num_faces; ++f)
+      for (int k = 0; k < 3; ++k) face_eps[f][k] = eps[t.face_edges[f][k]];
+  }
+
+  // The dihedral angles phi of the field n (used by the median and by the labels).
+  void compute_angles() {
     phi.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e) {
@@ -99,6 +170,12 @@ struct NormalField {
       // border as a feature.
       phi[e] = f1 < 0 ? 0.0 : angle_between(n.row(f0), n.row(f1));
     }
+  }
+
+  // Labels from the field's dihedral angles phi (compute_angles first). `adaptive` labels use
+  // the cut-off h of 8.3 on the line-averaged angle and join isolated faces; fixed-threshold
+  // labels are binary on each edge's own angle (see NormalMrfOptions::phi0).
+  void update_labels(double phi0, double s, bool binary, bool connect_isolated) {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e) {
       if (t.is_boundary_edge(e)) {
@@ -110,6 +187,7 @@ struct NormalField {
       }
     }
     if (connect_isolated && !binary) join_isolated_faces();
+    refresh_face_eps();
   }
 
   // The mean angle of e and the edges continuing it. On fandisk (sigma 0.1) a 22-degree
@@ -139,8 +217,19 @@ struct NormalField {
   // sum of three neighbours' normals, fails where they lie on different planes: at the cube
   // corner (5,5,-5) of sigma 0.1, seed 1, it turned a face 35 degrees off its plane to 145,
   // which was then joined to the bottom face and cut the corner (docs/defaults.md).
+  //
+  // Labels only ever rise to 1 in this loop, so a face with a label >= 1/2 before it stays
+  // joined: a parallel pre-pass marks the few faces that may be isolated, and the serial
+  // loop (unchanged, in face order) visits only those.
   void join_isolated_faces() {
+    candidate.resize(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
+      const auto& fe = t.face_edges[f];
+      candidate[f] = eps[fe[0]] < 0.5 && eps[fe[1]] < 0.5 && eps[fe[2]] < 0.5;
+    }
+    for (int f = 0; f < t.num_faces; ++f) {
+      if (!candidate[f]) continue;
       int nearest = -1;
       bool isolated = true;
       for (int e : t.face_edges[f]) {
@@ -171,8 +260,9 @@ struct NormalField {
   // (noise averages out, curvature does not); it is added back where it stands out from
   // the median face, which lies in a flat or evenly curved part where smoothing is unbiased.
   void restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work) {
-    const Positions d = m - n;
-    Positions x = d, y(t.num_faces, 3);
+    d = m - n;
+    x = d;
+    y.resize(t.num_faces, 3);
     for (int it = 0; it < sweeps; ++it) {
       // Linear Jacobi sweep of (w + sum eps) x_f = w d_f + sum_g eps x_g: the smoothing of
       // the normal field without the unit-length constraint (a residual is not a direction).
@@ -180,12 +270,11 @@ struct NormalField {
       for (int f = 0; f < t.num_faces; ++f) {
         Vec3 acc = w[f] * Vec3(d.row(f));
         double weight = w[f];
-        for (int e : t.face_edges[f]) {
-          const auto [f0, f1] = t.edge_faces[e];
-          const int g = f0 == f ? f1 : f0;
+        for (int k = 0; k < 3; ++k) {
+          const int g = across[f][k];
           if (g < 0) continue;
-          acc += eps[e] * Vec3(x.row(g));
-          weight += eps[e];
+          acc += face_eps[f][k] * Vec3(x.row(g));
+          weight += face_eps[f][k];
         }
         if (weight > 0) {
           y.row(f) = (acc / weight).transpose();
@@ -196,16 +285,15 @@ struct NormalField {
       x.swap(y);
     }
     work.resize(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) work[f] = x.row(f).norm();
-    std::vector<double> sorted = work;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double floor = gate * sorted[sorted.size() / 2];
+    const double floor = gate * median_of_nonnegative(work, [](int) { return true; }, threads, sorted);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
       if (!(work[f] > floor)) continue;
       double gain = scale * (1 - (floor / work[f]) * (floor / work[f]));
       double smallest = 1;
-      for (int e : t.face_edges[f]) smallest = std::min(smallest, eps[e]);
+      for (double e : face_eps[f]) smallest = std::min(smallest, e);
       const Vec3 corrected = Vec3(n.row(f)) + gain * smallest * Vec3(x.row(f));
       if (corrected.norm() > 0) n.row(f) = corrected.normalized().transpose();
     }
@@ -217,10 +305,9 @@ struct NormalField {
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
       Vec3 acc = w[f] * Vec3(m.row(f));
-      for (int e : t.face_edges[f]) {
-        const auto [f0, f1] = t.edge_faces[e];
-        const int g = f0 == f ? f1 : f0;
-        if (g >= 0) acc += eps[e] * Vec3(n.row(g));
+      for (int k = 0; k < 3; ++k) {
+        const int g = across[f][k];
+        if (g >= 0) acc += face_eps[f][k] * Vec3(n.row(g));
       }
       const double len = acc.norm();
       if (len > 0) {
@@ -237,14 +324,14 @@ struct NormalField {
   // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
   int unfold_data_normals() {
     unfolded.assign(t.num_faces, 0);
+    next.resize(t.num_faces, 3);
     int count = 0;
+    // Each face reads m and writes only its own rows (integer count: exact in any order).
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : count)
     for (int f = 0; f < t.num_faces; ++f) {
       Vec3 around = Vec3::Zero();
-      for (int e : t.face_edges[f]) {
-        const auto [f0, f1] = t.edge_faces[e];
-        const int g = f0 == f ? f1 : f0;
+      for (int g : across[f])
         if (g >= 0) around += Vec3(m.row(g));
-      }
       if (Vec3(m.row(f)).dot(around) < 0) {
         next.row(f) = -m.row(f);
         unfolded[f] = 1;
@@ -253,7 +340,7 @@ struct NormalField {
         next.row(f) = m.row(f);
       }
     }
-    m = next;
+    m.swap(next);  // next is scratch: the sweeps overwrite all of it
     return count;
   }
 
@@ -269,18 +356,26 @@ struct NormalField {
 // Vertex update fitting the mesh to target normals N: each vertex moves to reduce
 // sum_f (n_f . (c_f - v))^2 over its faces, i.e. v += 1/|F_v| sum_f n_f n_f^T (c_f - v)
 // (the usual update of normal-filtering denoisers). Gathered per vertex: parallel and exact.
+// The face centroids go first into `centroid` (each was computed three times, once per
+// corner; the same expression gives the same bits).
 void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
-                  const Positions& V0, double alpha, int threads, Positions& V, Positions& next) {
-  next = V;
+                  const Positions& V0, double alpha, int threads, Positions& V, Positions& next, Positions& centroid) {
+  next.resize(V.rows(), 3);
+  centroid.resize(F.rows(), 3);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int f = 0; f < t.num_faces; ++f)
+    centroid.row(f) = ((Vec3(V.row(F(f, 0))) + Vec3(V.row(F(f, 1))) + Vec3(V.row(F(f, 2)))) / 3.0).transpose();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < t.num_vertices; ++v) {
-    if (!movable[v]) continue;
     const auto faces = t.vertex_faces.row(v);
-    if (faces.empty()) continue;
+    if (!movable[v] || faces.empty()) {
+      next.row(v) = V.row(v);
+      continue;
+    }
     Vec3 d = Vec3::Zero();
     const Vec3 p = V.row(v);
     for (int f : faces) {
-      const Vec3 c = (Vec3(V.row(F(f, 0))) + Vec3(V.row(F(f, 1))) + Vec3(V.row(F(f, 2)))) / 3.0;
+      const Vec3 c = centroid.row(f);
       const Vec3 n = N.row(f);
       d += n * n.dot(c - p);
     }
@@ -294,19 +389,26 @@ void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, con
 // the tangent plane, which moves along the normals cannot undo. Each vertex of such a face
 // moves to the centroid of its neighbours (an umbrella step), the standard untangling move;
 // the following fits put it back on the target planes.
+// The face test (run 60 times, finding folds in few of them) and the vertex moves, which
+// read only `before`, are parallel; the flags are set serially from the few folded faces.
 int untangle_folds(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
-                   Positions& V, std::vector<std::uint8_t>& folded) {
-  folded.assign(t.num_vertices, 0);
+                   int threads, Positions& V, std::vector<std::uint8_t>& folded, std::vector<std::uint8_t>& face_folded,
+                   Positions& before) {
+  face_folded.resize(t.num_faces);
   int faces = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : faces)
   for (int f = 0; f < t.num_faces; ++f) {
     const Vec3 g = triangle_area_normal(V.row(F(f, 0)), V.row(F(f, 1)), V.row(F(f, 2)));
-    if (g.dot(Vec3(N.row(f))) < 0) {
-      ++faces;
-      for (int k = 0; k < 3; ++k) folded[F(f, k)] = 1;
-    }
+    face_folded[f] = g.dot(Vec3(N.row(f))) < 0;
+    faces += face_folded[f];
   }
+  folded.assign(t.num_vertices, 0);
   if (faces == 0) return 0;
-  const Positions before = V;
+  for (int f = 0; f < t.num_faces; ++f)
+    if (face_folded[f])
+      for (int k = 0; k < 3; ++k) folded[F(f, k)] = 1;
+  before = V;
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < t.num_vertices; ++v) {
     if (!folded[v] || !movable[v]) continue;
     Vec3 c = Vec3::Zero();
@@ -338,17 +440,28 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
 
   NormalMrfResult r;
   Positions V = mesh.V, next;
-  NormalField field{t, {}, std::vector<double>(t.num_faces), {}, Positions(t.num_faces, 3), std::vector<double>(t.num_edges, 1.0), threads, {}, {}, {}, false};
+  NormalField field{.t = t,
+                    .w = std::vector<double>(t.num_faces),
+                    .next = Positions(t.num_faces, 3),
+                    .eps = std::vector<double>(t.num_edges, 1.0),
+                    .threads = threads};
+  field.build_across();
   std::vector<double> work;
-  std::vector<std::uint8_t> folded;
+  std::vector<std::uint8_t> folded, face_folded;
+  Positions centroid, before_untangle;
   for (int round = 1; round <= o.rounds; ++round) {
-    field.m = face_normals(V, mesh.F);
-    if (o.line_support) field.continuation = line_continuations(t, V, o.line_straightness);
-    double mean_area = 0;
+    // The data normals as face_normals(V, F) computes them, and the areas; parallel per face,
+    // the mean summed serially in face order as before.
+    field.m.resize(t.num_faces, 3);
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
-      field.w[f] = triangle_area_normal(V.row(mesh.F(f, 0)), V.row(mesh.F(f, 1)), V.row(mesh.F(f, 2))).norm();
-      mean_area += field.w[f];
+      const auto a = V.row(mesh.F(f, 0)), b = V.row(mesh.F(f, 1)), c = V.row(mesh.F(f, 2));
+      field.m.row(f) = triangle_unit_normal(a, b, c).transpose();
+      field.w[f] = triangle_area_normal(a, b, c).norm();
     }
+    if (o.line_support) field.continuation = line_continuations(t, V, o.line_straightness, threads);
+    double mean_area = 0;
+    for (int f = 0; f < t.num_faces; ++f) mean_area += field.w[f];
     mean_area /= std::max(1, t.num_faces);
     for (double& w : field.w) w = mean_area > 0 ? o.lambda * w / mean_area : o.lambda;
     field.unfold_data_normals();
@@ -363,15 +476,16 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       // ridge does not push some of its edges below phi_0 and unzip it (thesis 11.2: the order
       // of denoising and labeling matters on noisy input).
       const bool fixed = o.phi0 && 2 * round > o.rounds;
-      phi0 = fixed ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.n, work));
+      field.compute_angles();
+      phi0 = fixed ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_angle(t, field.phi, threads, work));
       field.update_labels(phi0, o.s, fixed, o.connect_isolated_faces);
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
     if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.bias_gain, o.label_updates * o.normal_iterations, work);
     const Positions before = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
-      untangle_folds(t, mesh.F, field.n, movable, V, folded);
-      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next);
+      untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, before_untangle);
+      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
     }
     NormalMrfRound rec{round, phi0, field.energy(), 0, (V - before).rowwise().norm().mean() / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
