@@ -85,22 +85,25 @@ double median_angle(const Topology& t, const std::vector<double>& phi, int threa
 // The edges continuing each edge along a line: at each end vertex a, the other edge of a
 // most nearly opposite to e, if the two make at least `straightness` there (else -1).
 // Boundary edges are never continuations (their angle is 0 by convention, not measured).
-// Each edge writes only its own entry: parallel, and the same for any thread count.
-std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Positions& V, double straightness,
-                                                   int threads) {
+// Each edge writes only its own entry: parallel, and the same for any thread count. Into
+// `cont`, with `unit` as scratch: both are kept across rounds (fresh 100 MB a round were
+// page faults, 3% of the 1M-vertex run).
+void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
+                        std::vector<std::array<int, 2>>& cont, std::vector<Vec3>& unit) {
   const double max_cos = std::cos(straightness);
   // The unit vector of each edge once, instead of once per edge end it is compared at (a
   // dozen times). Seen from the other end it is the exact negation: q - p = -(p - q) and
   // the norm and the division are symmetric in sign, so the cosines are the same bits.
-  std::vector<Vec3> unit(t.num_edges);
+  unit.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int e = 0; e < t.num_edges; ++e) {
     const auto [x, y] = t.edge_vertices[e];
     unit[e] = (Vec3(V.row(y)) - Vec3(V.row(x))).normalized();
   }
-  std::vector<std::array<int, 2>> cont(t.num_edges, {-1, -1});
+  cont.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int e = 0; e < t.num_edges; ++e) {
+    cont[e] = {-1, -1};
     for (int k = 0; k < 2; ++k) {
       const int a = t.edge_vertices[e][k];
       const Vec3 along = k == 0 ? unit[e] : Vec3(-unit[e]);
@@ -116,7 +119,6 @@ std::vector<std::array<int, 2>> line_continuations(const Topology& t, const Posi
       }
     }
   }
-  return cont;
 }
 
 struct NormalField {
@@ -448,7 +450,8 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
   field.build_across();
   std::vector<double> work;
   std::vector<std::uint8_t> folded, face_folded;
-  Positions centroid, before_untangle;
+  Positions centroid, before_untangle, round_start;
+  std::vector<Vec3> unit_edges;
   for (int round = 1; round <= o.rounds; ++round) {
     // The data normals as face_normals(V, F) computes them, and the areas; parallel per face,
     // the mean summed serially in face order as before.
@@ -459,7 +462,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       field.m.row(f) = triangle_unit_normal(a, b, c).transpose();
       field.w[f] = triangle_area_normal(a, b, c).norm();
     }
-    if (o.line_support) field.continuation = line_continuations(t, V, o.line_straightness, threads);
+    if (o.line_support) line_continuations(t, V, o.line_straightness, threads, field.continuation, unit_edges);
     double mean_area = 0;
     for (int f = 0; f < t.num_faces; ++f) mean_area += field.w[f];
     mean_area /= std::max(1, t.num_faces);
@@ -482,12 +485,12 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       for (int i = 0; i < o.normal_iterations; ++i) field.sweep();
     }
     if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.bias_gain, o.label_updates * o.normal_iterations, work);
-    const Positions before = V;
+    round_start = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
       untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, before_untangle);
       fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
     }
-    NormalMrfRound rec{round, phi0, field.energy(), 0, (V - before).rowwise().norm().mean() / l};
+    NormalMrfRound rec{round, phi0, field.energy(), 0, (V - round_start).rowwise().norm().mean() / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
     r.trace.push_back(rec);
   }
