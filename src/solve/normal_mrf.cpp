@@ -346,11 +346,21 @@ struct NormalField {
     return count;
   }
 
-  double energy() const {
-    double u = 0;
-    for (int f = 0; f < t.num_faces; ++f) u += w[f] * (n.row(f) - m.row(f)).squaredNorm();
+  // The terms are computed in parallel into `terms`, the sum is taken serially in the order
+  // it always had (faces, then interior edges), so that it does not depend on the threads.
+  double energy(std::vector<double>& terms) const {
+    terms.resize(static_cast<size_t>(t.num_faces) + t.num_edges);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int f = 0; f < t.num_faces; ++f) terms[f] = w[f] * (n.row(f) - m.row(f)).squaredNorm();
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (int e = 0; e < t.num_edges; ++e)
-      if (t.edge_faces[e][1] >= 0) u += eps[e] * (n.row(t.edge_faces[e][0]) - n.row(t.edge_faces[e][1])).squaredNorm();
+      terms[t.num_faces + e] = t.edge_faces[e][1] >= 0
+                                   ? eps[e] * (n.row(t.edge_faces[e][0]) - n.row(t.edge_faces[e][1])).squaredNorm()
+                                   : 0.0;
+    double u = 0;
+    for (int f = 0; f < t.num_faces; ++f) u += terms[f];
+    for (int e = 0; e < t.num_edges; ++e)
+      if (t.edge_faces[e][1] >= 0) u += terms[t.num_faces + e];
     return u;
   }
 };
@@ -490,7 +500,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, before_untangle);
       fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
     }
-    NormalMrfRound rec{round, phi0, field.energy(), 0, (V - round_start).rowwise().norm().mean() / l};
+    NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
     r.trace.push_back(rec);
   }
