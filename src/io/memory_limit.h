@@ -7,10 +7,11 @@
 
 namespace mrfmesh::io {
 
-/// Peak memory of the heaviest command (smooth, either method) per vertex and per face of
-/// the input, measured on generated cubes (docs/limits.md), with a margin.
-inline constexpr std::uint64_t kBytesPerVertex = 600;
-inline constexpr std::uint64_t kBytesPerFace = 300;
+/// Peak memory of the heaviest command (smooth --edges, the coupled model: ~1960 bytes per
+/// vertex of a closed mesh) per vertex and per face of the input, measured on generated
+/// cubes (docs/limits.md), with a 20% margin: 1200 + 2 x 575 = 2350 bytes per vertex.
+inline constexpr std::uint64_t kBytesPerVertex = 1200;
+inline constexpr std::uint64_t kBytesPerFace = 575;
 
 /// Bytes of memory the process may still use: the least of MemAvailable (/proc/meminfo,
 /// else physical memory), the cgroup limit (memory.max minus memory.current) and
