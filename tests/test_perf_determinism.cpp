@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "mrfmesh/coupled.h"
@@ -10,7 +11,7 @@
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/topology.h"
-#include "sample/fast_angle.h"
+#include "sample/fast_math.h"
 #include "sample/threads.h"
 
 using namespace mrfmesh;
@@ -29,18 +30,25 @@ CoupledResult run_coupled(const Mesh& m, const std::string& edges, int threads, 
 
 }  // namespace
 
-// The corner-angle weights of the proposal use a rational atan instead of libm's atan2;
-// it agrees to an ulp or two over every quadrant and magnitude.
-TEST(PerfDeterminism, FastAtan2MatchesLibm) {
+// The proposals' cheap log, sincos and atan2 (fast_math.h) stay within their documented
+// errors over their whole domains (they are only used for proposals; energies are exact).
+TEST(PerfDeterminism, FastMathWithinStatedErrors) {
   std::mt19937_64 g(3);
-  std::uniform_real_distribution<double> u(-1, 1);
+  std::uniform_real_distribution<double> u(0, 1), sym(-1, 1);
   for (int i = 0; i < 200000; ++i) {
-    const double s = std::fabs(u(g)) * std::pow(10.0, 3 * u(g)), c = u(g) * std::pow(10.0, 3 * u(g));
-    EXPECT_NEAR(sample::atan2_nonneg(s, c), std::atan2(s, c), 1e-15) << s << " " << c;
+    const double x = u(g) * std::pow(10.0, 30 * sym(g)) + 1e-300;
+    EXPECT_NEAR(sample::fast::log(x), std::log(x), 1e-9) << x;
+    const double a = u(g);
+    double c, s;
+    sample::fast::sincos_2pi(a, c, s);
+    EXPECT_NEAR(c, std::cos(2 * std::numbers::pi * a), 2e-9) << a;
+    EXPECT_NEAR(s, std::sin(2 * std::numbers::pi * a), 2e-9) << a;
+    const double y = u(g) * std::pow(10.0, 3 * sym(g)), z = sym(g) * std::pow(10.0, 3 * sym(g));
+    EXPECT_NEAR(sample::fast::atan2_nonneg(y, z), std::atan2(y, z), 2e-5) << y << " " << z;
   }
-  EXPECT_EQ(sample::atan2_nonneg(0, 0), 0.0);
-  EXPECT_EQ(sample::atan2_nonneg(1, 0), std::numbers::pi / 2);
-  EXPECT_NEAR(sample::atan2_nonneg(0, -1), std::numbers::pi, 1e-16);
+  EXPECT_EQ(sample::fast::atan2_nonneg(0, 0), 0.0);
+  EXPECT_NEAR(sample::fast::atan2_nonneg(1, 0), std::numbers::pi / 2, 2e-5);
+  EXPECT_NEAR(sample::fast::atan2_nonneg(0, -1), std::numbers::pi, 2e-5);
 }
 
 // The coupled model with parallel vertex and edge sweeps (continuous Metropolis and binary

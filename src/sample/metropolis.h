@@ -11,13 +11,4 @@ inline bool metropolis_accept(double dU, double T, double u) {
   return T > 0 && u < std::exp(-dU / T);
 }
 
-/// The same decision with the uniform drawn only when it is needed (dU >= 0 and T > 0):
-/// `draw()` returns the u the eager form would get, so the result is bit-identical while
-/// downhill moves skip a Philox call.
-template <class Draw>
-inline bool metropolis_accept_lazy(double dU, double T, Draw&& draw) {
-  if (dU < 0) return true;
-  return T > 0 && draw() < std::exp(-dU / T);
-}
-
 }  // namespace mrfmesh::sample

@@ -25,7 +25,7 @@ struct ProposalNumbers {
 enum class Purpose : std::uint64_t {
   Noise = 1,
   VertexProposal = 2,
-  VertexAccept = 3,
+  VertexAccept = 3,  ///< retired: proposal_numbers() gives the acceptance uniform (kept so numbers stay put)
   EdgeProposal = 4,
   EdgeAccept = 5,
   SweepOrder = 6,

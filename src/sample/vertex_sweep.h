@@ -15,7 +15,6 @@ struct VertexSampler {
   Positions& V;
   ProposalParams proposal;
   RandomStream proposal_rng;
-  RandomStream accept_rng;   ///< not drawn from: proposal_numbers() also gives the acceptance uniform
   RandomStream order_rng;
   const Csr& colors;                   ///< colour classes (coloring.h); used by the coloured sweep
   const std::vector<std::uint8_t>& movable;  ///< 1 for vertices that may move

@@ -357,10 +357,8 @@ struct NormalField {
       terms[t.num_faces + e] = t.edge_faces[e][1] >= 0
                                    ? eps[e] * (n.row(t.edge_faces[e][0]) - n.row(t.edge_faces[e][1])).squaredNorm()
                                    : 0.0;
-    double u = 0;
-    for (int f = 0; f < t.num_faces; ++f) u += terms[f];
-    for (int e = 0; e < t.num_edges; ++e)
-      if (t.edge_faces[e][1] >= 0) u += terms[t.num_faces + e];
+    double u = 0;  // boundary terms are +0.0: adding them leaves u's bits unchanged
+    for (double term : terms) u += term;
     return u;
   }
 };

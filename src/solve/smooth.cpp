@@ -70,7 +70,6 @@ VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const Smoot
                W_,
                {o.proposal, o.sigma_n, o.sigma_t},
                RandomStream(o.seed, Purpose::VertexProposal),
-               RandomStream(o.seed, Purpose::VertexAccept),
                RandomStream(o.seed, Purpose::SweepOrder),
                colors_,
                movable_,
