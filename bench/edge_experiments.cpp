@@ -278,7 +278,7 @@ void fandisk_table(const std::string& path, int seeds) {
   Mesh noisy = clean;
   noisy.V = add_gaussian_noise(clean, 0.1, 1);
   std::printf("\n## Sweep speed on fandisk (one thread, %d edges, %zu neighbour pairs)\n\n", topo.num_edges,
-              topo.edge_neighbors.indices.size());
+              build_edge_neighbors(topo).indices.size());
   std::printf("| method | sweeps/s | edge updates/s | set_geometry (phi, theta) ms |\n|---|---|---|---|\n");
   for (const char* m : {"linear", "linear-binary", "linear-difference", "quadratic", "support"}) {
     EdgeOptions o = opts(m, 90, {}, 1, 0.05);

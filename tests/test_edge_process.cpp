@@ -124,7 +124,7 @@ TEST(EdgeGeometry, SupportAnglesOnTheCube) {
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
   sample::EdgeField field(t, sample::EdgeModel::from(EdgeOptions{}));
   field.set_geometry(cube.mesh.V);
-  const Csr& nb = t.edge_neighbors;
+  const Csr& nb = field.neighbors();
   const auto& theta = field.theta();
   for (int e = 0; e < t.num_edges; ++e)
     for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
@@ -156,7 +156,8 @@ TEST(EdgeGeometry, SupportAnglesOnTheCube) {
 TEST(EdgeColoring, NeighboursHaveDifferentColours) {
   for (const Mesh& m : {make_cube(6).mesh, make_edgy().mesh, make_zigzag().mesh}) {
   const Topology t = build_topology(m.F, m.num_vertices());
-  const Csr colors = sample::color_edges(t);
+  const Csr neighbors = build_edge_neighbors(t);
+  const Csr colors = sample::color_edges(neighbors);
   std::vector<int> color(t.num_edges, -1);
   for (int c = 0; c < colors.rows(); ++c)
     for (int e : colors.row(c)) {
@@ -165,7 +166,7 @@ TEST(EdgeColoring, NeighboursHaveDifferentColours) {
     }
   for (int e = 0; e < t.num_edges; ++e) {
     ASSERT_GE(color[e], 0);
-    for (int n : t.edge_neighbors.row(e)) EXPECT_NE(color[e], color[n]);
+    for (int n : neighbors.row(e)) EXPECT_NE(color[e], color[n]);
   }
   EXPECT_LE(colors.rows(), 16);
   }

@@ -51,17 +51,18 @@ TEST(Topology, CubeStencilSizes) {
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
   // Closed mesh: each vertex's stencil = its valence (incident edges) + its faces
   // (one opposite edge each) and, on a closed fan, #faces = valence. Totals: 2E + 3F.
+  const Csr stencil = build_vertex_stencils(t, cube.mesh.F), neighbors = build_edge_neighbors(t);
   long stencil_total = 0, neighbour_total = 0, sum_val_sq = 0;
   for (int v = 0; v < t.num_vertices; ++v) {
     const int val = t.vertex_edges.row_size(v);
     EXPECT_EQ(t.vertex_faces.row_size(v), val);
-    EXPECT_EQ(t.vertex_stencil.row_size(v), 2 * val);
-    stencil_total += t.vertex_stencil.row_size(v);
+    EXPECT_EQ(stencil.row_size(v), 2 * val);
+    stencil_total += stencil.row_size(v);
     sum_val_sq += long{val} * val;
   }
   EXPECT_EQ(stencil_total, 2 * 1800 + 3 * 1200);
   // Fig. 8.3: an edge (a, b) has val(a) - 1 + val(b) - 1 neighbours; summed: sum val^2 - 2E.
-  for (int e = 0; e < t.num_edges; ++e) neighbour_total += t.edge_neighbors.row_size(e);
+  for (int e = 0; e < t.num_edges; ++e) neighbour_total += neighbors.row_size(e);
   EXPECT_EQ(neighbour_total, sum_val_sq - 2 * 1800);
   // The grid's valences: an interior face vertex of the regular diagonal pattern has 6.
   // Worked out by hand for this triangulation: 6n^2+2 vertices, valence sum = 2E = 3600.
@@ -107,11 +108,13 @@ TEST(Topology, DiscWithBoundaryHandCounts) {
   EXPECT_EQ(t.vertex_boundary[1], 1);
   // Centre: 6 spokes + 6 opposite rim edges. Rim vertex: 3 incident (2 rim + 1 spoke) and
   // 2 opposite edges (the spokes of its two faces that do not touch it).
-  EXPECT_EQ(t.vertex_stencil.row_size(0), 12);
-  EXPECT_EQ(t.vertex_stencil.row_size(1), 5);
+  const Csr stencil = build_vertex_stencils(t, m.F);
+  EXPECT_EQ(stencil.row_size(0), 12);
+  EXPECT_EQ(stencil.row_size(1), 5);
   // A spoke (0, i): 5 other spokes + 2 rim edges at i -> 7 neighbours. A rim edge: 2 + 2 = 4... 
   // rim edge (i, i+1): at i: 1 spoke + 1 rim; at i+1: the same -> 4.
-  for (int e = 0; e < t.num_edges; ++e) EXPECT_EQ(t.edge_neighbors.row_size(e), t.edge_boundary[e] ? 4 : 7);
+  const Csr neighbors = build_edge_neighbors(t);
+  for (int e = 0; e < t.num_edges; ++e) EXPECT_EQ(neighbors.row_size(e), t.edge_boundary[e] ? 4 : 7);
   // Flat disc: every dihedral angle is 0 (boundary edges by convention).
   for (double p : dihedral_angles(t, m.V)) EXPECT_EQ(p, 0.0);
 }

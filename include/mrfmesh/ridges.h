@@ -125,7 +125,7 @@ struct EdgeSweepStats {
 /// outlive it. No allocation happens inside a sweep.
 ///
 /// Sweeps are exact for the stochastic solvers: edges are coloured so that neighbours
-/// (edge_neighbors) differ, and the edges of one colour update together; colours in an order
+/// (build_edge_neighbors) differ, and the edges of one colour update together; colours in an order
 /// drawn per sweep. Every random number is a function of (seed, sweep index, edge) only.
 class EdgeProcess {
  public:

@@ -55,10 +55,12 @@ struct Topology {
   std::vector<std::array<int, 3>> face_edges;     ///< edge of corner pair (0,1), (1,2), (2,0)
   std::vector<std::uint8_t> vertex_boundary;      ///< 1 when the vertex lies on a boundary edge
 
-  Csr vertex_faces;    ///< faces incident to each vertex
-  Csr vertex_edges;    ///< edges incident to each vertex (valence = row size)
-  Csr vertex_stencil;  ///< edges whose dihedral angle moves with the vertex: incident + opposite (Fig. 6.2)
-  Csr edge_neighbors;  ///< edges sharing a vertex with each edge (Fig. 8.3)
+  Csr vertex_faces;  ///< faces incident to each vertex
+  Csr vertex_edges;  ///< edges incident to each vertex (valence = row size)
+  // The vertex stencils (Fig. 6.2) and the edge neighbourhoods (Fig. 8.3) are not kept here:
+  // together they took 184 of the 310 bytes per vertex of a closed mesh, and only the
+  // vertex process (stencils, while it builds its own arrays) and the edge process
+  // (neighbours) need them. See for_each_stencil_edge and build_edge_neighbors below.
 
   bool is_boundary_edge(int e) const { return edge_boundary[e] != 0; }
 };
@@ -67,6 +69,26 @@ struct Topology {
 /// Requires what read_mesh guarantees (edge-manifold, consistently oriented, indices in
 /// range, no repeated corner); throws InputError naming the first edge that violates it.
 Topology build_topology(const Triangles& F, int num_vertices);
+
+/// Calls visit(e) for every edge whose dihedral angle moves with vertex v (thesis Fig. 6.2):
+/// moving v changes the normals of its faces, hence the angle of every edge of those faces:
+/// first the edges incident to v (in vertex_edges order), then the edge of each face of v
+/// opposite to v (in vertex_faces order). F: the faces the topology was built from.
+template <class Visit>
+void for_each_stencil_edge(const Topology& t, const Triangles& F, int v, Visit&& visit) {
+  for (int e : t.vertex_edges.row(v)) visit(e);
+  for (int f : t.vertex_faces.row(v)) {
+    const int k = F(f, 0) == v ? 0 : F(f, 1) == v ? 1 : 2;
+    visit(t.face_edges[f][(k + 1) % 3]);  // face_edges[f][j] joins corners j and j + 1
+  }
+}
+
+/// The stencils of every vertex as rows (for_each_stencil_edge order).
+Csr build_vertex_stencils(const Topology& t, const Triangles& F);
+
+/// Thesis Fig. 8.3: the neighbours of edge e are the other edges at either endpoint, those
+/// at edge_vertices[e][0] first (vertex_edges order).
+Csr build_edge_neighbors(const Topology& t);
 
 /// Every undirected edge of F once, as (lo, hi) with lo < hi, sorted. Works on any
 /// triangle list, manifold or not.

@@ -113,24 +113,22 @@ Topology build_topology(const Triangles& F, int num_vertices) {
       emit(t.edge_vertices[e][1], e);
     }
   });
-  // Fig. 6.2: moving v changes the normals of its faces, hence the dihedral angle of every
-  // edge of those faces: the incident edges, then the edge of each face opposite to v.
-  t.vertex_stencil = build_csr(num_vertices, [&](auto&& emit) {
-    for (int v = 0; v < num_vertices; ++v) {
-      for (int e : t.vertex_edges.row(v)) emit(v, e);
-      for (int f : t.vertex_faces.row(v))
-        for (int k = 0; k < 3; ++k)
-          if (F(f, k) != v && F(f, (k + 1) % 3) != v) emit(v, t.face_edges[f][k]);
-    }
+  return t;
+}
+
+Csr build_vertex_stencils(const Topology& t, const Triangles& F) {
+  return build_csr(t.num_vertices, [&](auto&& emit) {
+    for (int v = 0; v < t.num_vertices; ++v) for_each_stencil_edge(t, F, v, [&](int e) { emit(v, e); });
   });
-  // Fig. 8.3: the neighbours of an edge are the other edges at either endpoint.
-  t.edge_neighbors = build_csr(t.num_edges, [&](auto&& emit) {
+}
+
+Csr build_edge_neighbors(const Topology& t) {
+  return build_csr(t.num_edges, [&](auto&& emit) {
     for (int e = 0; e < t.num_edges; ++e)
       for (int v : t.edge_vertices[e])
         for (int n : t.vertex_edges.row(v))
           if (n != e) emit(e, n);
   });
-  return t;
 }
 
 std::vector<int> edges_sharper_than(const Topology& topo, const Positions& V, double min_angle) {

@@ -50,6 +50,6 @@ inline void shuffle_color_order(std::vector<int>& order, int colors, const Rando
 }
 
 /// Vertex classes: u and v conflict when their energy stencils share an edge.
-Csr color_vertices(const Topology& topo);
+Csr color_vertices(const Topology& topo, const Triangles& F);
 
 }  // namespace mrfmesh::sample

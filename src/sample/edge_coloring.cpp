@@ -4,9 +4,9 @@
 
 namespace mrfmesh::sample {
 
-Csr color_edges(const Topology& topo) {
-  return greedy_coloring(topo.num_edges, [&](int e, auto&& visit) {
-    for (int m : topo.edge_neighbors.row(e)) visit(m);
+Csr color_edges(const Csr& neighbors) {
+  return greedy_coloring(neighbors.rows(), [&](int e, auto&& visit) {
+    for (int m : neighbors.row(e)) visit(m);
   });
 }
 

@@ -8,7 +8,8 @@
 namespace mrfmesh::sample {
 
 /// Colour classes as CSR: row c lists the edges of colour c in increasing order. Greedy in
-/// edge order over topo.edge_neighbors: deterministic, at most (max neighbours + 1) colours.
-Csr color_edges(const Topology& topo);
+/// edge order over `neighbors` (build_edge_neighbors): deterministic, at most
+/// (max neighbours + 1) colours.
+Csr color_edges(const Csr& neighbors);
 
 }  // namespace mrfmesh::sample

@@ -19,11 +19,12 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
     : eps(topo.num_edges, 1.0),
       topo_(topo),
       model_(model),
+      neighbors_(build_edge_neighbors(topo)),
       sharp_(topo.num_edges, {0.0, 1.0}),
-      theta_(topo.edge_neighbors.indices.size(), 0.0),
-      mirror_(topo.edge_neighbors.indices.size(), -1),
+      theta_(neighbors_.indices.size(), 0.0),
+      mirror_(neighbors_.indices.size(), -1),
       sharp_change_(topo.num_edges, 0.0) {
-  const Csr& nb = topo.edge_neighbors;
+  const Csr& nb = neighbors_;
   for (int e = 0; e < topo.num_edges; ++e)
     for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
       const int n = nb.indices[k];
@@ -90,7 +91,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
 
 template <Support K>
 double EdgeField::support_delta(int e, double from, double to) const {
-  const Csr& nb = topo_.edge_neighbors;
+  const Csr& nb = neighbors_;
   double sum = 0;
   for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
     const double other = eps[nb.indices[k]];

@@ -28,8 +28,8 @@ class EdgeField {
  public:
   EdgeField(const Topology& topo, const EdgeModel& model);
 
-  /// Recomputes phi_e and h(phi_e) per edge and theta per entry of topo.edge_neighbors
-  /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
+  /// Recomputes phi_e and h(phi_e) per edge and theta per entry of neighbors()
+  /// (theta[k] belongs to the pair (e, neighbors().indices[k]); thesis 8.4, Fig. 8.4).
   /// Incremental: after the first call only the values whose vertices moved since the last
   /// call are recomputed (the others are the same function of the same coordinates, so the
   /// result is bit-identical to a full recomputation). Returns the change of U_E under the
@@ -52,6 +52,9 @@ class EdgeField {
   EdgeEnergy full_energy() const;
 
   const Topology& topology() const { return topo_; }
+  /// The neighbours of every edge (Fig. 8.3, build_edge_neighbors), built here because only
+  /// the edge process needs them.
+  const Csr& neighbors() const { return neighbors_; }
   const EdgeModel& model() const { return model_; }
   const std::vector<model::EdgeSharpness>& sharpness() const { return sharp_; }
   const std::vector<double>& theta() const { return theta_; }
@@ -66,8 +69,9 @@ class EdgeField {
 
   const Topology& topo_;
   EdgeModel model_;
+  Csr neighbors_;
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
-  std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
+  std::vector<double> theta_;                ///< parallel to neighbors_.indices
   std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
   /// An unordered neighbour pair (e, n), n > e, at entry k of e's row: shared vertex v, e's
   /// other end p, n's other end q (theta = support_angle(p, v, q)). Precomputed so that

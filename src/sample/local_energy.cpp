@@ -26,12 +26,12 @@ void LocalEnergy::build_stencils() {
   stencil_begin_.assign(topo.num_vertices + 1, 0);
   inner_end_.assign(topo.num_vertices, 0);
   stencil_.clear();
-  stencil_.reserve(topo.vertex_stencil.indices.size());
+  stencil_.reserve(topo.vertex_edges.indices.size() + topo.vertex_faces.indices.size());  // stencil sizes
   std::vector<StencilEdge> outer;
   for (int v = 0; v < topo.num_vertices; ++v) {
     const auto faces = topo.vertex_faces.row(v);
     max_faces_ = std::max(max_faces_, static_cast<int>(faces.size()));
-    max_stencil_ = std::max(max_stencil_, topo.vertex_stencil.row_size(v));
+    max_stencil_ = std::max(max_stencil_, topo.vertex_edges.row_size(v) + static_cast<int>(faces.size()));
     for (std::size_t i = 0; i < faces.size(); ++i) {
       const int f = faces[i];
       const int k = F_(f, 0) == v ? 0 : F_(f, 1) == v ? 1 : 2;
@@ -43,9 +43,9 @@ void LocalEnergy::build_stencils() {
     };
     stencil_begin_[v] = static_cast<int>(stencil_.size());
     outer.clear();
-    for (int e : topo.vertex_stencil.row(v)) {
+    for_each_stencil_edge(topo, F_, v, [&](int e) {
       const auto [f0, f1] = topo.edge_faces[e];
-      if (f1 < 0 || topo.is_boundary_edge(e)) continue;  // no smoothness potential on the border (6.3)
+      if (f1 < 0 || topo.is_boundary_edge(e)) return;  // no smoothness potential on the border (6.3)
       const int s0 = slot_of(f0), s1 = slot_of(f1);
       if (s0 >= 0 && s1 >= 0) {
         stencil_.push_back({e, s0, s1});
@@ -57,7 +57,7 @@ void LocalEnergy::build_stencils() {
       } else if (s0 >= 0 || s1 >= 0) {
         outer.push_back(s0 >= 0 ? StencilEdge{e, s0, f1} : StencilEdge{e, s1, f0});
       }
-    }
+    });
     inner_end_[v] = static_cast<int>(stencil_.size());
     stencil_.insert(stencil_.end(), outer.begin(), outer.end());
   }

@@ -99,7 +99,7 @@ struct EdgeProcess::State {
       : topo(t),
         options(o),
         field(t, sample::EdgeModel::from(o)),
-        colors(sample::color_edges(t)),
+        colors(sample::color_edges(field.neighbors())),
         sampler(field, colors, o.seed, o.step),
         next(t.num_edges) {}
 

@@ -64,7 +64,7 @@ VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const Smoot
       W0_((mesh.V.rowwise() - mesh.V.colwise().mean()) / l_),
       W_(W0_),
       energy_(topo, mesh.F, W0_, o.prior, o.alpha, o.edge_weights),
-      colors_(o.sweep == SweepOrder::Colored ? sample::color_vertices(topo) : Csr{}),
+      colors_(o.sweep == SweepOrder::Colored ? sample::color_vertices(topo, mesh.F) : Csr{}),
       movable_(mesh.num_vertices(), 1),
       sampler_{energy_,
                W_,
