@@ -40,6 +40,7 @@ add_library(mrfmesh_lib
   src/sample/proposal.cpp
   src/sample/coloring.cpp
   src/sample/vertex_sweep.cpp
+  src/sample/vertex_batch.cpp
   src/solve/smooth.cpp
   src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
@@ -62,6 +63,8 @@ target_link_libraries(mrfmesh_lib PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX PRIVAT
 # CGAL is used only by src/eval/distance.cpp (AABB tree); keep it private.
 target_link_libraries(mrfmesh_lib PRIVATE CGAL::CGAL)
 target_compile_options(mrfmesh_lib PRIVATE -Wall -Wextra)
+# The AVX-512 lanes must round exactly like the scalar code (vertex_batch.h): no FMA contraction.
+set_source_files_properties(src/sample/vertex_batch.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
 add_executable(mrfmesh
   src/cli/main.cpp

@@ -59,6 +59,7 @@ class LocalEnergy {
   /// |(b - a) x (c - a)| of face f: twice its area, also |cross| of every corner (proposal.cpp).
   double face_area2(int f) const { return face_area2_[f]; }
   const Topology& topology() const { return topo_; }
+  Prior prior() const { return prior_.prior; }
   const Triangles& faces() const { return F_; }
   const std::vector<double>& weights() const { return eps_; }
   void set_weights(std::vector<double> eps);
@@ -67,6 +68,7 @@ class LocalEnergy {
   EnergyTerms cached_energy(const Positions& V) const;
 
  private:
+  friend class VertexBatch;  // reads the caches and commits eight lanes at once (vertex_batch.h)
   double potential(int e, const Vec3& n1, const Vec3& n2, double length) const;
   void build_stencils();
   template <Prior P>

@@ -7,6 +7,7 @@
 #include "sample/local_energy.h"
 #include "sample/proposal.h"
 #include "sample/random.h"
+#include "sample/vertex_batch.h"
 
 namespace mrfmesh::sample {
 
@@ -21,6 +22,7 @@ struct VertexSampler {
   int threads;                    ///< OpenMP threads for a sweep
   std::vector<Scratch> scratch;   ///< one work space per thread
   std::vector<int> color_order = {};  ///< work space of colored_sweep (colour order of a sweep)
+  std::vector<VertexBatch> batches = {};  ///< per-thread work space of the batched sweep (vertex_batch.h)
 
   /// Exact sweep: colour classes in an order drawn for this sweep; within a class every
   /// vertex moves against the current state (their stencils are disjoint). Returns the

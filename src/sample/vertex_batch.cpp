@@ -1,0 +1,303 @@
+#include "sample/vertex_batch.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <numbers>
+
+#include "sample/local_energy.h"
+#include "sample/metropolis.h"
+#include "sample/vertex_sweep.h"
+
+// Only the functions marked MRFMESH_AVX512 use AVX-512, and they run only after the CPU check
+// in VertexBatch::applies: the rest of this file (and every inline function it instantiates,
+// Eigen's included) is compiled for the portable default target. This file is compiled with
+// -ffp-contract=off (CMakeLists.txt): a fused multiply-add would round differently from the
+// scalar code.
+#define MRFMESH_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw")))
+
+namespace mrfmesh::sample {
+namespace {
+
+constexpr int W = VertexBatch::kLanes;
+using D = __m512d;   // one double per lane; GCC's vector extension gives + - * / lane-wise
+using I = __m256i;   // one int per lane
+using M = __mmask8;  // one bit per lane
+
+struct D3 {
+  D x, y, z;
+};
+
+MRFMESH_AVX512 inline D splat(double x) { return _mm512_set1_pd(x); }
+MRFMESH_AVX512 inline D zero() { return _mm512_setzero_pd(); }
+MRFMESH_AVX512 inline I splat_i(int x) { return _mm256_set1_epi32(x); }
+MRFMESH_AVX512 inline D select(M m, D a, D b) { return _mm512_mask_blend_pd(m, b, a); }  // m ? a : b
+MRFMESH_AVX512 inline M greater(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+MRFMESH_AVX512 inline M less(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+MRFMESH_AVX512 inline M less_equal(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+MRFMESH_AVX512 inline M greater_i(I a, int b) { return _mm256_cmpgt_epi32_mask(a, splat_i(b)); }
+MRFMESH_AVX512 inline D abs(D x) { return _mm512_abs_pd(x); }
+MRFMESH_AVX512 inline D sqrt(D x) { return _mm512_maskz_sqrt_pd(0xff, x); }  // maskz: GCC 12 warns on _mm512_sqrt_pd
+MRFMESH_AVX512 inline I add(I a, I b) { return _mm256_add_epi32(a, b); }
+MRFMESH_AVX512 inline I times3(I a) { return _mm256_add_epi32(a, _mm256_add_epi32(a, a)); }
+MRFMESH_AVX512 inline I load_i(const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+MRFMESH_AVX512 inline D load(const double* p) { return _mm512_loadu_pd(p); }
+MRFMESH_AVX512 inline void store(double* p, D x) { _mm512_storeu_pd(p, x); }
+
+// base[index] in the lanes of m, 0 elsewhere (masked lanes never touch memory).
+MRFMESH_AVX512 inline D gather(M m, I index, const double* base) {
+  return _mm512_mask_i32gather_pd(zero(), m, index, base, 8);
+}
+MRFMESH_AVX512 inline I gather_i(M m, I index, const int* base) {
+  return _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), m, index, base, 4);
+}
+// Row `row` of a row-major #rows x 3 array of doubles.
+MRFMESH_AVX512 inline D3 gather3(M m, I row, const double* base) {
+  const I i = times3(row);
+  return {gather(m, i, base), gather(m, i, base + 1), gather(m, i, base + 2)};
+}
+MRFMESH_AVX512 inline D3 load3(const double* x, const double* y, const double* z) { return {load(x), load(y), load(z)}; }
+
+// Eigen's Vector3d operations as the scalar build evaluates them (SSE2 packets of two): sums
+// of three terms left to right, (x + y) + z; cross products by the textbook formula.
+MRFMESH_AVX512 inline D3 operator-(const D3& a, const D3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+MRFMESH_AVX512 inline D3 operator+(const D3& a, const D3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+MRFMESH_AVX512 inline D3 operator*(D s, const D3& a) { return {s * a.x, s * a.y, s * a.z}; }
+MRFMESH_AVX512 inline D3 operator*(const D3& a, D s) { return {a.x * s, a.y * s, a.z * s}; }
+MRFMESH_AVX512 inline D dot(const D3& a, const D3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
+MRFMESH_AVX512 inline D squared_norm(const D3& a) { return (a.x * a.x + a.y * a.y) + a.z * a.z; }
+MRFMESH_AVX512 inline D3 cross(const D3& a, const D3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+MRFMESH_AVX512 inline D3 select(M m, const D3& a, const D3& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+// n * (1 / len) where len > 0, else zero: the unit normal of LocalEnergy::delta_for and
+// vertex_normal().
+MRFMESH_AVX512 inline D3 unit_or_zero(const D3& n, D len) {
+  const D inv = splat(1.0) / len;
+  const M positive = greater(len, zero());
+  return select(positive, n * inv, D3{zero(), zero(), zero()});
+}
+
+// fast::atan2_nonneg (fast_math.h), lane by lane.
+MRFMESH_AVX512 inline D atan2_nonneg(D s, D c) {
+  const D ac = abs(c);
+  const M steep = greater(s, ac);
+  const D hi = select(steep, s, ac), lo = select(steep, ac, s);
+  const D x = select(greater(hi, zero()), lo / hi, zero());
+  const D z = x * x;
+  D a = x * (splat(0.9998660) +
+             z * (splat(-0.3302995) + z * (splat(0.1801410) + z * (splat(-0.0851330) + z * splat(0.0208351)))));
+  a = select(steep, splat(std::numbers::pi / 2) - a, a);
+  return select(less(c, zero()), splat(std::numbers::pi) - a, a);
+}
+
+// model::edge_potential for the priors the batch serves.
+template <Prior P>
+MRFMESH_AVX512 inline D potential(const D3& n1, const D3& n2) {
+  static_assert(P == Prior::Quadratic || P == Prior::Sqrt);
+  if constexpr (P == Prior::Quadratic) return squared_norm(n1 - n2);
+  else return sqrt(squared_norm(n1 - n2));
+}
+
+// What the kernel reads: raw views of the sampler's state.
+struct Model {
+  const int* ring;  // RingFace {f, a, b} triples
+  const int* ring_begin;
+  const int* stencil;  // StencilEdge {e, slot, other} triples
+  const int* stencil_begin;
+  const int* inner_end;
+  const double* V;
+  const double* V0;
+  const double* face_normal;
+  const double* face_area2;
+  const double* eps;
+  const double* potential;
+  double alpha, sigma_n, sigma_t;
+};
+
+struct Buffers {
+  double *ax, *ay, *az, *bx, *by, *bz, *nx, *ny, *nz, *area, *inner, *outer;
+};
+
+// The new normal of ring slot `slot` of each lane, from the buffers of delta_for's first loop.
+MRFMESH_AVX512 inline D3 slot_normal(const Buffers& b, I lane, M in, I slot) {
+  const I i = _mm256_add_epi32(_mm256_slli_epi32(slot, 3), lane);  // slot * W + lane
+  return {gather(in, i, b.nx), gather(in, i, b.ny), gather(in, i, b.nz)};
+}
+
+// Proposal and energy change of `count` vertices `lanes` (the rest of the lanes idle):
+// propose() with Proposal::Normal followed by LocalEnergy::delta_for<P>, lane by lane the
+// same operations. Writes the proposals to p, the changes to delta and, for commit, the new
+// normals, areas and potentials to the buffers.
+template <Prior P>
+MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int count, const double (*z)[W],
+                                      const Buffers& b, double (*p)[W], double* delta) {
+  const M live = static_cast<M>((1u << count) - 1);
+  const I lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const I v = load_i(lanes);
+  const I v1 = add(v, splat_i(1));
+  const I ring_begin = gather_i(live, v, m.ring_begin);
+  const I faces = _mm256_sub_epi32(gather_i(live, v1, m.ring_begin), ring_begin);
+  const I first = gather_i(live, v, m.stencil_begin);
+  const I inner_end = gather_i(live, v, m.inner_end);
+  const I inners = _mm256_sub_epi32(inner_end, first);
+  const I outers = _mm256_sub_epi32(gather_i(live, v1, m.stencil_begin), inner_end);
+  alignas(32) int count_of[3][W];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[0]), faces);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[1]), inners);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[2]), outers);
+  int max_faces = 0, max_inner = 0, max_outer = 0;
+  for (int l = 0; l < count; ++l) {
+    max_faces = std::max(max_faces, count_of[0][l]);
+    max_inner = std::max(max_inner, count_of[1][l]);
+    max_outer = std::max(max_outer, count_of[2][l]);
+  }
+  const D3 here = gather3(live, v, m.V);
+
+  // vertex_normal() (proposal.cpp): sum of the corner angles times the cached unit normals of
+  // the ring faces. The ring's corners are kept for the energy change below.
+  D3 n{zero(), zero(), zero()};
+  for (int i = 0; i < max_faces; ++i) {
+    const M in = live & greater_i(faces, i);
+    const I r = times3(add(ring_begin, splat_i(i)));
+    const I f = gather_i(in, r, m.ring);
+    const D3 A = gather3(in, gather_i(in, add(r, splat_i(1)), m.ring), m.V);
+    const D3 B = gather3(in, gather_i(in, add(r, splat_i(2)), m.ring), m.V);
+    store(b.ax + i * W, A.x), store(b.ay + i * W, A.y), store(b.az + i * W, A.z);
+    store(b.bx + i * W, B.x), store(b.by + i * W, B.y), store(b.bz + i * W, B.z);
+    const D phi = atan2_nonneg(gather(in, f, m.face_area2), dot(A - here, B - here));  // corner_at()
+    const D3 fn = gather3(in, f, m.face_normal);
+    n.x = _mm512_mask_add_pd(n.x, in, n.x, phi * fn.x);
+    n.y = _mm512_mask_add_pd(n.y, in, n.y, phi * fn.y);
+    n.z = _mm512_mask_add_pd(n.z, in, n.z, phi * fn.z);
+  }
+  n = unit_or_zero(n, sqrt(squared_norm(n)));
+
+  // propose(), Proposal::Normal: a step along n and in its tangent plane (orthogonal() picks
+  // the tangent from n x UnitX or n x UnitY); isotropic where n is zero (n.isZero()).
+  const D tiny = splat(1e-12);  // Eigen's dummy_precision, the bound of isZero
+  const M no_normal = less_equal(abs(n.x), tiny) & less_equal(abs(n.y), tiny) & less_equal(abs(n.z), tiny);
+  const M use_x = less(abs(n.x), splat(0.9));
+  const D3 axis{select(use_x, splat(1.0), zero()), select(use_x, zero(), splat(1.0)), zero()};
+  const D3 t = cross(n, axis);
+  const D3 t1 = t * (splat(1.0) / sqrt(squared_norm(t)));
+  const D3 t2 = cross(n, t1);
+  const D z0 = load(z[0]), z1 = load(z[1]), z2 = load(z[2]);
+  const D3 along = (here + (splat(m.sigma_n) * z0) * n) + splat(m.sigma_t) * (z1 * t1 + z2 * t2);
+  const D3 isotropic = here + splat(m.sigma_n) * D3{z0, z1, z2};
+  const D3 q = select(no_normal, isotropic, along);
+  store(p[0], q.x), store(p[1], q.y), store(p[2], q.z);
+
+  // LocalEnergy::delta_for<P> (thesis 6.6): new normals of the ring faces, then the changed
+  // potentials of the inner and outer stencil edges, each lane summing in its own order.
+  for (int i = 0; i < max_faces; ++i) {
+    const D3 A = load3(b.ax + i * W, b.ay + i * W, b.az + i * W) - q;
+    const D3 B = load3(b.bx + i * W, b.by + i * W, b.bz + i * W) - q;
+    const D3 c = cross(A, B);
+    const D len = sqrt(squared_norm(c));
+    const D3 u = unit_or_zero(c, len);
+    store(b.area + i * W, len), store(b.nx + i * W, u.x), store(b.ny + i * W, u.y), store(b.nz + i * W, u.z);
+  }
+  D d = zero();
+  for (int k = 0; k < max_inner; ++k) {  // incident edges: both normals new
+    const M in = live & greater_i(inners, k);
+    const I j = times3(add(first, splat_i(k)));
+    const I e = gather_i(in, j, m.stencil);
+    const D f = potential<P>(slot_normal(b, lane, in, gather_i(in, add(j, splat_i(1)), m.stencil)),
+                             slot_normal(b, lane, in, gather_i(in, add(j, splat_i(2)), m.stencil)));
+    store(b.inner + k * W, f);
+    d = _mm512_mask_add_pd(d, in, d, gather(in, e, m.eps) * (f - gather(in, e, m.potential)));
+  }
+  for (int k = 0; k < max_outer; ++k) {  // opposite edges: one new normal
+    const M in = live & greater_i(outers, k);
+    const I j = times3(add(inner_end, splat_i(k)));
+    const I e = gather_i(in, j, m.stencil);
+    const D f = potential<P>(slot_normal(b, lane, in, gather_i(in, add(j, splat_i(1)), m.stencil)),
+                             gather3(in, gather_i(in, add(j, splat_i(2)), m.stencil), m.face_normal));
+    store(b.outer + k * W, f);
+    d = _mm512_mask_add_pd(d, in, d, gather(in, e, m.eps) * (f - gather(in, e, m.potential)));
+  }
+  const D3 v0 = gather3(live, v, m.V0);  // model::likelihood at p and at the current position
+  const D alpha = splat(m.alpha);
+  store(delta, (d + alpha * squared_norm(v0 - q)) - alpha * squared_norm(v0 - here));
+}
+
+}  // namespace
+
+VertexBatch::VertexBatch(const LocalEnergy& energy)
+    : max_faces_(energy.max_faces_), max_stencil_(energy.max_stencil_) {
+  for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_, &nx_, &ny_, &nz_, &area_}) a->resize(std::size_t(max_faces_) * W);
+  for (auto* a : {&inner_, &outer_}) a->resize(std::size_t(max_stencil_) * W);
+}
+
+bool VertexBatch::applies(Proposal proposal, Prior prior) {
+  static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+  return cpu && proposal == Proposal::Normal && (prior == Prior::Quadratic || prior == Prior::Sqrt) &&
+         !std::getenv("MRFMESH_NO_SIMD");
+}
+
+int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T) {
+  int accepted = 0, count = 0;
+  for (int v : members) {
+    if (!sampler.movable[v]) continue;
+    lanes_[count++] = v;
+    if (count == W) accepted += run(sampler, count, sweep, T), count = 0;
+  }
+  if (count) accepted += run(sampler, count, sweep, T);
+  return accepted;
+}
+
+int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, double T) {
+  LocalEnergy& e = sampler.energy;
+  for (int l = count; l < W; ++l) lanes_[l] = lanes_[0];  // idle lanes: a valid index, masked anyway
+  for (int l = 0; l < count; ++l) {
+    const ProposalNumbers r = sampler.proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(lanes_[l]));
+    for (int c = 0; c < 3; ++c) z_[c][l] = r.z[c];
+    u_[l] = r.u;
+  }
+  const Model model{reinterpret_cast<const int*>(e.ring_.data()),
+                    e.topo_.vertex_faces.offsets.data(),
+                    reinterpret_cast<const int*>(e.stencil_.data()),
+                    e.stencil_begin_.data(),
+                    e.inner_end_.data(),
+                    sampler.V.data(),
+                    e.V0_.data(),
+                    e.face_normal_.data()->data(),
+                    e.face_area2_.data(),
+                    e.eps_.data(),
+                    e.edge_potential_.data(),
+                    e.alpha_,
+                    sampler.proposal.sigma_n,
+                    sampler.proposal.sigma_t};
+  const Buffers b{ax_.data(), ay_.data(), az_.data(), bx_.data(), by_.data(), bz_.data(),
+                  nx_.data(), ny_.data(), nz_.data(), area_.data(), inner_.data(), outer_.data()};
+  if (e.prior_.prior == Prior::Quadratic)
+    propose_and_delta<Prior::Quadratic>(model, lanes_, count, z_, b, p_, delta_);
+  else
+    propose_and_delta<Prior::Sqrt>(model, lanes_, count, z_, b, p_, delta_);
+
+  // Metropolis test and LocalEnergy::commit lane by lane, from the batch's buffers.
+  int accepted = 0;
+  for (int l = 0; l < count; ++l) {
+    if (!metropolis_accept(delta_[l], T, u_[l])) continue;
+    ++accepted;
+    const int v = lanes_[l];
+    for (int c = 0; c < 3; ++c) sampler.V(v, c) = p_[c][l];
+    const auto ring = e.ring(v);
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const std::size_t k = i * W + l;
+      e.face_normal_[ring[i].f] = Vec3(nx_[k], ny_[k], nz_[k]);
+      e.face_area2_[ring[i].f] = area_[k];
+    }
+    const int first = e.stencil_begin_[v], inner_end = e.inner_end_[v], last = e.stencil_begin_[v + 1];
+    for (int j = first; j < inner_end; ++j) e.edge_potential_[e.stencil_[j].e] = inner_[(j - first) * W + l];
+    for (int j = inner_end; j < last; ++j) e.edge_potential_[e.stencil_[j].e] = outer_[(j - inner_end) * W + l];
+  }
+  return accepted;
+}
+
+}  // namespace mrfmesh::sample
