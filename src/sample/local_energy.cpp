@@ -10,6 +10,7 @@ LocalEnergy::LocalEnergy(const Topology& topo, const Triangles& F, const Positio
                          double alpha, std::vector<double> eps)
     : topo_(topo), F_(F), V0_(V0), prior_(prior), alpha_(alpha), eps_(std::move(eps)) {
   if (eps_.empty()) eps_.assign(topo.num_edges, 1.0);
+  unit_weights_ = std::all_of(eps_.begin(), eps_.end(), [](double w) { return w == 1.0; });
   // Edge lengths and the endpoint opposite v are kept only for the priors that read lengths
   // (curvature, thresholded): 72 bytes per vertex less on a 1M-vertex mesh otherwise.
   uses_length_ = model::uses_length(prior_.prior);
@@ -65,7 +66,10 @@ void LocalEnergy::build_stencils() {
   stencil_.shrink_to_fit();
 }
 
-void LocalEnergy::set_weights(std::vector<double> eps) { eps_ = std::move(eps); }
+void LocalEnergy::set_weights(std::vector<double> eps) {
+  eps_ = std::move(eps);
+  unit_weights_ = std::all_of(eps_.begin(), eps_.end(), [](double w) { return w == 1.0; });
+}
 
 Scratch LocalEnergy::make_scratch() const {
   Scratch s;

@@ -80,6 +80,7 @@ class LocalEnergy {
   PriorParams prior_;
   double alpha_;
   std::vector<double> eps_;
+  bool unit_weights_ = true;  ///< every eps_e is 1 (vertex_batch.cpp then skips reading them)
   // Caches of the current state.
   std::vector<Vec3> face_normal_;
   std::vector<double> face_area2_;

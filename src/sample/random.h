@@ -63,8 +63,7 @@ class RandomStream {
   /// for a proposal; thesis App. A); the profile had Philox, log and sincos at ~25% of a
   /// quadratic proposal with normals() and a separate acceptance draw.
   ProposalNumbers proposal_numbers(std::uint64_t sweep, std::uint64_t site) const {
-    const r123::Philox4x64::ctr_type ctr = {{site, sweep, 0, 0}};
-    const auto bits = r123::Philox4x64()(ctr, key_);
+    const auto bits = proposal_bits(sweep, site);
     ProposalNumbers n;
     for (int i = 0; i < 2; ++i) {
       const double u1 = (static_cast<double>(bits[i] >> 32) + 0.5) * 0x1p-32;  // in (0, 1): log finite
@@ -75,9 +74,20 @@ class RandomStream {
       n.z[2 * i] = r * c;
       n.z[2 * i + 1] = r * s;
     }
-    n.u = (static_cast<double>(bits[2] >> 11) + 0.5) * 0x1p-53;
+    n.u = acceptance_uniform(bits[2]);
     return n;
   }
+
+  /// The Philox output behind proposal_numbers(sweep, site) (the batched sweep of
+  /// vertex_batch.cpp turns lanes 0 and 1 into normals eight sites at a time).
+  std::array<std::uint64_t, 4> proposal_bits(std::uint64_t sweep, std::uint64_t site) const {
+    const r123::Philox4x64::ctr_type ctr = {{site, sweep, 0, 0}};
+    const auto bits = r123::Philox4x64()(ctr, key_);
+    return {bits[0], bits[1], bits[2], bits[3]};
+  }
+
+  /// ProposalNumbers::u from lane 2 of proposal_bits().
+  static double acceptance_uniform(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1p-53; }
 
  private:
   r123::Philox4x64::key_type key_;

@@ -16,6 +16,10 @@
 // -ffp-contract=off (CMakeLists.txt): a fused multiply-add would round differently from the
 // scalar code.
 #define MRFMESH_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw")))
+// GCC 12's AVX-512 headers start unmasked intrinsics from _mm512_undefined_*() and then warn
+// that it is uninitialised (a false positive, fixed in later GCC).
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 namespace mrfmesh::sample {
 namespace {
@@ -38,7 +42,7 @@ MRFMESH_AVX512 inline M less(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT
 MRFMESH_AVX512 inline M less_equal(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
 MRFMESH_AVX512 inline M greater_i(I a, int b) { return _mm256_cmpgt_epi32_mask(a, splat_i(b)); }
 MRFMESH_AVX512 inline D abs(D x) { return _mm512_abs_pd(x); }
-MRFMESH_AVX512 inline D sqrt(D x) { return _mm512_maskz_sqrt_pd(0xff, x); }  // maskz: GCC 12 warns on _mm512_sqrt_pd
+MRFMESH_AVX512 inline D sqrt(D x) { return _mm512_sqrt_pd(x); }
 MRFMESH_AVX512 inline I add(I a, I b) { return _mm256_add_epi32(a, b); }
 MRFMESH_AVX512 inline I times3(I a) { return _mm256_add_epi32(a, _mm256_add_epi32(a, a)); }
 MRFMESH_AVX512 inline I load_i(const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
@@ -51,6 +55,12 @@ MRFMESH_AVX512 inline D gather(M m, I index, const double* base) {
 }
 MRFMESH_AVX512 inline I gather_i(M m, I index, const int* base) {
   return _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), m, index, base, 4);
+}
+// The ints base[index] and base[index + 1] in the lanes of m with one 64-bit gather.
+MRFMESH_AVX512 inline void gather_pair(M m, I index, const int* base, I& first, I& second) {
+  const __m512i q = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), m, index, base, 4);
+  first = _mm512_cvtepi64_epi32(q);  // little-endian: base[index] in the low half
+  second = _mm512_cvtepi64_epi32(_mm512_srli_epi64(q, 32));
 }
 // Row `row` of a row-major #rows x 3 array of doubles.
 MRFMESH_AVX512 inline D3 gather3(M m, I row, const double* base) {
@@ -94,6 +104,52 @@ MRFMESH_AVX512 inline D atan2_nonneg(D s, D c) {
   return select(less(c, zero()), splat(std::numbers::pi) - a, a);
 }
 
+// fast::log (fast_math.h), lane by lane.
+MRFMESH_AVX512 inline D fast_log(D x) {
+  const __m512i one = _mm512_set1_epi64(0x3ff0000000000000LL), sqrt_half = _mm512_set1_epi64(0x3fe6a09e667f3bcdLL);
+  const __m512i ix = _mm512_add_epi64(_mm512_castpd_si512(x), _mm512_sub_epi64(one, sqrt_half));
+  const __m512i e = _mm512_sub_epi64(_mm512_srli_epi64(ix, 52), _mm512_set1_epi64(0x3ff));
+  const D m =
+      _mm512_castsi512_pd(_mm512_add_epi64(_mm512_and_si512(ix, _mm512_set1_epi64(0x000fffffffffffffLL)), sqrt_half));
+  const D s = (m - splat(1.0)) / (m + splat(1.0));
+  const D s2 = s * s;
+  const D series =
+      splat(1.0) + s2 * (splat(1.0 / 3) + s2 * (splat(1.0 / 5) + s2 * (splat(1.0 / 7) + s2 * splat(1.0 / 9))));
+  return splat(2.0) * s * series + _mm512_cvtepi64_pd(e) * splat(std::numbers::ln2);
+}
+
+// fast::sincos_2pi (fast_math.h), lane by lane.
+MRFMESH_AVX512 inline void sincos_2pi(D u, D& c, D& s) {
+  const D x = splat(4.0) * u;
+  const I k = _mm512_cvttpd_epi32(x + splat(0.5));  // static_cast<int>: truncation
+  const D b = (x - _mm512_cvtepi32_pd(k)) * splat(std::numbers::pi / 2);
+  const D b2 = b * b;
+  const D sb = b * (splat(1.0) + b2 * (splat(-1.0 / 6) +
+                                       b2 * (splat(1.0 / 120) + b2 * (splat(-1.0 / 5040) + b2 * splat(1.0 / 362880)))));
+  const D cb = splat(1.0) +
+               b2 * (splat(-0.5) +
+                     b2 * (splat(1.0 / 24) +
+                           b2 * (splat(-1.0 / 720) + b2 * (splat(1.0 / 40320) + b2 * splat(-1.0 / 3628800)))));
+  const M odd = _mm256_test_epi32_mask(k, splat_i(1));
+  const D sign = select(_mm256_test_epi32_mask(k, splat_i(2)), splat(-1.0), splat(1.0));
+  c = sign * select(odd, -sb, cb);
+  s = sign * select(odd, cb, sb);
+}
+
+// The three normals of RandomStream::proposal_numbers (Box-Muller on the 32-bit halves of
+// Philox lanes 0 and 1) for eight sites: bits[i][l] is lane i of site l's Philox output.
+MRFMESH_AVX512 void box_muller(const std::uint64_t (*bits)[W], double (*z)[W]) {
+  D r[2], c[2], s[2];
+  for (int i = 0; i < 2; ++i) {
+    const __m512i x = _mm512_loadu_si512(bits[i]);
+    const D u1 = (_mm512_cvtepu64_pd(_mm512_srli_epi64(x, 32)) + splat(0.5)) * splat(0x1p-32);
+    const D u2 = _mm512_cvtepu64_pd(_mm512_and_si512(x, _mm512_set1_epi64(0xffffffffLL))) * splat(0x1p-32);
+    r[i] = sqrt(splat(-2.0) * fast_log(u1));
+    sincos_2pi(u2, c[i], s[i]);
+  }
+  store(z[0], r[0] * c[0]), store(z[1], r[0] * s[0]), store(z[2], r[1] * c[1]);  // z[3] is not used
+}
+
 // model::edge_potential for the priors the batch serves.
 template <Prior P>
 MRFMESH_AVX512 inline D potential(const D3& n1, const D3& n2) {
@@ -115,8 +171,14 @@ struct Model {
   const double* face_area2;
   const double* eps;
   const double* potential;
+  bool unit_weights;  // every eps_e is 1: eps_e * x == x, the weights need not be read
   double alpha, sigma_n, sigma_t;
 };
+
+// eps_e * change, delta_for's weighting of a potential's change.
+MRFMESH_AVX512 inline D weighted(const Model& m, M in, I e, D change) {
+  return m.unit_weights ? change : gather(in, e, m.eps) * change;
+}
 
 struct Buffers {
   double *ax, *ay, *az, *bx, *by, *bz, *nx, *ny, *nz, *area, *inner, *outer;
@@ -163,8 +225,9 @@ MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int coun
   for (int i = 0; i < max_faces; ++i) {
     const M in = live & greater_i(faces, i);
     const I r = times3(add(ring_begin, splat_i(i)));
-    const I f = gather_i(in, r, m.ring);
-    const D3 A = gather3(in, gather_i(in, add(r, splat_i(1)), m.ring), m.V);
+    I f, a;
+    gather_pair(in, r, m.ring, f, a);
+    const D3 A = gather3(in, a, m.V);
     const D3 B = gather3(in, gather_i(in, add(r, splat_i(2)), m.ring), m.V);
     store(b.ax + i * W, A.x), store(b.ay + i * W, A.y), store(b.az + i * W, A.z);
     store(b.bx + i * W, B.x), store(b.by + i * W, B.y), store(b.bz + i * W, B.z);
@@ -205,20 +268,22 @@ MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int coun
   for (int k = 0; k < max_inner; ++k) {  // incident edges: both normals new
     const M in = live & greater_i(inners, k);
     const I j = times3(add(first, splat_i(k)));
-    const I e = gather_i(in, j, m.stencil);
-    const D f = potential<P>(slot_normal(b, lane, in, gather_i(in, add(j, splat_i(1)), m.stencil)),
+    I e, slot;
+    gather_pair(in, j, m.stencil, e, slot);
+    const D f = potential<P>(slot_normal(b, lane, in, slot),
                              slot_normal(b, lane, in, gather_i(in, add(j, splat_i(2)), m.stencil)));
     store(b.inner + k * W, f);
-    d = _mm512_mask_add_pd(d, in, d, gather(in, e, m.eps) * (f - gather(in, e, m.potential)));
+    d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
   }
   for (int k = 0; k < max_outer; ++k) {  // opposite edges: one new normal
     const M in = live & greater_i(outers, k);
     const I j = times3(add(inner_end, splat_i(k)));
-    const I e = gather_i(in, j, m.stencil);
-    const D f = potential<P>(slot_normal(b, lane, in, gather_i(in, add(j, splat_i(1)), m.stencil)),
+    I e, slot;
+    gather_pair(in, j, m.stencil, e, slot);
+    const D f = potential<P>(slot_normal(b, lane, in, slot),
                              gather3(in, gather_i(in, add(j, splat_i(2)), m.stencil), m.face_normal));
     store(b.outer + k * W, f);
-    d = _mm512_mask_add_pd(d, in, d, gather(in, e, m.eps) * (f - gather(in, e, m.potential)));
+    d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
   }
   const D3 v0 = gather3(live, v, m.V0);  // model::likelihood at p and at the current position
   const D alpha = splat(m.alpha);
@@ -254,11 +319,12 @@ int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std
 int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, double T) {
   LocalEnergy& e = sampler.energy;
   for (int l = count; l < W; ++l) lanes_[l] = lanes_[0];  // idle lanes: a valid index, masked anyway
-  for (int l = 0; l < count; ++l) {
-    const ProposalNumbers r = sampler.proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(lanes_[l]));
-    for (int c = 0; c < 3; ++c) z_[c][l] = r.z[c];
-    u_[l] = r.u;
+  for (int l = 0; l < W; ++l) {  // proposal_numbers(): Philox per lane, Box-Muller eight at a time
+    const auto bits = sampler.proposal_rng.proposal_bits(sweep, static_cast<std::uint64_t>(lanes_[l]));
+    bits_[0][l] = bits[0], bits_[1][l] = bits[1];
+    u_[l] = RandomStream::acceptance_uniform(bits[2]);
   }
+  box_muller(bits_, z_);
   const Model model{reinterpret_cast<const int*>(e.ring_.data()),
                     e.topo_.vertex_faces.offsets.data(),
                     reinterpret_cast<const int*>(e.stencil_.data()),
@@ -270,6 +336,7 @@ int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, dou
                     e.face_area2_.data(),
                     e.eps_.data(),
                     e.edge_potential_.data(),
+                    e.unit_weights_,
                     e.alpha_,
                     sampler.proposal.sigma_n,
                     sampler.proposal.sigma_t};
