@@ -184,10 +184,18 @@ struct Buffers {
   double *ax, *ay, *az, *bx, *by, *bz, *nx, *ny, *nz, *area, *inner, *outer;
 };
 
-// The new normal of ring slot `slot` of each lane, from the buffers of delta_for's first loop.
-MRFMESH_AVX512 inline D3 slot_normal(const Buffers& b, I lane, M in, I slot) {
-  const I i = _mm256_add_epi32(_mm256_slli_epi32(slot, 3), lane);  // slot * W + lane
-  return {gather(in, i, b.nx), gather(in, i, b.ny), gather(in, i, b.nz)};
+// The new normal of ring slot `slot` of each lane, from the buffers of delta_for's first loop
+// (slots < faces). Masked loads slot by slot instead of gathers: a gather costs ~8 cycles on
+// this hardware, a masked load ~1, and a ring rarely has more than 6-8 faces.
+MRFMESH_AVX512 inline D3 slot_normal(const Buffers& b, int faces, I slot) {
+  D3 n{load(b.nx), load(b.ny), load(b.nz)};
+  for (int i = 1; i < faces; ++i) {
+    const M at = _mm256_cmpeq_epi32_mask(slot, splat_i(i));
+    n.x = _mm512_mask_loadu_pd(n.x, at, b.nx + i * W);
+    n.y = _mm512_mask_loadu_pd(n.y, at, b.ny + i * W);
+    n.z = _mm512_mask_loadu_pd(n.z, at, b.nz + i * W);
+  }
+  return n;
 }
 
 // Proposal and energy change of `count` vertices `lanes` (the rest of the lanes idle):
@@ -198,7 +206,6 @@ template <Prior P>
 MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int count, const double (*z)[W],
                                       const Buffers& b, double (*p)[W], double* delta) {
   const M live = static_cast<M>((1u << count) - 1);
-  const I lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const I v = load_i(lanes);
   const I v1 = add(v, splat_i(1));
   const I ring_begin = gather_i(live, v, m.ring_begin);
@@ -270,8 +277,8 @@ MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int coun
     const I j = times3(add(first, splat_i(k)));
     I e, slot;
     gather_pair(in, j, m.stencil, e, slot);
-    const D f = potential<P>(slot_normal(b, lane, in, slot),
-                             slot_normal(b, lane, in, gather_i(in, add(j, splat_i(2)), m.stencil)));
+    const D f = potential<P>(slot_normal(b, max_faces, slot),
+                             slot_normal(b, max_faces, gather_i(in, add(j, splat_i(2)), m.stencil)));
     store(b.inner + k * W, f);
     d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
   }
@@ -280,7 +287,7 @@ MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int coun
     const I j = times3(add(inner_end, splat_i(k)));
     I e, slot;
     gather_pair(in, j, m.stencil, e, slot);
-    const D f = potential<P>(slot_normal(b, lane, in, slot),
+    const D f = potential<P>(slot_normal(b, max_faces, slot),
                              gather3(in, gather_i(in, add(j, splat_i(2)), m.stencil), m.face_normal));
     store(b.outer + k * W, f);
     d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
