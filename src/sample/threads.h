@@ -15,6 +15,15 @@ inline int thread_index() {
 #endif
 }
 
+/// Number of threads of the enclosing parallel region (1 outside one).
+inline int team_size() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+
 /// The number of threads to use: `requested`, or every core when it is 0. For 0 the OpenMP
 /// runtime may also use fewer threads when the machine is busy (omp_set_dynamic): a parallel
 /// region waits for its slowest thread, and a thread that shares its core with another

@@ -30,10 +30,10 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   // Small classes are not worth a barrier: serial below 256 vertices per class on average.
   const bool parallel = threads > 1 && colors.indices.size() > 256 * static_cast<std::size_t>(colors.rows());
   // Eight vertices at a time where the CPU and the model allow (vertex_batch.h; same bits):
-  // blocks of 64 class members, each thread batching the movable ones of its blocks.
+  // each thread batches the movable vertices of an even share of the class (the same split
+  // as schedule(static); any split gives the same result).
   const bool batched = VertexBatch::applies(proposal.kind, energy.prior());
   if (batched && batches.size() != scratch.size()) batches.assign(scratch.size(), VertexBatch(energy));
-  constexpr int kBlock = 64;
 #pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
   {
     Scratch& s = scratch[thread_index()];
@@ -41,11 +41,10 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
       const auto members = colors.row(c);
       const int n = static_cast<int>(members.size());
       if (batched) {
-        const int blocks = (n + kBlock - 1) / kBlock;
-#pragma omp for schedule(static)
-        for (int i = 0; i < blocks; ++i)
-          accepted += batches[thread_index()].moves(*this, members.subspan(i * kBlock, std::min(kBlock, n - i * kBlock)),
-                                                    sweep, T);
+        const int t = thread_index(), team = team_size();
+        const int lo = static_cast<int>(std::int64_t(n) * t / team), hi = static_cast<int>(std::int64_t(n) * (t + 1) / team);
+        accepted += batches[t].moves(*this, members.subspan(lo, hi - lo), sweep, T);
+#pragma omp barrier
       } else {
 #pragma omp for schedule(static)
         for (int i = 0; i < n; ++i) accepted += try_move(members[i], sweep, T, s);
