@@ -33,12 +33,24 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   // each thread batches the movable vertices of an even share of the class (the same split
   // as schedule(static); any split gives the same result).
   const bool batched = VertexBatch::applies(proposal.kind, energy.prior());
-  if (batched && batches.size() != scratch.size()) batches.assign(scratch.size(), VertexBatch(energy));
+  if (batched && batches.size() != scratch.size()) {
+    batches.assign(scratch.size(), VertexBatch(energy));
+    // A batch runs its loops to the largest ring of its lanes: sorting each class by ring size
+    // (stable, so memory order is kept among equals) fills the lanes. The order of the moves
+    // inside a class does not change the result (disjoint stencils).
+    batch_colors = colors;
+    for (int c = 0; c < colors.rows(); ++c) {
+      auto* row = batch_colors.indices.data() + colors.offsets[c];
+      std::stable_sort(row, row + colors.row_size(c),
+                       [&](int a, int b) { return energy.ring(a).size() < energy.ring(b).size(); });
+    }
+  }
+  const Csr& classes = batched ? batch_colors : colors;
 #pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
   {
     Scratch& s = scratch[thread_index()];
     for (int c : color_order) {
-      const auto members = colors.row(c);
+      const auto members = classes.row(c);
       const int n = static_cast<int>(members.size());
       if (batched) {
         const int t = thread_index(), team = team_size();

@@ -23,6 +23,7 @@ struct VertexSampler {
   std::vector<Scratch> scratch;   ///< one work space per thread
   std::vector<int> color_order = {};  ///< work space of colored_sweep (colour order of a sweep)
   std::vector<VertexBatch> batches = {};  ///< per-thread work space of the batched sweep (vertex_batch.h)
+  Csr batch_colors = {};  ///< `colors` with each class sorted by ring size, for the batched sweep
 
   /// Exact sweep: colour classes in an order drawn for this sweep; within a class every
   /// vertex moves against the current state (their stencils are disjoint). Returns the
