@@ -38,7 +38,7 @@ void expect_same(const SmoothResult& a, const SmoothResult& b, const std::string
 // positions and traces. The meshes have a border (open ridge: border vertices and border
 // stencil edges), varying valence (ridge, sphere), pinned vertices, edge weights, and
 // permanently degenerate faces (two pinned vertices on the same point: every ring face with
-// both of them has zero area, so delta's len == 0 branch runs).
+// both of them has zero area, so delta's len == 0 branch runs; a vertex with no normal).
 TEST(VertexBatch, SameBitsAsScalarSweep) {
   if (!sample::VertexBatch::applies(Proposal::Normal, Prior::Quadratic))
     std::printf("note: no AVX-512 on this CPU, both runs take the scalar path\n");
@@ -51,6 +51,15 @@ TEST(VertexBatch, SameBitsAsScalarSweep) {
   const Topology topo = build_topology(degenerate.F, degenerate.num_vertices());
   const int a = degenerate.F(100, 0), b = degenerate.F(100, 1);
   degenerate.V.row(b) = degenerate.V.row(a);
+  // No normal at all: every neighbour of vertex c on one point (pinned), so each of c's ring
+  // faces has zero area wherever c goes and c takes the isotropic step of propose().
+  const int c = degenerate.F(900, 0);
+  std::vector<int> pinned = {a, b};
+  for (int e : topo.vertex_edges.row(c)) {
+    const int w = topo.edge_vertices[e][0] == c ? topo.edge_vertices[e][1] : topo.edge_vertices[e][0];
+    degenerate.V.row(w) = degenerate.V.row(degenerate.F(900, 1));
+    pinned.push_back(w);
+  }
 
   struct Case {
     const char* name;
@@ -60,7 +69,7 @@ TEST(VertexBatch, SameBitsAsScalarSweep) {
   };
   const Case cases[] = {{"ridge", &ridge.mesh, {}, false},
                         {"sphere pinned weighted", &sphere.mesh, {0, 5, 17, 400}, true},
-                        {"degenerate", &degenerate, {a, b}, false}};
+                        {"degenerate", &degenerate, pinned, false}};
   for (const Case& c : cases)
     for (Prior prior : {Prior::Quadratic, Prior::Sqrt})
       for (int threads : {1, 2}) {

@@ -86,6 +86,9 @@ class RandomStream {
     return {bits[0], bits[1], bits[2], bits[3]};
   }
 
+  /// The Philox key (seed, purpose), for vectorised copies of proposal_bits().
+  const r123::Philox4x64::key_type& key() const { return key_; }
+
   /// ProposalNumbers::u from lane 2 of proposal_bits().
   static double acceptance_uniform(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 0.5) * 0x1p-53; }
 

@@ -104,6 +104,44 @@ MRFMESH_AVX512 inline D atan2_nonneg(D s, D c) {
   return select(less(c, zero()), splat(std::numbers::pi) - a, a);
 }
 
+// The high 64 bits of a * b for 64-bit a (lanes) and b, from four 32 x 32 -> 64 products.
+MRFMESH_AVX512 inline __m512i mulhi64(__m512i a, std::uint64_t b) {
+  const __m512i low32 = _mm512_set1_epi64(0xffffffffLL);
+  const __m512i bl = _mm512_set1_epi64(static_cast<long long>(b & 0xffffffffULL));
+  const __m512i bh = _mm512_set1_epi64(static_cast<long long>(b >> 32));
+  const __m512i ah = _mm512_srli_epi64(a, 32);
+  const __m512i ll = _mm512_mul_epu32(a, bl), lh = _mm512_mul_epu32(a, bh);
+  const __m512i hl = _mm512_mul_epu32(ah, bl), hh = _mm512_mul_epu32(ah, bh);
+  const __m512i mid = _mm512_add_epi64(_mm512_add_epi64(_mm512_srli_epi64(ll, 32), _mm512_and_si512(lh, low32)),
+                                       _mm512_and_si512(hl, low32));  // < 3 * 2^32: no overflow
+  return _mm512_add_epi64(_mm512_add_epi64(hh, _mm512_srli_epi64(lh, 32)),
+                          _mm512_add_epi64(_mm512_srli_epi64(hl, 32), _mm512_srli_epi64(mid, 32)));
+}
+
+// RandomStream::proposal_bits for eight sites: Random123's Philox4x64-10 (philox.h: ten
+// rounds of two 64 x 64 -> 128 multiplications, the key bumped by the Weyl constants between
+// rounds) on the counters {site, sweep, 0, 0}. Integer arithmetic, so the same bits exactly.
+MRFMESH_AVX512 void philox(const r123::Philox4x64::key_type& key, std::uint64_t sweep, const int* sites,
+                           std::uint64_t (*bits)[W]) {
+  constexpr std::uint64_t kM0 = 0xD2E7470EE14C6C93ULL, kM1 = 0xCA5A826395121157ULL;
+  constexpr std::uint64_t kW0 = 0x9E3779B97F4A7C15ULL, kW1 = 0xBB67AE8584CAA73BULL;
+  __m512i c0 = _mm512_cvtepi32_epi64(load_i(sites));  // sites are >= 0
+  __m512i c1 = _mm512_set1_epi64(static_cast<long long>(sweep)), c2 = _mm512_setzero_si512(),
+          c3 = _mm512_setzero_si512();
+  std::uint64_t k0 = key[0], k1 = key[1];
+  for (int round = 0; round < 10; ++round) {
+    if (round > 0) k0 += kW0, k1 += kW1;
+    const __m512i hi0 = mulhi64(c0, kM0), lo0 = _mm512_mullo_epi64(c0, _mm512_set1_epi64(static_cast<long long>(kM0)));
+    const __m512i hi1 = mulhi64(c2, kM1), lo1 = _mm512_mullo_epi64(c2, _mm512_set1_epi64(static_cast<long long>(kM1)));
+    const __m512i n0 = _mm512_xor_si512(_mm512_xor_si512(hi1, c1), _mm512_set1_epi64(static_cast<long long>(k0)));
+    const __m512i n2 = _mm512_xor_si512(_mm512_xor_si512(hi0, c3), _mm512_set1_epi64(static_cast<long long>(k1)));
+    c0 = n0, c1 = lo1, c2 = n2, c3 = lo0;
+  }
+  _mm512_storeu_si512(bits[0], c0);
+  _mm512_storeu_si512(bits[1], c1);
+  _mm512_storeu_si512(bits[2], c2);
+}
+
 // fast::log (fast_math.h), lane by lane.
 MRFMESH_AVX512 inline D fast_log(D x) {
   const __m512i one = _mm512_set1_epi64(0x3ff0000000000000LL), sqrt_half = _mm512_set1_epi64(0x3fe6a09e667f3bcdLL);
@@ -326,12 +364,10 @@ int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std
 int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, double T) {
   LocalEnergy& e = sampler.energy;
   for (int l = count; l < W; ++l) lanes_[l] = lanes_[0];  // idle lanes: a valid index, masked anyway
-  for (int l = 0; l < W; ++l) {  // proposal_numbers(): Philox per lane, Box-Muller eight at a time
-    const auto bits = sampler.proposal_rng.proposal_bits(sweep, static_cast<std::uint64_t>(lanes_[l]));
-    bits_[0][l] = bits[0], bits_[1][l] = bits[1];
-    u_[l] = RandomStream::acceptance_uniform(bits[2]);
-  }
+  // RandomStream::proposal_numbers() for the eight lanes.
+  philox(sampler.proposal_rng.key(), sweep, lanes_, bits_);
   box_muller(bits_, z_);
+  for (int l = 0; l < count; ++l) u_[l] = RandomStream::acceptance_uniform(bits_[2][l]);
   const Model model{reinterpret_cast<const int*>(e.ring_.data()),
                     e.topo_.vertex_faces.offsets.data(),
                     reinterpret_cast<const int*>(e.stencil_.data()),
