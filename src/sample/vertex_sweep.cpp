@@ -8,6 +8,14 @@
 #include "sample/threads.h"
 
 namespace mrfmesh::sample {
+namespace {
+
+// Thread t's share [lo, hi) of n items split evenly over `team` threads (as schedule(static)).
+std::pair<int, int> share(int n, int t, int team) {
+  return {static_cast<int>(std::int64_t(n) * t / team), static_cast<int>(std::int64_t(n) * (t + 1) / team)};
+}
+
+}  // namespace
 
 // One proposal and Metropolis test at v against the current state; the numbers of both come
 // from one Philox call keyed by (sweep, v) (RandomStream::proposal_numbers).
@@ -35,15 +43,19 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   const bool batched = VertexBatch::applies(proposal.kind, energy.prior());
   if (batched && batches.size() != scratch.size()) {
     batches.assign(scratch.size(), VertexBatch(energy));
-    // A batch runs its loops to the largest ring of its lanes: sorting each class by ring size
-    // (stable, so memory order is kept among equals) fills the lanes. The order of the moves
-    // inside a class does not change the result (disjoint stencils).
+    // A batch runs its loops to the largest ring of its lanes: sorting each thread's share of
+    // a class by ring size (stable, so memory order is kept among equals) fills the lanes.
+    // Sorting whole classes instead would interleave the threads' vertices over the mesh and
+    // make them write to the same cache lines (2 threads were no faster than 1). The order of
+    // the moves inside a class does not change the result (disjoint stencils).
     batch_colors = colors;
-    for (int c = 0; c < colors.rows(); ++c) {
-      auto* row = batch_colors.indices.data() + colors.offsets[c];
-      std::stable_sort(row, row + colors.row_size(c),
-                       [&](int a, int b) { return energy.ring(a).size() < energy.ring(b).size(); });
-    }
+    for (int c = 0; c < colors.rows(); ++c)
+      for (int t = 0; t < threads; ++t) {
+        const auto [lo, hi] = share(colors.row_size(c), t, threads);
+        auto* row = batch_colors.indices.data() + colors.offsets[c];
+        std::stable_sort(row + lo, row + hi,
+                         [&](int a, int b) { return energy.ring(a).size() < energy.ring(b).size(); });
+      }
   }
   const Csr& classes = batched ? batch_colors : colors;
 #pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
@@ -53,9 +65,8 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
       const auto members = classes.row(c);
       const int n = static_cast<int>(members.size());
       if (batched) {
-        const int t = thread_index(), team = team_size();
-        const int lo = static_cast<int>(std::int64_t(n) * t / team), hi = static_cast<int>(std::int64_t(n) * (t + 1) / team);
-        accepted += batches[t].moves(*this, members.subspan(lo, hi - lo), sweep, T);
+        const auto [lo, hi] = share(n, thread_index(), team_size());
+        accepted += batches[thread_index()].moves(*this, members.subspan(lo, hi - lo), sweep, T);
 #pragma omp barrier
       } else {
 #pragma omp for schedule(static)
