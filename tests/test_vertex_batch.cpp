@@ -1,4 +1,4 @@
-// The batched (AVX-512) vertex sweep gives the same bits as the scalar one (vertex_batch.h).
+// The batched (AVX-512 and AVX2) vertex sweeps give the same bits as the scalar one (vertex_batch.h).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -14,11 +14,15 @@ using namespace mrfmesh;
 
 namespace {
 
-// smooth() with the batched path allowed (simd) or forced off through MRFMESH_NO_SIMD.
-SmoothResult run(const Mesh& m, SmoothOptions o, bool simd) {
-  if (simd) unsetenv("MRFMESH_NO_SIMD");
-  else setenv("MRFMESH_NO_SIMD", "1", 1);
+enum class Path { Best, Avx2, Scalar };
+
+// smooth() on the widest batched path the CPU has, on the four-lane AVX2 path
+// (MRFMESH_SIMD=avx2), or on the scalar path (MRFMESH_NO_SIMD).
+SmoothResult run(const Mesh& m, const SmoothOptions& o, Path path) {
+  if (path == Path::Avx2) setenv("MRFMESH_SIMD", "avx2", 1);
+  if (path == Path::Scalar) setenv("MRFMESH_NO_SIMD", "1", 1);
   SmoothResult r = smooth(m, o);
+  unsetenv("MRFMESH_SIMD");
   unsetenv("MRFMESH_NO_SIMD");
   return r;
 }
@@ -34,14 +38,14 @@ void expect_same(const SmoothResult& a, const SmoothResult& b, const std::string
 
 }  // namespace
 
-// Coloured sweeps with the Normal proposal, batched and scalar, on 1 and 2 threads: identical
+// Coloured sweeps with the Normal proposal, batched (8 and 4 lanes) and scalar, on 1 and 2 threads: identical
 // positions and traces. The meshes have a border (open ridge: border vertices and border
 // stencil edges), varying valence (ridge, sphere), pinned vertices, edge weights, and
 // permanently degenerate faces (two pinned vertices on the same point: every ring face with
 // both of them has zero area, so delta's len == 0 branch runs; a vertex with no normal).
 TEST(VertexBatch, SameBitsAsScalarSweep) {
-  if (!sample::VertexBatch::applies(Proposal::Normal, Prior::Quadratic))
-    std::printf("note: no AVX-512 on this CPU, both runs take the scalar path\n");
+  const int width = sample::VertexBatch::simd_width();
+  if (width < 8) std::printf("note: %d SIMD lanes on this CPU: not every path below is batched\n", width);
   Shape ridge = make_ridge(60, 12, 24);
   ridge.mesh.V = add_gaussian_noise(ridge.mesh, 0.15, 3);
   Shape sphere = make_sphere(4);
@@ -87,8 +91,9 @@ TEST(VertexBatch, SameBitsAsScalarSweep) {
         }
         const std::string what = std::string(c.name) + (prior == Prior::Quadratic ? " quadratic" : " sqrt") +
                                  " threads " + std::to_string(threads);
-        const SmoothResult batched = run(*c.mesh, o, true), scalar = run(*c.mesh, o, false);
-        expect_same(batched, scalar, what);
-        EXPECT_GT(batched.trace.back().accepted, 0) << what;
+        const SmoothResult scalar = run(*c.mesh, o, Path::Scalar);
+        expect_same(run(*c.mesh, o, Path::Best), scalar, what + " widest");
+        expect_same(run(*c.mesh, o, Path::Avx2), scalar, what + " avx2");
+        EXPECT_GT(scalar.trace.back().accepted, 0) << what;
       }
 }

@@ -4,18 +4,18 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <numbers>
 
 #include "sample/local_energy.h"
 #include "sample/metropolis.h"
 #include "sample/vertex_sweep.h"
 
-// Only the functions marked MRFMESH_AVX512 use AVX-512, and they run only after the CPU check
-// in VertexBatch::applies: the rest of this file (and every inline function it instantiates,
-// Eigen's included) is compiled for the portable default target. This file is compiled with
-// -ffp-contract=off (CMakeLists.txt): a fused multiply-add would round differently from the
-// scalar code.
-#define MRFMESH_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw")))
+// Only the functions marked MRFMESH_TARGET use AVX-512 or AVX2, and they run only after the
+// CPU check of simd_width(): the rest of this file (and every inline function it
+// instantiates, Eigen's included) is compiled for the portable default target. This file is
+// compiled with -ffp-contract=off (CMakeLists.txt): a fused multiply-add would round
+// differently from the scalar code.
 // GCC 12's AVX-512 headers start unmasked intrinsics from _mm512_undefined_*() and then warn
 // that it is uninitialised (a false positive, fixed in later GCC).
 #pragma GCC diagnostic ignored "-Wuninitialized"
@@ -24,88 +24,78 @@
 namespace mrfmesh::sample {
 namespace {
 
-constexpr int W = VertexBatch::kLanes;
+// What the kernel reads: raw views of the sampler's state.
+struct Model {
+  const int* ring;  // RingFace {f, a, b} triples
+  const int* ring_begin;
+  const int* stencil;  // StencilEdge {e, slot, other} triples
+  const int* stencil_begin;
+  const int* inner_end;
+  const double* V;
+  const double* V0;
+  const double* face_normal;
+  const double* face_area2;
+  const double* eps;
+  const double* potential;
+  bool unit_weights;  // every eps_e is 1: eps_e * x == x, the weights need not be read
+  double alpha, sigma_n, sigma_t;
+};
+
+struct Buffers {
+  double *ax, *ay, *az, *bx, *by, *bz, *nx, *ny, *nz, *area, *inner, *outer;
+};
+
+// ---- AVX-512: eight lanes, masks in mask registers.
+namespace avx512 {
+
+#define MRFMESH_TARGET __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw")))
+constexpr int W = 8;
 using D = __m512d;   // one double per lane; GCC's vector extension gives + - * / lane-wise
 using I = __m256i;   // one int per lane
 using M = __mmask8;  // one bit per lane
 
-struct D3 {
-  D x, y, z;
-};
-
-MRFMESH_AVX512 inline D splat(double x) { return _mm512_set1_pd(x); }
-MRFMESH_AVX512 inline D zero() { return _mm512_setzero_pd(); }
-MRFMESH_AVX512 inline I splat_i(int x) { return _mm256_set1_epi32(x); }
-MRFMESH_AVX512 inline D select(M m, D a, D b) { return _mm512_mask_blend_pd(m, b, a); }  // m ? a : b
-MRFMESH_AVX512 inline M greater(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
-MRFMESH_AVX512 inline M less(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
-MRFMESH_AVX512 inline M less_equal(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
-MRFMESH_AVX512 inline M greater_i(I a, int b) { return _mm256_cmpgt_epi32_mask(a, splat_i(b)); }
-MRFMESH_AVX512 inline D abs(D x) { return _mm512_abs_pd(x); }
-MRFMESH_AVX512 inline D sqrt(D x) { return _mm512_sqrt_pd(x); }
-MRFMESH_AVX512 inline I add(I a, I b) { return _mm256_add_epi32(a, b); }
-MRFMESH_AVX512 inline I times3(I a) { return _mm256_add_epi32(a, _mm256_add_epi32(a, a)); }
-MRFMESH_AVX512 inline I load_i(const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
-MRFMESH_AVX512 inline D load(const double* p) { return _mm512_loadu_pd(p); }
-MRFMESH_AVX512 inline void store(double* p, D x) { _mm512_storeu_pd(p, x); }
+MRFMESH_TARGET inline D splat(double x) { return _mm512_set1_pd(x); }
+MRFMESH_TARGET inline D zero() { return _mm512_setzero_pd(); }
+MRFMESH_TARGET inline I splat_i(int x) { return _mm256_set1_epi32(x); }
+MRFMESH_TARGET inline D select(M m, D a, D b) { return _mm512_mask_blend_pd(m, b, a); }  // m ? a : b
+MRFMESH_TARGET inline M greater(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+MRFMESH_TARGET inline M less(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+MRFMESH_TARGET inline M less_equal(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LE_OQ); }
+MRFMESH_TARGET inline M greater_i(I a, int b) { return _mm256_cmpgt_epi32_mask(a, splat_i(b)); }
+MRFMESH_TARGET inline D abs(D x) { return _mm512_abs_pd(x); }
+MRFMESH_TARGET inline D sqrt(D x) { return _mm512_sqrt_pd(x); }
+MRFMESH_TARGET inline M equal_i(I a, int b) { return _mm256_cmpeq_epi32_mask(a, splat_i(b)); }
+MRFMESH_TARGET inline M both(M a, M b) { return a & b; }
+MRFMESH_TARGET inline M live_mask(int count) { return static_cast<M>((1u << count) - 1); }
+MRFMESH_TARGET inline I add(I a, I b) { return _mm256_add_epi32(a, b); }
+MRFMESH_TARGET inline I sub_i(I a, I b) { return _mm256_sub_epi32(a, b); }
+MRFMESH_TARGET inline I times3(I a) { return _mm256_add_epi32(a, _mm256_add_epi32(a, a)); }
+MRFMESH_TARGET inline I load_i(const int* p) { return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)); }
+MRFMESH_TARGET inline D load(const double* p) { return _mm512_loadu_pd(p); }
+MRFMESH_TARGET inline void store(double* p, D x) { _mm512_storeu_pd(p, x); }
+MRFMESH_TARGET inline I load_lanes(const int* p) { return load_i(p); }
+MRFMESH_TARGET inline void to_ints(I a, int* out) { _mm256_storeu_si256(reinterpret_cast<__m256i*>(out), a); }
+MRFMESH_TARGET inline D mask_add(D a, M m, D x) { return _mm512_mask_add_pd(a, m, a, x); }  // m ? a + x : a
+MRFMESH_TARGET inline D masked_load(D a, M m, const double* p) { return _mm512_mask_loadu_pd(a, m, p); }
 
 // base[index] in the lanes of m, 0 elsewhere (masked lanes never touch memory).
-MRFMESH_AVX512 inline D gather(M m, I index, const double* base) {
+MRFMESH_TARGET inline D gather(M m, I index, const double* base) {
   return _mm512_mask_i32gather_pd(zero(), m, index, base, 8);
 }
-MRFMESH_AVX512 inline I gather_i(M m, I index, const int* base) {
+MRFMESH_TARGET inline I gather_i(M m, I index, const int* base) {
   return _mm256_mmask_i32gather_epi32(_mm256_setzero_si256(), m, index, base, 4);
 }
 // The ints base[index] and base[index + 1] in the lanes of m with one 64-bit gather.
-MRFMESH_AVX512 inline void gather_pair(M m, I index, const int* base, I& first, I& second) {
+MRFMESH_TARGET inline void gather_pair(M m, I index, const int* base, I& first, I& second) {
   const __m512i q = _mm512_mask_i32gather_epi64(_mm512_setzero_si512(), m, index, base, 4);
   first = _mm512_cvtepi64_epi32(q);  // little-endian: base[index] in the low half
   second = _mm512_cvtepi64_epi32(_mm512_srli_epi64(q, 32));
 }
-// Row `row` of a row-major #rows x 3 array of doubles.
-MRFMESH_AVX512 inline D3 gather3(M m, I row, const double* base) {
-  const I i = times3(row);
-  return {gather(m, i, base), gather(m, i, base + 1), gather(m, i, base + 2)};
-}
-MRFMESH_AVX512 inline D3 load3(const double* x, const double* y, const double* z) { return {load(x), load(y), load(z)}; }
 
-// Eigen's Vector3d operations as the scalar build evaluates them (SSE2 packets of two): sums
-// of three terms left to right, (x + y) + z; cross products by the textbook formula.
-MRFMESH_AVX512 inline D3 operator-(const D3& a, const D3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-MRFMESH_AVX512 inline D3 operator+(const D3& a, const D3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-MRFMESH_AVX512 inline D3 operator*(D s, const D3& a) { return {s * a.x, s * a.y, s * a.z}; }
-MRFMESH_AVX512 inline D3 operator*(const D3& a, D s) { return {a.x * s, a.y * s, a.z * s}; }
-MRFMESH_AVX512 inline D dot(const D3& a, const D3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
-MRFMESH_AVX512 inline D squared_norm(const D3& a) { return (a.x * a.x + a.y * a.y) + a.z * a.z; }
-MRFMESH_AVX512 inline D3 cross(const D3& a, const D3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-MRFMESH_AVX512 inline D3 select(M m, const D3& a, const D3& b) {
-  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
-}
-// n * (1 / len) where len > 0, else zero: the unit normal of LocalEnergy::delta_for and
-// vertex_normal().
-MRFMESH_AVX512 inline D3 unit_or_zero(const D3& n, D len) {
-  const D inv = splat(1.0) / len;
-  const M positive = greater(len, zero());
-  return select(positive, n * inv, D3{zero(), zero(), zero()});
-}
-
-// fast::atan2_nonneg (fast_math.h), lane by lane.
-MRFMESH_AVX512 inline D atan2_nonneg(D s, D c) {
-  const D ac = abs(c);
-  const M steep = greater(s, ac);
-  const D hi = select(steep, s, ac), lo = select(steep, ac, s);
-  const D x = select(greater(hi, zero()), lo / hi, zero());
-  const D z = x * x;
-  D a = x * (splat(0.9998660) +
-             z * (splat(-0.3302995) + z * (splat(0.1801410) + z * (splat(-0.0851330) + z * splat(0.0208351)))));
-  a = select(steep, splat(std::numbers::pi / 2) - a, a);
-  return select(less(c, zero()), splat(std::numbers::pi) - a, a);
-}
+#include "sample/vertex_batch_lanes.inc"
 
 // The high 64 bits of a * b for 64-bit a (lanes) and b, from four 32 x 32 -> 64 products.
-MRFMESH_AVX512 inline __m512i mulhi64(__m512i a, std::uint64_t b) {
+MRFMESH_TARGET inline __m512i mulhi64(__m512i a, std::uint64_t b) {
   const __m512i low32 = _mm512_set1_epi64(0xffffffffLL);
   const __m512i bl = _mm512_set1_epi64(static_cast<long long>(b & 0xffffffffULL));
   const __m512i bh = _mm512_set1_epi64(static_cast<long long>(b >> 32));
@@ -121,7 +111,7 @@ MRFMESH_AVX512 inline __m512i mulhi64(__m512i a, std::uint64_t b) {
 // RandomStream::proposal_bits for eight sites: Random123's Philox4x64-10 (philox.h: ten
 // rounds of two 64 x 64 -> 128 multiplications, the key bumped by the Weyl constants between
 // rounds) on the counters {site, sweep, 0, 0}. Integer arithmetic, so the same bits exactly.
-MRFMESH_AVX512 void philox(const r123::Philox4x64::key_type& key, std::uint64_t sweep, const int* sites,
+MRFMESH_TARGET void philox(const r123::Philox4x64::key_type& key, std::uint64_t sweep, const int* sites,
                            std::uint64_t (*bits)[W]) {
   constexpr std::uint64_t kM0 = 0xD2E7470EE14C6C93ULL, kM1 = 0xCA5A826395121157ULL;
   constexpr std::uint64_t kW0 = 0x9E3779B97F4A7C15ULL, kW1 = 0xBB67AE8584CAA73BULL;
@@ -143,7 +133,7 @@ MRFMESH_AVX512 void philox(const r123::Philox4x64::key_type& key, std::uint64_t 
 }
 
 // fast::log (fast_math.h), lane by lane.
-MRFMESH_AVX512 inline D fast_log(D x) {
+MRFMESH_TARGET inline D fast_log(D x) {
   const __m512i one = _mm512_set1_epi64(0x3ff0000000000000LL), sqrt_half = _mm512_set1_epi64(0x3fe6a09e667f3bcdLL);
   const __m512i ix = _mm512_add_epi64(_mm512_castpd_si512(x), _mm512_sub_epi64(one, sqrt_half));
   const __m512i e = _mm512_sub_epi64(_mm512_srli_epi64(ix, 52), _mm512_set1_epi64(0x3ff));
@@ -157,7 +147,7 @@ MRFMESH_AVX512 inline D fast_log(D x) {
 }
 
 // fast::sincos_2pi (fast_math.h), lane by lane.
-MRFMESH_AVX512 inline void sincos_2pi(D u, D& c, D& s) {
+MRFMESH_TARGET inline void sincos_2pi(D u, D& c, D& s) {
   const D x = splat(4.0) * u;
   const I k = _mm512_cvttpd_epi32(x + splat(0.5));  // static_cast<int>: truncation
   const D b = (x - _mm512_cvtepi32_pd(k)) * splat(std::numbers::pi / 2);
@@ -176,7 +166,7 @@ MRFMESH_AVX512 inline void sincos_2pi(D u, D& c, D& s) {
 
 // The three normals of RandomStream::proposal_numbers (Box-Muller on the 32-bit halves of
 // Philox lanes 0 and 1) for eight sites: bits[i][l] is lane i of site l's Philox output.
-MRFMESH_AVX512 void box_muller(const std::uint64_t (*bits)[W], double (*z)[W]) {
+MRFMESH_TARGET void box_muller(const std::uint64_t (*bits)[W], double (*z)[W]) {
   D r[2], c[2], s[2];
   for (int i = 0; i < 2; ++i) {
     const __m512i x = _mm512_loadu_si512(bits[i]);
@@ -188,166 +178,93 @@ MRFMESH_AVX512 void box_muller(const std::uint64_t (*bits)[W], double (*z)[W]) {
   store(z[0], r[0] * c[0]), store(z[1], r[0] * s[0]), store(z[2], r[1] * c[1]);  // z[3] is not used
 }
 
-// model::edge_potential for the priors the batch serves.
-template <Prior P>
-MRFMESH_AVX512 inline D potential(const D3& n1, const D3& n2) {
-  static_assert(P == Prior::Quadratic || P == Prior::Sqrt);
-  if constexpr (P == Prior::Quadratic) return squared_norm(n1 - n2);
-  else return sqrt(squared_norm(n1 - n2));
+#undef MRFMESH_TARGET
+}  // namespace avx512
+
+// ---- AVX2: four lanes; ints and masks in 64-bit lanes like the doubles, so one mask serves both.
+namespace avx2 {
+
+#define MRFMESH_TARGET __attribute__((target("avx2")))
+constexpr int W = 4;
+using D = __m256d;  // one double per lane
+using I = __m256i;  // one int per lane, as int64
+using M = __m256d;  // all ones in the lanes that take part
+
+MRFMESH_TARGET inline D splat(double x) { return _mm256_set1_pd(x); }
+MRFMESH_TARGET inline D zero() { return _mm256_setzero_pd(); }
+MRFMESH_TARGET inline I splat_i(int x) { return _mm256_set1_epi64x(x); }
+MRFMESH_TARGET inline D select(M m, D a, D b) { return _mm256_blendv_pd(b, a, m); }  // m ? a : b
+MRFMESH_TARGET inline M greater(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
+MRFMESH_TARGET inline M less(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
+MRFMESH_TARGET inline M less_equal(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LE_OQ); }
+MRFMESH_TARGET inline M greater_i(I a, int b) { return _mm256_castsi256_pd(_mm256_cmpgt_epi64(a, splat_i(b))); }
+MRFMESH_TARGET inline M equal_i(I a, int b) { return _mm256_castsi256_pd(_mm256_cmpeq_epi64(a, splat_i(b))); }
+MRFMESH_TARGET inline M both(M a, M b) { return _mm256_and_pd(a, b); }
+MRFMESH_TARGET inline M live_mask(int count) {
+  return _mm256_castsi256_pd(_mm256_cmpgt_epi64(splat_i(count), _mm256_setr_epi64x(0, 1, 2, 3)));
+}
+MRFMESH_TARGET inline D abs(D x) { return _mm256_andnot_pd(_mm256_set1_pd(-0.0), x); }
+MRFMESH_TARGET inline D sqrt(D x) { return _mm256_sqrt_pd(x); }
+MRFMESH_TARGET inline I add(I a, I b) { return _mm256_add_epi64(a, b); }
+MRFMESH_TARGET inline I sub_i(I a, I b) { return _mm256_sub_epi64(a, b); }
+MRFMESH_TARGET inline I times3(I a) { return _mm256_add_epi64(a, _mm256_add_epi64(a, a)); }
+MRFMESH_TARGET inline D load(const double* p) { return _mm256_loadu_pd(p); }
+MRFMESH_TARGET inline void store(double* p, D x) { _mm256_storeu_pd(p, x); }
+MRFMESH_TARGET inline I load_lanes(const int* p) {
+  return _mm256_cvtepi32_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+MRFMESH_TARGET inline void to_ints(I a, int* out) {
+  alignas(32) long long t[W];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(t), a);
+  for (int l = 0; l < W; ++l) out[l] = static_cast<int>(t[l]);
+}
+MRFMESH_TARGET inline D mask_add(D a, M m, D x) { return select(m, a + x, a); }
+MRFMESH_TARGET inline D masked_load(D a, M m, const double* p) { return select(m, load(p), a); }  // p: a whole vector
+
+// base[index] in the lanes of m, 0 elsewhere (masked lanes never touch memory).
+MRFMESH_TARGET inline D gather(M m, I index, const double* base) {
+  return _mm256_mask_i64gather_pd(zero(), base, index, m, 8);
+}
+MRFMESH_TARGET inline I gather_i(M m, I index, const int* base) {
+  const __m128i m32 = _mm256_castsi256_si128(
+      _mm256_permutevar8x32_epi32(_mm256_castpd_si256(m), _mm256_setr_epi32(0, 2, 4, 6, 0, 0, 0, 0)));
+  return _mm256_cvtepi32_epi64(_mm256_mask_i64gather_epi32(_mm_setzero_si128(), base, index, m32, 4));
+}
+// The ints base[index] and base[index + 1] (both >= 0) in the lanes of m with one 64-bit gather.
+MRFMESH_TARGET inline void gather_pair(M m, I index, const int* base, I& first, I& second) {
+  const I q = _mm256_mask_i64gather_epi64(_mm256_setzero_si256(), reinterpret_cast<const long long*>(base), index,
+                                          _mm256_castpd_si256(m), 4);
+  first = _mm256_and_si256(q, _mm256_set1_epi64x(0xffffffffLL));  // little-endian: base[index] low
+  second = _mm256_srli_epi64(q, 32);
 }
 
-// What the kernel reads: raw views of the sampler's state.
-struct Model {
-  const int* ring;  // RingFace {f, a, b} triples
-  const int* ring_begin;
-  const int* stencil;  // StencilEdge {e, slot, other} triples
-  const int* stencil_begin;
-  const int* inner_end;
-  const double* V;
-  const double* V0;
-  const double* face_normal;
-  const double* face_area2;
-  const double* eps;
-  const double* potential;
-  bool unit_weights;  // every eps_e is 1: eps_e * x == x, the weights need not be read
-  double alpha, sigma_n, sigma_t;
-};
+#include "sample/vertex_batch_lanes.inc"
 
-// eps_e * change, delta_for's weighting of a potential's change.
-MRFMESH_AVX512 inline D weighted(const Model& m, M in, I e, D change) {
-  return m.unit_weights ? change : gather(in, e, m.eps) * change;
-}
-
-struct Buffers {
-  double *ax, *ay, *az, *bx, *by, *bz, *nx, *ny, *nz, *area, *inner, *outer;
-};
-
-// The new normal of ring slot `slot` of each lane, from the buffers of delta_for's first loop
-// (slots < faces). Masked loads slot by slot instead of gathers: a gather costs ~8 cycles on
-// this hardware, a masked load ~1, and a ring rarely has more than 6-8 faces.
-MRFMESH_AVX512 inline D3 slot_normal(const Buffers& b, int faces, I slot) {
-  D3 n{load(b.nx), load(b.ny), load(b.nz)};
-  for (int i = 1; i < faces; ++i) {
-    const M at = _mm256_cmpeq_epi32_mask(slot, splat_i(i));
-    n.x = _mm512_mask_loadu_pd(n.x, at, b.nx + i * W);
-    n.y = _mm512_mask_loadu_pd(n.y, at, b.ny + i * W);
-    n.z = _mm512_mask_loadu_pd(n.z, at, b.nz + i * W);
-  }
-  return n;
-}
-
-// Proposal and energy change of `count` vertices `lanes` (the rest of the lanes idle):
-// propose() with Proposal::Normal followed by LocalEnergy::delta_for<P>, lane by lane the
-// same operations. Writes the proposals to p, the changes to delta and, for commit, the new
-// normals, areas and potentials to the buffers.
-template <Prior P>
-MRFMESH_AVX512 void propose_and_delta(const Model& m, const int* lanes, int count, const double (*z)[W],
-                                      const Buffers& b, double (*p)[W], double* delta) {
-  const M live = static_cast<M>((1u << count) - 1);
-  const I v = load_i(lanes);
-  const I v1 = add(v, splat_i(1));
-  const I ring_begin = gather_i(live, v, m.ring_begin);
-  const I faces = _mm256_sub_epi32(gather_i(live, v1, m.ring_begin), ring_begin);
-  const I first = gather_i(live, v, m.stencil_begin);
-  const I inner_end = gather_i(live, v, m.inner_end);
-  const I inners = _mm256_sub_epi32(inner_end, first);
-  const I outers = _mm256_sub_epi32(gather_i(live, v1, m.stencil_begin), inner_end);
-  alignas(32) int count_of[3][W];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[0]), faces);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[1]), inners);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(count_of[2]), outers);
-  int max_faces = 0, max_inner = 0, max_outer = 0;
-  for (int l = 0; l < count; ++l) {
-    max_faces = std::max(max_faces, count_of[0][l]);
-    max_inner = std::max(max_inner, count_of[1][l]);
-    max_outer = std::max(max_outer, count_of[2][l]);
-  }
-  const D3 here = gather3(live, v, m.V);
-
-  // vertex_normal() (proposal.cpp): sum of the corner angles times the cached unit normals of
-  // the ring faces. The ring's corners are kept for the energy change below.
-  D3 n{zero(), zero(), zero()};
-  for (int i = 0; i < max_faces; ++i) {
-    const M in = live & greater_i(faces, i);
-    const I r = times3(add(ring_begin, splat_i(i)));
-    I f, a;
-    gather_pair(in, r, m.ring, f, a);
-    const D3 A = gather3(in, a, m.V);
-    const D3 B = gather3(in, gather_i(in, add(r, splat_i(2)), m.ring), m.V);
-    store(b.ax + i * W, A.x), store(b.ay + i * W, A.y), store(b.az + i * W, A.z);
-    store(b.bx + i * W, B.x), store(b.by + i * W, B.y), store(b.bz + i * W, B.z);
-    const D phi = atan2_nonneg(gather(in, f, m.face_area2), dot(A - here, B - here));  // corner_at()
-    const D3 fn = gather3(in, f, m.face_normal);
-    n.x = _mm512_mask_add_pd(n.x, in, n.x, phi * fn.x);
-    n.y = _mm512_mask_add_pd(n.y, in, n.y, phi * fn.y);
-    n.z = _mm512_mask_add_pd(n.z, in, n.z, phi * fn.z);
-  }
-  n = unit_or_zero(n, sqrt(squared_norm(n)));
-
-  // propose(), Proposal::Normal: a step along n and in its tangent plane (orthogonal() picks
-  // the tangent from n x UnitX or n x UnitY); isotropic where n is zero (n.isZero()).
-  const D tiny = splat(1e-12);  // Eigen's dummy_precision, the bound of isZero
-  const M no_normal = less_equal(abs(n.x), tiny) & less_equal(abs(n.y), tiny) & less_equal(abs(n.z), tiny);
-  const M use_x = less(abs(n.x), splat(0.9));
-  const D3 axis{select(use_x, splat(1.0), zero()), select(use_x, zero(), splat(1.0)), zero()};
-  const D3 t = cross(n, axis);
-  const D3 t1 = t * (splat(1.0) / sqrt(squared_norm(t)));
-  const D3 t2 = cross(n, t1);
-  const D z0 = load(z[0]), z1 = load(z[1]), z2 = load(z[2]);
-  const D3 along = (here + (splat(m.sigma_n) * z0) * n) + splat(m.sigma_t) * (z1 * t1 + z2 * t2);
-  const D3 isotropic = here + splat(m.sigma_n) * D3{z0, z1, z2};
-  const D3 q = select(no_normal, isotropic, along);
-  store(p[0], q.x), store(p[1], q.y), store(p[2], q.z);
-
-  // LocalEnergy::delta_for<P> (thesis 6.6): new normals of the ring faces, then the changed
-  // potentials of the inner and outer stencil edges, each lane summing in its own order.
-  for (int i = 0; i < max_faces; ++i) {
-    const D3 A = load3(b.ax + i * W, b.ay + i * W, b.az + i * W) - q;
-    const D3 B = load3(b.bx + i * W, b.by + i * W, b.bz + i * W) - q;
-    const D3 c = cross(A, B);
-    const D len = sqrt(squared_norm(c));
-    const D3 u = unit_or_zero(c, len);
-    store(b.area + i * W, len), store(b.nx + i * W, u.x), store(b.ny + i * W, u.y), store(b.nz + i * W, u.z);
-  }
-  D d = zero();
-  for (int k = 0; k < max_inner; ++k) {  // incident edges: both normals new
-    const M in = live & greater_i(inners, k);
-    const I j = times3(add(first, splat_i(k)));
-    I e, slot;
-    gather_pair(in, j, m.stencil, e, slot);
-    const D f = potential<P>(slot_normal(b, max_faces, slot),
-                             slot_normal(b, max_faces, gather_i(in, add(j, splat_i(2)), m.stencil)));
-    store(b.inner + k * W, f);
-    d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
-  }
-  for (int k = 0; k < max_outer; ++k) {  // opposite edges: one new normal
-    const M in = live & greater_i(outers, k);
-    const I j = times3(add(inner_end, splat_i(k)));
-    I e, slot;
-    gather_pair(in, j, m.stencil, e, slot);
-    const D f = potential<P>(slot_normal(b, max_faces, slot),
-                             gather3(in, gather_i(in, add(j, splat_i(2)), m.stencil), m.face_normal));
-    store(b.outer + k * W, f);
-    d = _mm512_mask_add_pd(d, in, d, weighted(m, in, e, f - gather(in, e, m.potential)));
-  }
-  const D3 v0 = gather3(live, v, m.V0);  // model::likelihood at p and at the current position
-  const D alpha = splat(m.alpha);
-  store(delta, (d + alpha * squared_norm(v0 - q)) - alpha * squared_norm(v0 - here));
-}
+#undef MRFMESH_TARGET
+}  // namespace avx2
 
 }  // namespace
 
 VertexBatch::VertexBatch(const LocalEnergy& energy)
-    : max_faces_(energy.max_faces_), max_stencil_(energy.max_stencil_) {
-  for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_, &nx_, &ny_, &nz_, &area_}) a->resize(std::size_t(max_faces_) * W);
-  for (auto* a : {&inner_, &outer_}) a->resize(std::size_t(max_stencil_) * W);
+    : width_(simd_width()), max_faces_(energy.max_faces_), max_stencil_(energy.max_stencil_) {
+  for (auto* a : {&ax_, &ay_, &az_, &bx_, &by_, &bz_, &nx_, &ny_, &nz_, &area_})
+    a->resize(std::size_t(max_faces_) * kLanes);
+  for (auto* a : {&inner_, &outer_}) a->resize(std::size_t(max_stencil_) * kLanes);
+}
+
+int VertexBatch::simd_width() {
+  static const int cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                                 __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw")
+                             ? 8
+                         : __builtin_cpu_supports("avx2") ? 4
+                                                          : 0;
+  if (std::getenv("MRFMESH_NO_SIMD")) return 0;
+  const char* forced = std::getenv("MRFMESH_SIMD");  // "avx2": the four-lane path on an AVX-512 CPU (tests)
+  return forced && std::strcmp(forced, "avx2") == 0 && cpu >= 4 ? 4 : cpu;
 }
 
 bool VertexBatch::applies(Proposal proposal, Prior prior) {
-  static const bool cpu = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-  return cpu && proposal == Proposal::Normal && (prior == Prior::Quadratic || prior == Prior::Sqrt) &&
-         !std::getenv("MRFMESH_NO_SIMD");
+  return proposal == Proposal::Normal && (prior == Prior::Quadratic || prior == Prior::Sqrt) && simd_width() > 0;
 }
 
 int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T) {
@@ -355,7 +272,7 @@ int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std
   for (int v : members) {
     if (!sampler.movable[v]) continue;
     lanes_[count++] = v;
-    if (count == W) accepted += run(sampler, count, sweep, T), count = 0;
+    if (count == width_) accepted += run(sampler, count, sweep, T), count = 0;
   }
   if (count) accepted += run(sampler, count, sweep, T);
   return accepted;
@@ -363,11 +280,20 @@ int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std
 
 int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, double T) {
   LocalEnergy& e = sampler.energy;
+  const int W = width_;
   for (int l = count; l < W; ++l) lanes_[l] = lanes_[0];  // idle lanes: a valid index, masked anyway
-  // RandomStream::proposal_numbers() for the eight lanes.
-  philox(sampler.proposal_rng.key(), sweep, lanes_, bits_);
-  box_muller(bits_, z_);
-  for (int l = 0; l < count; ++l) u_[l] = RandomStream::acceptance_uniform(bits_[2][l]);
+  // RandomStream::proposal_numbers() for the lanes.
+  if (W == 8) {
+    avx512::philox(sampler.proposal_rng.key(), sweep, lanes_, bits_);
+    avx512::box_muller(bits_, z_);
+    for (int l = 0; l < count; ++l) u_[l] = RandomStream::acceptance_uniform(bits_[2][l]);
+  } else {
+    for (int l = 0; l < count; ++l) {
+      const ProposalNumbers r = sampler.proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(lanes_[l]));
+      for (int c = 0; c < 3; ++c) z_[c][l] = r.z[c];
+      u_[l] = r.u;
+    }
+  }
   const Model model{reinterpret_cast<const int*>(e.ring_.data()),
                     e.topo_.vertex_faces.offsets.data(),
                     reinterpret_cast<const int*>(e.stencil_.data()),
@@ -383,12 +309,19 @@ int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, dou
                     e.alpha_,
                     sampler.proposal.sigma_n,
                     sampler.proposal.sigma_t};
+  // Lane l of slot i at [i * W + l].
   const Buffers b{ax_.data(), ay_.data(), az_.data(), bx_.data(), by_.data(), bz_.data(),
                   nx_.data(), ny_.data(), nz_.data(), area_.data(), inner_.data(), outer_.data()};
-  if (e.prior_.prior == Prior::Quadratic)
-    propose_and_delta<Prior::Quadratic>(model, lanes_, count, z_, b, p_, delta_);
-  else
-    propose_and_delta<Prior::Sqrt>(model, lanes_, count, z_, b, p_, delta_);
+  const double* z[3] = {z_[0], z_[1], z_[2]};
+  double* p[3] = {p_[0], p_[1], p_[2]};
+  const bool quadratic = e.prior_.prior == Prior::Quadratic;
+  if (W == 8) {
+    if (quadratic) avx512::propose_and_delta<Prior::Quadratic>(model, lanes_, count, z, b, p, delta_);
+    else avx512::propose_and_delta<Prior::Sqrt>(model, lanes_, count, z, b, p, delta_);
+  } else {
+    if (quadratic) avx2::propose_and_delta<Prior::Quadratic>(model, lanes_, count, z, b, p, delta_);
+    else avx2::propose_and_delta<Prior::Sqrt>(model, lanes_, count, z, b, p, delta_);
+  }
 
   // Metropolis test and LocalEnergy::commit lane by lane, from the batch's buffers.
   int accepted = 0;

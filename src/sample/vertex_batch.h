@@ -1,5 +1,5 @@
 #pragma once
-// Vertex proposals eight at a time (AVX-512): the proposal of thesis 6.7.1 (normal move along
+// Vertex proposals eight (AVX-512) or four (AVX2) at a time: the proposal of thesis 6.7.1 (normal move along
 // the angle-weighted vertex normal) and the local energy change of thesis 6.6 for eight
 // vertices of one colour class in the lanes of 512-bit registers. Vertices of one class have
 // disjoint stencils (coloring.h), so their proposals and deltas read nothing another lane
@@ -8,9 +8,9 @@
 // The lanes mirror the scalar code operation by operation (same IEEE operations in the same
 // order, no FMA contraction, correctly rounded sqrt and division), so a batched sweep gives
 // the same bits as VertexSampler::try_move; test VertexBatch.SameBitsAsScalarSweep guards it.
-// Used only where it applies (VertexBatch::applies): a CPU with AVX-512 F/DQ/VL/BW (checked
-// at run time, the build stays portable), the Normal proposal, the quadratic and sqrt priors;
-// everything else, or MRFMESH_NO_SIMD set in the environment, takes the scalar path.
+// Used only where it applies (VertexBatch::applies): a CPU with AVX-512 F/DQ/VL/BW or AVX2
+// (checked at run time, the build stays portable), the Normal proposal, the quadratic and sqrt
+// priors; everything else, or MRFMESH_NO_SIMD set in the environment, takes the scalar path.
 
 #include <cstdint>
 #include <span>
@@ -25,7 +25,11 @@ struct VertexSampler;
 
 class VertexBatch {
  public:
-  static constexpr int kLanes = 8;
+  static constexpr int kLanes = 8;  ///< the most lanes (AVX-512); AVX2 uses 4
+
+  /// Lanes of the batched path on this CPU: 8 (AVX-512 F/DQ/VL/BW), 4 (AVX2), 0 (neither, or
+  /// MRFMESH_NO_SIMD set). MRFMESH_SIMD=avx2 picks the four-lane path on an AVX-512 CPU.
+  static int simd_width();
 
   /// Work space for the largest ring and stencil of `energy` (allocated here, not in a sweep).
   explicit VertexBatch(const LocalEnergy& energy);
@@ -41,6 +45,7 @@ class VertexBatch {
  private:
   int run(VertexSampler& sampler, int count, std::uint64_t sweep, double T);
 
+  int width_;  ///< lanes per batch, simd_width() when the sampler's first batched sweep began
   int max_faces_, max_stencil_;
   // Lane l of slot i at [i * kLanes + l] (structure of arrays, one vector load per slot).
   std::vector<double> ax_, ay_, az_, bx_, by_, bz_;  ///< the two other corners of each ring face
