@@ -35,14 +35,16 @@ echo
 if ((quick)); then "$build/perf_sweeps" "$fandisk" 129 10; else "$build/perf_sweeps" "$fandisk" 408 20; fi
 
 # Instructions per quadratic proposal (load-independent): callgrind totals of 50 sweeps
-# minus 0 sweeps on make_cube(30), over 50 x its vertices.
+# minus 0 sweeps on make_cube(30), over 50 x its vertices. Valgrind (3.19) has no AVX-512:
+# under it the batched sweep takes its AVX2 path; MRFMESH_NO_SIMD=1 gives the scalar count.
 if command -v valgrind >/dev/null; then
   count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/perf_sweeps" --mem 30 "$1" 1 2>&1 |
     sed -n 's/.*refs: *//p' | tr -d ','; }
-  i50=$(count 50); i0=$(count 0)
+  i50=$(count 50); i0=$(count 0); s50=$(MRFMESH_NO_SIMD=1 count 50)
   nv=$("$build/perf_sweeps" --mem 30 0 1 | sed -n 's/^cube n=30: \([0-9]*\) vertices.*/\1/p')
   echo
-  echo "instructions per quadratic proposal (callgrind): $(((i50 - i0) / (50 * nv)))"
+  echo "instructions per quadratic proposal (callgrind): $(((i50 - i0) / (50 * nv))) (AVX2 batch)," \
+    "$(((s50 - i0) / (50 * nv))) (scalar)"
 fi
 
 if ((!quick)); then

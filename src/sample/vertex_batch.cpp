@@ -267,14 +267,42 @@ bool VertexBatch::applies(Proposal proposal, Prior prior) {
   return proposal == Proposal::Normal && (prior == Prior::Quadratic || prior == Prior::Sqrt) && simd_width() > 0;
 }
 
-int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T) {
-  int accepted = 0, count = 0;
-  for (int v : members) {
-    if (!sampler.movable[v]) continue;
-    lanes_[count++] = v;
-    if (count == width_) accepted += run(sampler, count, sweep, T), count = 0;
+// Asks for the cache lines that the batch lanes of v will read (LocalEnergy's caches at v's
+// ring and stencil). Gathers do not train the hardware prefetchers the way the scalar loads
+// did: without this, meshes beyond the L2 cache (100k vertices) ran no faster than scalar.
+void VertexBatch::prefetch(const LocalEnergy& e, const Positions& V, int v) {
+  for (const RingFace& r : e.ring(v)) {
+    __builtin_prefetch(&V(r.a, 0));
+    __builtin_prefetch(&V(r.b, 0));
+    __builtin_prefetch(&e.face_normal(r.f));
+    __builtin_prefetch(&e.face_area2_[r.f]);
   }
-  if (count) accepted += run(sampler, count, sweep, T);
+  const int inner_end = e.inner_end_[v], last = e.stencil_begin_[v + 1];
+  for (int j = e.stencil_begin_[v]; j < last; ++j) {
+    __builtin_prefetch(&e.edge_potential_[e.stencil_[j].e]);
+    if (j >= inner_end) __builtin_prefetch(&e.face_normal(e.stencil_[j].other));
+  }
+  __builtin_prefetch(&e.V0_(v, 0));
+}
+
+int VertexBatch::moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T) {
+  // Movable members in batches of width_ lanes; while one batch runs, the next one's data is
+  // on its way (prefetch).
+  std::size_t i = 0;
+  const auto fill = [&](int* lanes) {
+    int count = 0;
+    while (count < width_ && i < members.size())
+      if (const int v = members[i++]; sampler.movable[v]) lanes[count++] = v;
+    return count;
+  };
+  int accepted = 0, next[kLanes];
+  for (int count = fill(lanes_); count > 0;) {
+    const int next_count = fill(next);
+    for (int l = 0; l < next_count; ++l) prefetch(sampler.energy, sampler.V, next[l]);
+    accepted += run(sampler, count, sweep, T);
+    std::copy(next, next + next_count, lanes_);
+    count = next_count;
+  }
   return accepted;
 }
 

@@ -43,6 +43,7 @@ class VertexBatch {
   int moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T);
 
  private:
+  static void prefetch(const LocalEnergy& energy, const Positions& V, int v);
   int run(VertexSampler& sampler, int count, std::uint64_t sweep, double T);
 
   int width_;  ///< lanes per batch, simd_width() when the sampler's first batched sweep began
