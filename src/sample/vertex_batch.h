@@ -1,7 +1,8 @@
 #pragma once
-// Vertex proposals eight (AVX-512) or four (AVX2) at a time: the proposal of thesis 6.7.1 (normal move along
-// the angle-weighted vertex normal) and the local energy change of thesis 6.6 for eight
-// vertices of one colour class in the lanes of 512-bit registers. Vertices of one class have
+// Vertex proposals eight (AVX-512) or four (AVX2) at a time: the proposal of thesis 6.7.1
+// (normal move along the angle-weighted vertex normal) and the local energy change of thesis
+// 6.6 for several vertices of one colour class in the lanes of vector registers, with the
+// Philox draws and Box-Muller of RandomStream::proposal_numbers. Vertices of one class have
 // disjoint stencils (coloring.h), so their proposals and deltas read nothing another lane
 // writes and can be computed together; the accepted lanes are then committed one by one.
 //
@@ -38,7 +39,7 @@ class VertexBatch {
   /// MRFMESH_NO_SIMD is not set).
   static bool applies(Proposal proposal, Prior prior);
 
-  /// try_move(v) for every v of `members` (part of one colour class), eight at a time;
+  /// try_move(v) for every v of `members` (part of one colour class), width_ at a time;
   /// returns the number of accepted moves.
   int moves(VertexSampler& sampler, std::span<const int> members, std::uint64_t sweep, double T);
 
@@ -48,7 +49,7 @@ class VertexBatch {
 
   int width_;  ///< lanes per batch, simd_width() when the sampler's first batched sweep began
   int max_faces_, max_stencil_;
-  // Lane l of slot i at [i * kLanes + l] (structure of arrays, one vector load per slot).
+  // Lane l of slot i at [i * width_ + l] (structure of arrays, one vector load per slot).
   std::vector<double> ax_, ay_, az_, bx_, by_, bz_;  ///< the two other corners of each ring face
   std::vector<double> nx_, ny_, nz_, area_;          ///< new unit normals and |area normals|
   std::vector<double> inner_, outer_;                ///< new potentials of inner / outer stencil edges

@@ -65,8 +65,9 @@ MRFMESH_TARGET inline D weighted(const Model& m, M in, I e, D change) {
 }
 
 // The new normal of ring slot `slot` of each lane, from the buffers of delta_for's first loop
-// (slots < faces). Masked loads slot by slot instead of gathers: a gather costs ~8 cycles on
-// this hardware, a masked load ~1, and a ring rarely has more than 6-8 faces.
+// (slots < faces). Masked loads slot by slot instead of gathers: a gather of eight took ~2.4 ns
+// on the development machine (bench/README.md), a masked load a fraction of that, and a ring
+// rarely has more than 6-8 faces.
 MRFMESH_TARGET inline D3 slot_normal(const Buffers& b, int faces, I slot) {
   D3 n{load(b.nx), load(b.ny), load(b.nz)};
   for (int i = 1; i < faces; ++i) {
