@@ -55,7 +55,7 @@ class VertexBatch {
   std::vector<double> inner_, outer_;                ///< new potentials of inner / outer stencil edges
   alignas(64) int lanes_[kLanes];                    ///< the vertices of the batch
   alignas(64) std::uint64_t bits_[3][kLanes];        ///< Philox lanes 0-2 of each vertex
-  alignas(64) double z_[3][kLanes], u_[kLanes], p_[3][kLanes], delta_[kLanes];
+  alignas(64) double z_[3][kLanes] = {}, u_[kLanes] = {}, p_[3][kLanes] = {}, delta_[kLanes] = {};
 };
 
 }  // namespace mrfmesh::sample
