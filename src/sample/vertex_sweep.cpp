@@ -28,6 +28,23 @@ int VertexSampler::try_move(int v, std::uint64_t sweep, double T, Scratch& s) {
   return 1;
 }
 
+void VertexSampler::prepare_batches() {
+  if (!VertexBatch::applies(proposal.kind, energy.prior())) return;
+  batches.assign(scratch.size(), VertexBatch(energy));
+  // A batch runs its loops to the largest ring of its lanes: sorting each thread's share of a
+  // class by ring size (stable, so memory order is kept among equals) fills the lanes. Sorting
+  // whole classes instead would interleave the threads' vertices over the mesh and make them
+  // write to the same cache lines (2 threads were no faster than 1). The order of the moves
+  // inside a class does not change the result (disjoint stencils).
+  batch_colors = colors;
+  for (int c = 0; c < colors.rows(); ++c)
+    for (int t = 0; t < threads; ++t) {
+      const auto [lo, hi] = share(colors.row_size(c), t, threads);
+      auto* row = batch_colors.indices.data() + colors.offsets[c];
+      std::stable_sort(row + lo, row + hi, [&](int a, int b) { return energy.ring(a).size() < energy.ring(b).size(); });
+    }
+}
+
 int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   shuffle_color_order(color_order, colors.rows(), order_rng, sweep, 0);
   int accepted = 0;
@@ -41,22 +58,7 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   // each thread batches the movable vertices of an even share of the class (the same split
   // as schedule(static); any split gives the same result).
   const bool batched = VertexBatch::applies(proposal.kind, energy.prior());
-  if (batched && batches.size() != scratch.size()) {
-    batches.assign(scratch.size(), VertexBatch(energy));
-    // A batch runs its loops to the largest ring of its lanes: sorting each thread's share of
-    // a class by ring size (stable, so memory order is kept among equals) fills the lanes.
-    // Sorting whole classes instead would interleave the threads' vertices over the mesh and
-    // make them write to the same cache lines (2 threads were no faster than 1). The order of
-    // the moves inside a class does not change the result (disjoint stencils).
-    batch_colors = colors;
-    for (int c = 0; c < colors.rows(); ++c)
-      for (int t = 0; t < threads; ++t) {
-        const auto [lo, hi] = share(colors.row_size(c), t, threads);
-        auto* row = batch_colors.indices.data() + colors.offsets[c];
-        std::stable_sort(row + lo, row + hi,
-                         [&](int a, int b) { return energy.ring(a).size() < energy.ring(b).size(); });
-      }
-  }
+  if (batched && batches.size() != scratch.size()) prepare_batches();  // normally done by the owner
   const Csr& classes = batched ? batch_colors : colors;
 #pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
   {

@@ -25,6 +25,10 @@ struct VertexSampler {
   std::vector<VertexBatch> batches = {};  ///< per-thread work space of the batched sweep (vertex_batch.h)
   Csr batch_colors = {};  ///< `colors` with each class sorted by ring size, for the batched sweep
 
+  /// Work space of the batched coloured sweep (vertex_batch.h), when it applies: call once
+  /// after `scratch` is sized, so that no sweep allocates (else the first sweep does it).
+  void prepare_batches();
+
   /// Exact sweep: colour classes in an order drawn for this sweep; within a class every
   /// vertex moves against the current state (their stencils are disjoint). Returns the
   /// number of accepted moves.

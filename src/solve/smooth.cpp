@@ -79,6 +79,7 @@ VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const Smoot
   for (int v : o.pinned) movable_[v] = 0;
   for (auto m : movable_) num_movable_ += m;
   sampler_.scratch.assign(sampler_.threads, energy_.make_scratch());
+  if (o.sweep == SweepOrder::Colored) sampler_.prepare_batches();
 }
 
 double VertexProcess::initial_temperature() {
