@@ -9,7 +9,8 @@ namespace mrfmesh::sample {
 LocalEnergy::LocalEnergy(const Topology& topo, const Triangles& F, const Positions& V0, const PriorParams& prior,
                          double alpha, std::vector<double> eps)
     : topo_(topo), F_(F), V0_(V0), prior_(prior), alpha_(alpha), eps_(std::move(eps)) {
-  if (eps_.empty()) eps_.assign(topo.num_edges, 1.0);
+  // No weights (no edge process): every eps_e is 1 and none is stored, 24 bytes per vertex
+  // less; unit_weights_ tells the energy loops not to read them (1 * x == x: same bits).
   unit_weights_ = std::all_of(eps_.begin(), eps_.end(), [](double w) { return w == 1.0; });
   // Edge lengths and the endpoint opposite v are kept only for the priors that read lengths
   // (curvature, thresholded): 72 bytes per vertex less on a 1M-vertex mesh otherwise.
@@ -129,7 +130,7 @@ double LocalEnergy::delta_for(int v, const Vec3& p, const Positions& V, Scratch&
     if constexpr (kLength) length = s.lengths[j - first] = (p - Vec3(V.row(stencil_far_[j]))).norm();
     const double f = potential_of<P>(prior_, s.normals[t.slot], s.normals[t.other], length);
     s.potentials[j - first] = f;
-    d += eps_[t.e] * (f - edge_potential_[t.e]);
+    d += weight(t.e) * (f - edge_potential_[t.e]);
   }
   for (int j = inner_end; j < last; ++j) {  // opposite edges: one new normal, same length
     const StencilEdge& t = stencil_[j];
@@ -137,7 +138,7 @@ double LocalEnergy::delta_for(int v, const Vec3& p, const Positions& V, Scratch&
     if constexpr (kLength) length = edge_length_[t.e];
     const double f = potential_of<P>(prior_, s.normals[t.slot], face_normal_[t.other], length);
     s.potentials[j - first] = f;
-    d += eps_[t.e] * (f - edge_potential_[t.e]);
+    d += weight(t.e) * (f - edge_potential_[t.e]);
   }
   const Vec3 v0 = V0_.row(v);
   return d + model::likelihood(alpha_, v0, p) - model::likelihood(alpha_, v0, V.row(v));
@@ -170,7 +171,7 @@ void LocalEnergy::commit(int v, const Vec3& p, Positions& V, const Scratch& s) {
 EnergyTerms LocalEnergy::cached_energy(const Positions& V) const {
   EnergyTerms t;
   for (int v = 0; v < topo_.num_vertices; ++v) t.likelihood += model::likelihood(alpha_, V0_.row(v), V.row(v));
-  for (int e = 0; e < topo_.num_edges; ++e) t.smoothness += eps_[e] * edge_potential_[e];
+  for (int e = 0; e < topo_.num_edges; ++e) t.smoothness += weight(e) * edge_potential_[e];
   return t;
 }
 

@@ -34,7 +34,8 @@ struct StencilEdge {
 
 class LocalEnergy {
  public:
-  /// V0: data positions (scaled to l = 1); eps: one weight per edge (size E).
+  /// V0: data positions (scaled to l = 1); eps: one weight per edge (size E), or empty for
+  /// eps_e = 1 everywhere (the vertex process alone).
   LocalEnergy(const Topology& topo, const Triangles& F, const Positions& V0, const PriorParams& prior, double alpha,
               std::vector<double> eps);
 
@@ -61,6 +62,7 @@ class LocalEnergy {
   const Topology& topology() const { return topo_; }
   Prior prior() const { return prior_.prior; }
   const Triangles& faces() const { return F_; }
+  /// eps_e per edge; empty when no weights were ever given (then every eps_e is 1).
   const std::vector<double>& weights() const { return eps_; }
   void set_weights(std::vector<double> eps);
 
@@ -70,6 +72,7 @@ class LocalEnergy {
  private:
   friend class VertexBatch;  // reads the caches and commits eight lanes at once (vertex_batch.h)
   double potential(int e, const Vec3& n1, const Vec3& n2, double length) const;
+  double weight(int e) const { return unit_weights_ ? 1.0 : eps_[e]; }
   void build_stencils();
   template <Prior P>
   double delta_for(int v, const Vec3& p, const Positions& V, Scratch& s) const;
