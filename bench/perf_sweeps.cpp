@@ -6,12 +6,15 @@
 //                                                           (for /usr/bin/time -v), prints RSS stages
 //   perf_sweeps --vertex FANDISK.off [sweeps=20]             only the proposals/s table
 //   perf_sweeps --coupled FANDISK.off [reps=5]               only 100 coupled sweeps and the default
+//   perf_sweeps --coupled-once FANDISK.off [threads=1]       one run of the 100 coupled sweeps (for
+//                                                           callgrind), prints a hash of V and labels
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -144,6 +147,32 @@ double time_coupled(const Mesh& mesh, const Topology& topo, int threads, int rep
   return t[t.size() / 2];
 }
 
+// One coupled run as time_coupled's, with an FNV-1a hash of the output positions and labels
+// (same hash = bit-identical output).
+int coupled_once(const Mesh& mesh, const Topology& topo, int threads) {
+  CoupledOptions c;
+  c.vertex.threads = threads;
+  c.vertex.iterations = 100;
+  c.vertex.stop_fraction = 0;
+  c.edge.formulation = parse_edge_method("linear");
+  const CoupledResult res = smooth_coupled(mesh, topo, c);
+  std::uint64_t h = 1469598103934665603ULL;
+  auto mix = [&](double x) {
+    std::uint64_t b;
+    std::memcpy(&b, &x, sizeof b);
+    for (int i = 0; i < 8; ++i) h = (h ^ ((b >> (8 * i)) & 0xff)) * 1099511628211ULL;
+  };
+  for (Eigen::Index i = 0; i < res.V.size(); ++i) mix(res.V.data()[i]);
+  for (double x : res.labels) mix(x);
+  int detected = 0;
+  for (double x : res.labels) detected += x < 0.5;
+  std::printf("coupled, %d threads: hash %016llx, detected %d, final energy %.17g\n", threads,
+              static_cast<unsigned long long>(h), detected,
+              res.trace.back().likelihood + res.trace.back().smoothness + res.trace.back().sharpness +
+                  res.trace.back().support);
+  return 0;
+}
+
 double time_default(const Mesh& mesh, const Topology& topo, int threads, int reps = 5) {
   NormalMrfOptions n;
   n.threads = threads;
@@ -222,6 +251,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string mode = argv[1];
+  if (mode == "--coupled-once") {
+    if (argc < 3) return 2;
+    const Mesh fandisk = noisy(read_mesh(argv[2]));
+    const Topology ftopo = build_topology(fandisk.F, fandisk.num_vertices());
+    const int th = argc > 3 ? std::atoi(argv[3]) : 1;
+    set_edge_threads(th);
+    return coupled_once(fandisk, ftopo, th);
+  }
   if (mode == "--vertex" || mode == "--coupled") {
     if (argc < 3) return 2;
     const Mesh fandisk = noisy(read_mesh(argv[2]));
