@@ -117,6 +117,11 @@ TEST(EdgePotentials, CutoffFunctions) {
   }
   EXPECT_DOUBLE_EQ(model::reflect_unit(1.25), 0.75);
   EXPECT_DOUBLE_EQ(model::reflect_unit(-0.25), 0.25);
+  // The one-reflection shortcut gives the bits of the plain period-2 formula.
+  for (double x = -5.0; x <= 6.0; x += 0.01237) {
+    const double m = std::fmod(std::fabs(x), 2.0);
+    EXPECT_EQ(model::reflect_unit(x), x >= 0 && x <= 1 ? x : m > 1.0 ? 2.0 - m : m) << x;
+  }
 }
 
 TEST(EdgeGeometry, SupportAnglesOnTheCube) {

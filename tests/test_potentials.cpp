@@ -11,6 +11,7 @@
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/smooth.h"
 #include "sample/local_energy.h"
+#include "sample/metropolis.h"
 #include "sample/proposal.h"
 
 using namespace mrfmesh;
@@ -112,4 +113,24 @@ TEST(Potentials, LocalEnergyChangeEqualsFullDifference) {
       }
     }
   }
+}
+
+// The Metropolis test decides exactly as u < exp(-dU/T) (thesis 4.1), also right at the
+// boundary, where the cheap rejection bound of metropolis.h must leave the decision to exp.
+TEST(Potentials, MetropolisAcceptIsTheExactCriterion) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int boundary = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const double T = i % 7 == 0 ? 0.0 : std::exp(-6 + 8 * unit(rng));
+    const double dU = (unit(rng) - 0.1) * std::exp(-8 + 12 * unit(rng));
+    double u = unit(rng);
+    if (i % 3 == 0 && T > 0) {  // right next to exp(-dU/T)
+      u = std::nextafter(std::exp(-dU / T), i % 2 ? 0.0 : 1.0);
+      ++boundary;
+    }
+    const bool exact = dU < 0 || (T > 0 && u < std::exp(-dU / T));
+    ASSERT_EQ(sample::metropolis_accept(dU, T, u), exact) << dU << " " << T << " " << u;
+  }
+  EXPECT_GT(boundary, 10000);
 }

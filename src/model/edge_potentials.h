@@ -41,6 +41,16 @@ inline double support_difference(double theta, double theta0, double eps1, doubl
   return (eps1 - eps2) * (eps1 - eps2) * std::max(0.0, theta0 - theta);
 }
 
+/// The linear potentials are affine in each label: U(eps_e = to) - U(eps_e = from) is
+/// (from - to) times the gap U(0) - U(1) of eq. 8.1, whose parts are these (thesis 8.5, 8.6).
+/// The sweeps evaluate a label change this way: one product per neighbour instead of two
+/// potentials (bench/README.md, profile). Gap of the linear sharpness of one edge:
+inline double sharpness_linear_gap(double phi, double phi0) { return phi0 - phi; }
+
+/// Gap of one linear support 2-clique (unweighted) for the label of one edge, the other
+/// edge's label `other` fixed.
+inline double support_linear_gap(double theta, double theta0, double other) { return (theta - theta0) * (1.0 - other); }
+
 /// Per-edge quantities of the sharpness potential.
 struct EdgeSharpness {
   double phi;  ///< dihedral angle phi_e
@@ -92,7 +102,10 @@ inline double gibbs_p0(double dU, double T) {
 /// a symmetric proposal on [0, 1], so plain Metropolis acceptance stays exact.
 inline double reflect_unit(double x) {
   if (x >= 0.0 && x <= 1.0) return x;  // the common case, without the slow fmod
-  x = std::fmod(std::fabs(x), 2.0);
+  x = std::fabs(x);
+  // One reflection (x in (1, 2): 2 - x is exact) covers every step below one period;
+  // fmod (exact too, so the same value) only for the rare longer ones.
+  if (!(x < 2.0)) x = std::fmod(x, 2.0);
   return x > 1.0 ? 2.0 - x : x;
 }
 

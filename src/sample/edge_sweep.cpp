@@ -62,7 +62,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
       if (moved_[a] || moved_[b] || (!boundary && (moved_[v1] || moved_[v4]))) {
         double phi = 0;  // boundary edges are flat (thesis 6.3)
         if (!boundary) phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
-        const model::EdgeSharpness now{phi, model::cutoff_h(phi, m.phi0, m.s)};
+        const model::EdgeSharpness now{phi, m.uses_h ? model::cutoff_h(phi, m.phi0, m.s) : 1.0};
         sharp_change_[e] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
                            model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
         sharp_[e] = now;
@@ -92,6 +92,13 @@ template <Support K>
 double EdgeField::support_delta(int e, double from, double to) const {
   const Csr& nb = topo_.edge_neighbors;
   double sum = 0;
+  if constexpr (K == Support::Linear) {
+    // Affine in eps_e: (from - to) times the summed gaps (edge_potentials.h). For from = 1,
+    // to = 0 (label_gap, Gibbs) these are the bits of the difference of potentials.
+    for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k)
+      sum += model::support_linear_gap(theta_[k], model_.theta0, eps[nb.indices[k]]);
+    return (from - to) * sum;
+  }
   for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
     const double other = eps[nb.indices[k]];
     sum += model::support(K, theta_[k], model_.theta0, to, other) - model::support(K, theta_[k], model_.theta0, from, other);
@@ -101,8 +108,10 @@ double EdgeField::support_delta(int e, double from, double to) const {
 
 EdgeEnergy EdgeField::local_delta(int e, double from, double to) const {
   EdgeEnergy d;
-  d.sharpness = model::sharpness(model_.sharpness, sharp_[e], model_.phi0, to) -
-                model::sharpness(model_.sharpness, sharp_[e], model_.phi0, from);
+  d.sharpness = model_.sharpness == Sharpness::Linear
+                    ? (from - to) * model::sharpness_linear_gap(sharp_[e].phi, model_.phi0)  // affine, as the support
+                    : model::sharpness(model_.sharpness, sharp_[e], model_.phi0, to) -
+                          model::sharpness(model_.sharpness, sharp_[e], model_.phi0, from);
   // Dispatch once per edge so that the neighbour loop is specialised for the potential.
   switch (model_.support) {
     case Support::None:

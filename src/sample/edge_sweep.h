@@ -17,9 +17,13 @@ struct EdgeModel {
   Sharpness sharpness = Sharpness::Linear;
   Support support = Support::Linear;
   double phi0 = 0, theta0 = 0, beta = 0, s = 0;
+  /// Whether anything reads h(phi_e): the quadratic sharpness and the Cutoff labels (8.3).
+  /// Otherwise set_geometry leaves h at 1 and saves a pow per edge.
+  bool uses_h = true;
 
   static EdgeModel from(const EdgeOptions& o) {
-    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.support_threshold(), o.beta, o.s};
+    const bool h = o.formulation.sharpness == Sharpness::Quadratic || o.formulation.solver == EdgeSolver::Cutoff;
+    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.support_threshold(), o.beta, o.s, h};
   }
 };
 
@@ -28,7 +32,7 @@ class EdgeField {
  public:
   EdgeField(const Topology& topo, const EdgeModel& model);
 
-  /// Recomputes phi_e and h(phi_e) per edge and theta per entry of topo.edge_neighbors
+  /// Recomputes phi_e and (if model().uses_h) h(phi_e) per edge and theta per entry of topo.edge_neighbors
   /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
   /// Incremental: after the first call only the values whose vertices moved since the last
   /// call are recomputed (the others are the same function of the same coordinates, so the
