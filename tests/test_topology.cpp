@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <random>
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -193,4 +194,35 @@ TEST(Geometry, MeanEdgeLengthOfCube) {
   EXPECT_NEAR(mean_edge_length(cube.mesh), expected, 1e-14);
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
   EXPECT_NEAR(mean_edge_length(t, cube.mesh.V), expected, 1e-14);
+}
+
+// atan2_nonneg (the edge process's angles) against libm's atan2: within 3 ulp everywhere
+// (the worst case is a result just below 1/16, where the base atan(1/8) and the rest cancel),
+// mostly the same bits, and libm's conventions on zeros and infinities.
+TEST(Geometry, Atan2NonnegIsAccurate) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  double worst = 0;
+  int same = 0;
+  const int n = 400000;
+  for (int i = 0; i < n; ++i) {
+    const double angle = kPi * unit(rng), r = std::exp(-40 + 80 * unit(rng));
+    double s = std::fabs(r * std::sin(angle)), c = r * std::cos(angle);
+    if (i % 4 == 0) {  // min/max near a breakpoint (2j + 1) / 16 of the table, any quadrant
+      const double t = (1 + 2 * (i / 4 % 8)) / 16.0 + (unit(rng) - 0.5) * 1e-6;
+      const double sign = i % 8 == 0 ? -1.0 : 1.0;
+      s = i % 3 == 0 ? 1.0 : t;
+      c = sign * (i % 3 == 0 ? t : 1.0);
+    }
+    const double a = atan2_nonneg(s, c), b = std::atan2(s, c);
+    worst = std::max(worst, std::fabs(a - b) / (std::nextafter(b, 4.0) - b));
+    same += a == b;
+  }
+  EXPECT_LE(worst, 3.0);
+  EXPECT_GT(same, 0.85 * n);
+  for (double s : {0.0, 1.0, 1e-300, std::numeric_limits<double>::infinity()})
+    for (double c : {0.0, -0.0, 1.0, -1.0, 1e300, -1e-300, std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity()})
+      EXPECT_EQ(atan2_nonneg(s, c), std::atan2(s, c)) << s << " " << c;
+  EXPECT_TRUE(std::isnan(atan2_nonneg(std::nan(""), 1.0)));
 }

@@ -82,7 +82,7 @@ inline double support(Support kind, double theta, double theta0, double eps1, do
 inline double support_angle(const Vec3& p, const Vec3& v, const Vec3& q) {
   const Vec3 in = v - p, out = q - v;
   if (in.squaredNorm() == 0 || out.squaredNorm() == 0) return 0.5 * std::numbers::pi;
-  return angle_between(in, out);
+  return angle_between_edge_process(in, out);
 }
 
 /// Label of the Threshold solver: 0 (ridge) when phi_e > phi_0 (thesis 8.3, first paragraph).
