@@ -3,7 +3,10 @@
 // Degenerate input (zero-area faces, zero-length edges) never produces NaN: the
 // conventions are stated per function.
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -83,20 +86,25 @@ inline constexpr double kAtan2Base[36][2] = {
 /// of c pick the base (pi/2 - ..., pi - ..., pi/2 + ...) and the sign of atan x. Zero,
 /// infinite and NaN arguments go to std::atan2 for its conventions (atan2(0, -0) = pi).
 inline double atan2_nonneg(double s, double c) {
+  // Without branches on the data (max/min, a sign bit): the quadrant of a support angle is
+  // random, and mispredicted branches cost more than the rest of the function.
   const double ac = std::fabs(c);
   const bool swap = s > ac;
-  const double hi = swap ? s : ac, lo = swap ? ac : s;
-  if (!(hi > 0 && hi <= std::numeric_limits<double>::max())) return std::atan2(s, c);
+  const double hi = std::max(s, ac), lo = std::min(s, ac);
+  if (!(hi > 0 && hi <= std::numeric_limits<double>::max()) || std::isnan(c)) return std::atan2(s, c);
   const double t = lo / hi;
   const int j = static_cast<int>(t * 8.0 + 0.5);  // 0..8
   const double a = 0.125 * j;
   const double x = (t - a) / (1.0 + a * t);
-  const double z = x * x;
-  const double atan_x =
-      x + x * z * (-1.0 / 3 + z * (1.0 / 5 + z * (-1.0 / 7 + z * (1.0 / 9 + z * (-1.0 / 11 + z * (1.0 / 13))))));
+  // atan x = x + x z q(z), z = x^2, q by Estrin's scheme (three levels instead of Horner's
+  // six: the angles are latency-bound, bench/README.md).
+  const double z = x * x, z2 = z * z;
+  const double q = (-1.0 / 3 + z * (1.0 / 5)) + z2 * ((-1.0 / 7 + z * (1.0 / 9)) + z2 * (-1.0 / 11 + z * (1.0 / 13)));
+  const double atan_x = x + x * z * q;
   const bool negative = std::signbit(c);
   const double* base = detail::kAtan2Base[j + 9 * (swap + 2 * negative)];
-  return base[0] + ((swap != negative ? -atan_x : atan_x) + base[1]);
+  const std::uint64_t flip = static_cast<std::uint64_t>(swap != negative) << 63;  // minus atan x
+  return base[0] + (std::bit_cast<double>(std::bit_cast<std::uint64_t>(atan_x) ^ flip) + base[1]);
 }
 
 /// The angle of angle_between through atan2_nonneg: for the edge process's phi_e and theta

@@ -79,10 +79,21 @@ inline double support(Support kind, double theta, double theta0, double eps1, do
 /// the angle between the directions a ridge line takes along them, v - p then q - v; 0 when q
 /// continues straight on, pi when the line folds back. Symmetric in p and q. A zero-length
 /// edge has no direction: it gets pi/2, the "relatively neutral" orthogonal case (8.4.1).
-inline double support_angle(const Vec3& p, const Vec3& v, const Vec3& q) {
+/// support_angle = atan2_nonneg(s, c) of these two arguments, |in x out| and in . out; a
+/// zero-length edge gives (1, 0), whose angle is pi/2 exactly. Separate so that set_geometry
+/// can run the two halves as separate loops over a batch (bench/README.md, profile).
+struct AngleArgs {
+  double s, c;
+};
+inline AngleArgs support_angle_args(const Vec3& p, const Vec3& v, const Vec3& q) {
   const Vec3 in = v - p, out = q - v;
-  if (in.squaredNorm() == 0 || out.squaredNorm() == 0) return 0.5 * std::numbers::pi;
-  return angle_between_edge_process(in, out);
+  if (in.squaredNorm() == 0 || out.squaredNorm() == 0) return {1.0, 0.0};
+  return {in.cross(out).norm(), in.dot(out)};
+}
+
+inline double support_angle(const Vec3& p, const Vec3& v, const Vec3& q) {
+  const AngleArgs a = support_angle_args(p, v, q);
+  return atan2_nonneg(a.s, a.c);
 }
 
 /// Label of the Threshold solver: 0 (ridge) when phi_e > phi_0 (thesis 8.3, first paragraph).

@@ -15,6 +15,24 @@ namespace mrfmesh::sample {
 
 using model::is_detected;
 
+namespace {
+
+// The corners of the support angle of neighbouring edges e and n (thesis 8.4, Fig. 8.4): their
+// shared vertex v, e's other end p and n's other end q; theta = support_angle(p, v, q).
+struct PairCorners {
+  int p, v, q;
+};
+
+PairCorners pair_corners(const Topology& topo, int e, int n) {
+  const auto [a, b] = topo.edge_vertices[e];
+  const auto [c, d] = topo.edge_vertices[n];
+  const bool at_a = (c == a) | (d == a);  // not ||: no branch, the orientation is irregular
+  const int v = at_a ? a : b;
+  return {at_a ? b : a, v, c == v ? d : c};
+}
+
+}  // namespace
+
 EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
     : eps(topo.num_edges, 1.0),
       topo_(topo),
@@ -22,6 +40,9 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
       sharp_(topo.num_edges, {0.0, 1.0}),
       theta_(topo.edge_neighbors.indices.size(), 0.0),
       mirror_(topo.edge_neighbors.indices.size(), -1),
+      ends_moved_(topo.num_edges, 0),
+      phi_moved_(topo.num_edges, 0),
+      moved_edges_(topo.num_edges),
       sharp_change_(topo.num_edges, 0.0) {
   const Csr& nb = topo.edge_neighbors;
   for (int e = 0; e < topo.num_edges; ++e)
@@ -29,15 +50,12 @@ EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
       const int n = nb.indices[k];
       for (int j = nb.offsets[n]; j < nb.offsets[n + 1]; ++j)
         if (nb.indices[j] == e) mirror_[k] = j;
-      if (n < e) continue;
-      // The shared vertex v, e's other end p and the neighbour's other end q.
-      const auto [a, b] = topo.edge_vertices[e];
-      const auto [c, d] = topo.edge_vertices[n];
-      const bool at_a = c == a || d == a;
-      const int v = at_a ? a : b, p = at_a ? b : a, q = c == v ? d : c;
-      pairs_.push_back({k, e, n, p, v, q});
+      if (n > e) pairs_.push_back({k, e, n});
     }
+  // Sized for the most that can move, so that set_geometry never allocates. A pair is listed
+  // once, a slot past the end takes the write of an entry that is not listed.
   support_change_.assign(pairs_.size(), 0.0);
+  moved_pairs_.resize(pairs_.size() + 1);
 }
 
 EdgeEnergy EdgeField::set_geometry(const Positions& V) {
@@ -45,45 +63,90 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
   const bool incremental = last_V_.rows() == nv && nv == topo_.num_vertices;
   moved_.resize(nv);
   const EdgeModel& m = model_;
-  // Three parallel loops with disjoint writes (a vertex flag, an edge's phi/h, a pair's theta
-  // in both rows), so the result does not depend on the thread count. Each recomputed value
-  // also stores its energy change under the current labels; the changes are summed serially
-  // in a fixed order below, so that the energy can be updated without a full evaluation.
+  const Csr& nb = topo_.edge_neighbors;
+  // Only the cliques with a moved vertex are recomputed, and they are listed first, so that the
+  // loops over them have no test per clique: dense loops with one were bound by mispredicted
+  // branches and the latency of each angle (bench/README.md, profile). An edge's phi moves with
+  // its 4-clique; a pair's theta with the ends of its two edges. A pair is listed once: by the
+  // smaller edge when both edges' ends moved, else by the one whose ends moved. The lists are
+  // built serially in edge order, so they, the writes and the summation order below are the
+  // same for any number of threads; all other writes are disjoint (a vertex or edge flag, an
+  // edge's phi/h, a pair's theta in both rows).
+  int n_edges = 0, n_pairs = 0;
 #pragma omp parallel if (topo_.num_edges > 2048)
   {
 #pragma omp for schedule(static)
     for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(static)
     for (int e = 0; e < topo_.num_edges; ++e) {
       const auto [a, b] = topo_.edge_vertices[e];
-      const bool boundary = topo_.is_boundary_edge(e);
       const auto [v1, v4] = topo_.edge_opposite[e];
-      sharp_change_[e] = 0.0;
-      if (moved_[a] || moved_[b] || (!boundary && (moved_[v1] || moved_[v4]))) {
-        double phi = 0;  // boundary edges are flat (thesis 6.3)
-        if (!boundary) phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
-        const model::EdgeSharpness now{phi, m.uses_h ? model::cutoff_h(phi, m.phi0, m.s) : 1.0};
-        sharp_change_[e] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
-                           model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
-        sharp_[e] = now;
+      const bool ends = moved_[a] || moved_[b];
+      ends_moved_[e] = ends;
+      phi_moved_[e] = ends || (!topo_.is_boundary_edge(e) && (moved_[v1] || moved_[v4]));
+    }
+#pragma omp single
+    {
+      for (int e = 0; e < topo_.num_edges; ++e) {  // without a branch: the flags are irregular
+        moved_edges_[n_edges] = e;
+        n_edges += phi_moved_[e];
+      }
+      for (int i = 0; i < n_edges; ++i) {
+        const int e = moved_edges_[i];
+        if (!ends_moved_[e]) continue;
+        for (int k = nb.offsets[e]; k < nb.offsets[e + 1]; ++k) {
+          const int n = nb.indices[k];
+          moved_pairs_[n_pairs] = {e, k};
+          n_pairs += !ends_moved_[n] || e < n;
+        }
       }
     }
+    // Each recomputed value also stores its energy change under the current labels; the
+    // changes are summed serially in list order below, so that the energy can be updated
+    // without a full evaluation.
+#pragma omp for schedule(static) nowait
+    for (int i = 0; i < n_edges; ++i) {
+      const int e = moved_edges_[i];
+      double phi = 0;  // boundary edges are flat (thesis 6.3)
+      if (!topo_.is_boundary_edge(e)) {
+        const auto [a, b] = topo_.edge_vertices[e];
+        const auto [v1, v4] = topo_.edge_opposite[e];
+        phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+      }
+      const model::EdgeSharpness now{phi, m.uses_h ? model::cutoff_h(phi, m.phi0, m.s) : 1.0};
+      sharp_change_[i] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
+                         model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
+      sharp_[e] = now;
+    }
+    // The pairs in batches, each in three loops (gathers and vectors, the angles, the energy
+    // changes): one loop over the whole computation was bound by the latency of its chain
+    // (sqrt, two divisions, polynomial), short loops overlap the iterations.
+    constexpr int kBatch = 64;
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < pairs_.size(); ++i) {
-      const Pair& t = pairs_[i];
-      support_change_[i] = 0.0;
-      if (!(moved_[t.v] || moved_[t.p] || moved_[t.q])) continue;
-      const double theta = model::support_angle(V.row(t.p), V.row(t.v), V.row(t.q));
-      support_change_[i] = model::support(m.support, theta, m.theta0, eps[t.e], eps[t.n]) -
-                           model::support(m.support, theta_[t.k], m.theta0, eps[t.e], eps[t.n]);
-      theta_[t.k] = theta_[mirror_[t.k]] = theta;
+    for (int begin = 0; begin < n_pairs; begin += kBatch) {
+      const int size = std::min(kBatch, n_pairs - begin);
+      model::AngleArgs args[kBatch];
+      double theta[kBatch];
+      for (int j = 0; j < size; ++j) {
+        const auto [e, k] = moved_pairs_[begin + j];
+        const PairCorners c = pair_corners(topo_, e, nb.indices[k]);
+        args[j] = model::support_angle_args(V.row(c.p), V.row(c.v), V.row(c.q));
+      }
+      for (int j = 0; j < size; ++j) theta[j] = atan2_nonneg(args[j].s, args[j].c);  // = support_angle
+      for (int j = 0; j < size; ++j) {
+        const auto [e, k] = moved_pairs_[begin + j];
+        const int n = nb.indices[k];
+        support_change_[begin + j] = model::support(m.support, theta[j], m.theta0, eps[e], eps[n]) -
+                                     model::support(m.support, theta_[k], m.theta0, eps[e], eps[n]);
+        theta_[k] = theta_[mirror_[k]] = theta[j];
+      }
     }
   }
   last_V_ = V;  // same size after the first call: no allocation
   EdgeEnergy change;
-  for (double x : sharp_change_) change.sharpness += x;
+  for (int i = 0; i < n_edges; ++i) change.sharpness += sharp_change_[i];
   double support = 0;
-  for (double x : support_change_) support += x;
+  for (int i = 0; i < n_pairs; ++i) support += support_change_[i];
   change.support = m.beta * support;
   return change;
 }

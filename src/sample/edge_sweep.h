@@ -36,7 +36,8 @@ class EdgeField {
   /// (theta[k] belongs to the pair (e, edge_neighbors.indices[k]); thesis 8.4, Fig. 8.4).
   /// Incremental: after the first call only the values whose vertices moved since the last
   /// call are recomputed (the others are the same function of the same coordinates, so the
-  /// result is bit-identical to a full recomputation). Returns the change of U_E under the
+  /// result is bit-identical to a full recomputation), in time proportional to them plus a
+  /// pass over the vertices and edges. Returns the change of U_E under the
   /// current labels (meaningless on the first call, which has no previous geometry).
   EdgeEnergy set_geometry(const Positions& V);
 
@@ -73,17 +74,24 @@ class EdgeField {
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
   std::vector<double> theta_;                ///< parallel to topo_.edge_neighbors.indices
   std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
-  /// An unordered neighbour pair (e, n), n > e, at entry k of e's row: shared vertex v, e's
-  /// other end p, n's other end q (theta = support_angle(p, v, q)). Precomputed so that
-  /// set_geometry and full_energy do not search per pair (bench/README.md, profile).
+  /// An unordered neighbour pair (e, n), n > e, at entry k of e's row, in the order of the
+  /// loop over (e, k): full_energy sums the support in this order.
   struct Pair {
-    int k, e, n, p, v, q;
+    int k, e, n;
   };
   std::vector<Pair> pairs_;
-  std::vector<double> sharp_change_;    ///< per edge: energy change of the last set_geometry
-  std::vector<double> support_change_;  ///< per pair: (unweighted) support change of the last set_geometry
-  Positions last_V_;                         ///< positions of the last set_geometry
-  std::vector<std::uint8_t> moved_;          ///< per vertex: moved since the last set_geometry
+  /// A pair whose theta set_geometry recomputes: entry k of edge e's row.
+  struct RowEntry {
+    int e, k;
+  };
+  Positions last_V_;                     ///< positions of the last set_geometry
+  std::vector<std::uint8_t> moved_;      ///< per vertex: moved since the last set_geometry
+  std::vector<std::uint8_t> ends_moved_; ///< per edge: an end moved (its direction, so its pairs' theta)
+  std::vector<std::uint8_t> phi_moved_;  ///< per edge: a vertex of its 4-clique moved
+  std::vector<int> moved_edges_;         ///< first n: edges whose phi is recomputed, increasing
+  std::vector<RowEntry> moved_pairs_;    ///< first n: pairs whose theta is recomputed, each once
+  std::vector<double> sharp_change_;     ///< per moved edge: energy change of the last set_geometry
+  std::vector<double> support_change_;   ///< per moved pair: (unweighted) support change of the last set_geometry
 };
 
 /// What one sweep did.
