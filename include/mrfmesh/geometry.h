@@ -107,11 +107,20 @@ inline double atan2_nonneg(double s, double c) {
   return base[0] + (std::bit_cast<double>(std::bit_cast<std::uint64_t>(atan_x) ^ flip) + base[1]);
 }
 
+/// The two arguments (s, c) = (|a x b|, a . b) of the angle between a and b, atan2_nonneg(s, c).
+/// Separate so that the edge process can compute a batch of them, then the batch's angles
+/// (bench/README.md, profile).
+struct AngleArgs {
+  double s, c;
+};
+inline AngleArgs angle_args(const Vec3& a, const Vec3& b) { return {a.cross(b).norm(), a.dot(b)}; }
+
 /// The angle of angle_between through atan2_nonneg: for the edge process's phi_e and theta
 /// (thesis 8.3, 8.4), recomputed for every moved clique in every coupled sweep. angle_between
 /// itself stays on libm, so that the vertex process's energies keep their values.
 inline double angle_between_edge_process(const Vec3& a, const Vec3& b) {
-  return atan2_nonneg(a.cross(b).norm(), a.dot(b));
+  const AngleArgs x = angle_args(a, b);
+  return atan2_nonneg(x.s, x.c);
 }
 
 /// Corner angle at p of the triangle (p, q, r), in [0, pi]; 0 when degenerate.
@@ -144,8 +153,12 @@ namespace mrfmesh {
 /// Dihedral angle of the 4-clique of thesis Fig. 6.3: edge (v2, v3) between faces
 /// (v1, v2, v3) and (v2, v4, v3); phi = angle between n123 and n243, in [0, pi].
 /// The one place this equation lives: the samplers call it too.
+inline AngleArgs dihedral_angle_args(const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4) {
+  return angle_args(triangle_area_normal(v1, v2, v3), triangle_area_normal(v2, v4, v3));
+}
 inline double dihedral_angle(const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4) {
-  return angle_between_edge_process(triangle_area_normal(v1, v2, v3), triangle_area_normal(v2, v4, v3));
+  const AngleArgs x = dihedral_angle_args(v1, v2, v3, v4);
+  return atan2_nonneg(x.s, x.c);
 }
 
 }  // namespace mrfmesh

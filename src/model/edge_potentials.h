@@ -79,16 +79,12 @@ inline double support(Support kind, double theta, double theta0, double eps1, do
 /// the angle between the directions a ridge line takes along them, v - p then q - v; 0 when q
 /// continues straight on, pi when the line folds back. Symmetric in p and q. A zero-length
 /// edge has no direction: it gets pi/2, the "relatively neutral" orthogonal case (8.4.1).
-/// support_angle = atan2_nonneg(s, c) of these two arguments, |in x out| and in . out; a
-/// zero-length edge gives (1, 0), whose angle is pi/2 exactly. Separate so that set_geometry
-/// can run the two halves as separate loops over a batch (bench/README.md, profile).
-struct AngleArgs {
-  double s, c;
-};
+/// support_angle = atan2_nonneg of these arguments (geometry.h, angle_args); a zero-length
+/// edge gives (1, 0), whose angle is pi/2 exactly.
 inline AngleArgs support_angle_args(const Vec3& p, const Vec3& v, const Vec3& q) {
   const Vec3 in = v - p, out = q - v;
   if (in.squaredNorm() == 0 || out.squaredNorm() == 0) return {1.0, 0.0};
-  return {in.cross(out).norm(), in.dot(out)};
+  return angle_args(in, out);
 }
 
 inline double support_angle(const Vec3& p, const Vec3& v, const Vec3& q) {

@@ -104,28 +104,36 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
     // Each recomputed value also stores its energy change under the current labels; the
     // changes are summed serially in list order below, so that the energy can be updated
     // without a full evaluation.
+    // Both kinds of cliques in batches, each in three loops (gathers and vectors, the angles,
+    // the energy changes): one loop over the whole computation was bound by the latency of
+    // its chain (sqrt, two divisions, polynomial), short loops overlap the iterations.
+    constexpr int kBatch = 64;
 #pragma omp for schedule(static) nowait
-    for (int i = 0; i < n_edges; ++i) {
-      const int e = moved_edges_[i];
-      double phi = 0;  // boundary edges are flat (thesis 6.3)
-      if (!topo_.is_boundary_edge(e)) {
+    for (int begin = 0; begin < n_edges; begin += kBatch) {
+      const int size = std::min(kBatch, n_edges - begin);
+      AngleArgs args[kBatch];
+      double phi[kBatch];
+      for (int j = 0; j < size; ++j) {
+        const int e = moved_edges_[begin + j];
         const auto [a, b] = topo_.edge_vertices[e];
         const auto [v1, v4] = topo_.edge_opposite[e];
-        phi = dihedral_angle(V.row(v1), V.row(a), V.row(b), V.row(v4));
+        // Boundary edges are flat (thesis 6.3): (0, 1) has the angle 0.
+        args[j] = topo_.is_boundary_edge(e) ? AngleArgs{0.0, 1.0}
+                                            : dihedral_angle_args(V.row(v1), V.row(a), V.row(b), V.row(v4));
       }
-      const model::EdgeSharpness now{phi, m.uses_h ? model::cutoff_h(phi, m.phi0, m.s) : 1.0};
-      sharp_change_[i] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
-                         model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
-      sharp_[e] = now;
+      for (int j = 0; j < size; ++j) phi[j] = atan2_nonneg(args[j].s, args[j].c);  // = dihedral_angle
+      for (int j = 0; j < size; ++j) {
+        const int e = moved_edges_[begin + j];
+        const model::EdgeSharpness now{phi[j], m.uses_h ? model::cutoff_h(phi[j], m.phi0, m.s) : 1.0};
+        sharp_change_[begin + j] = model::sharpness(m.sharpness, now, m.phi0, eps[e]) -
+                                   model::sharpness(m.sharpness, sharp_[e], m.phi0, eps[e]);
+        sharp_[e] = now;
+      }
     }
-    // The pairs in batches, each in three loops (gathers and vectors, the angles, the energy
-    // changes): one loop over the whole computation was bound by the latency of its chain
-    // (sqrt, two divisions, polynomial), short loops overlap the iterations.
-    constexpr int kBatch = 64;
 #pragma omp for schedule(static)
     for (int begin = 0; begin < n_pairs; begin += kBatch) {
       const int size = std::min(kBatch, n_pairs - begin);
-      model::AngleArgs args[kBatch];
+      AngleArgs args[kBatch];
       double theta[kBatch];
       for (int j = 0; j < size; ++j) {
         const auto [e, k] = moved_pairs_[begin + j];
