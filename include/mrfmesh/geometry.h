@@ -77,7 +77,7 @@ inline constexpr double kAtan2Base[36][2] = {
 };
 }  // namespace detail
 
-/// atan2(s, c) in [0, pi] for s >= 0 (a norm and a dot product), within 2 ulp of libm's
+/// atan2(s, c) in [0, pi] for s >= 0 (a norm and a dot product), within 3 ulp of libm's
 /// (tests/test_topology.cpp) and a few times cheaper than glibc's, whose atan2 was the largest
 /// single cost of the edge process's geometry (bench/README.md, profile). t = min(s, |c|) /
 /// max(s, |c|) in [0, 1], a = t rounded to a multiple of 1/8, atan t = atan a + atan x with
@@ -152,7 +152,9 @@ namespace mrfmesh {
 
 /// Dihedral angle of the 4-clique of thesis Fig. 6.3: edge (v2, v3) between faces
 /// (v1, v2, v3) and (v2, v4, v3); phi = angle between n123 and n243, in [0, pi].
-/// The one place this equation lives: the samplers call it too.
+/// The one place this equation lives: the samplers call it too (the edge process through
+/// the atan2 arguments, for its batches; dihedral_angles() through dihedral_angle, so the
+/// two agree bit for bit).
 inline AngleArgs dihedral_angle_args(const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4) {
   return angle_args(triangle_area_normal(v1, v2, v3), triangle_area_normal(v2, v4, v3));
 }

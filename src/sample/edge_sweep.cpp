@@ -101,12 +101,12 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
         }
       }
     }
-    // Each recomputed value also stores its energy change under the current labels; the
-    // changes are summed serially in list order below, so that the energy can be updated
-    // without a full evaluation.
-    // Both kinds of cliques in batches, each in three loops (gathers and vectors, the angles,
-    // the energy changes): one loop over the whole computation was bound by the latency of
-    // its chain (sqrt, two divisions, polynomial), short loops overlap the iterations.
+    // Both kinds of cliques in batches, each in three loops (gathers and atan2 arguments, the
+    // angles, the energy changes): one loop over the whole computation was bound by the
+    // latency of its chain (sqrt, two divisions, polynomial), short loops overlap the
+    // iterations. Each recomputed value also stores its energy change under the current
+    // labels; the changes are summed serially in list order below, so that the energy can be
+    // updated without a full evaluation.
     constexpr int kBatch = 64;
 #pragma omp for schedule(static) nowait
     for (int begin = 0; begin < n_edges; begin += kBatch) {
