@@ -156,14 +156,10 @@ double LocalEnergy::delta(int v, const Vec3& p, const Positions& V, Scratch& s) 
 }
 
 void LocalEnergy::commit(int v, const Vec3& p, Positions& V, const Scratch& s) {
-  V.row(v) = p.transpose();
-  const auto ring = this->ring(v);
-  for (std::size_t i = 0; i < ring.size(); ++i) {
-    face_normal_[ring[i].f] = s.normals[i];
-    face_area2_[ring[i].f] = s.areas[i];
-  }
-  const int first = stencil_begin_[v], inner_end = inner_end_[v], last = stencil_begin_[v + 1];
-  for (int j = first; j < last; ++j) edge_potential_[stencil_[j].e] = s.potentials[j - first];
+  store_move(
+      v, p, V, [&](std::size_t i) { return std::pair{s.normals[i], s.areas[i]}; },
+      [&](int k) { return s.potentials[k]; });
+  const int first = stencil_begin_[v], inner_end = inner_end_[v];
   if (uses_length_)  // else never read
     for (int j = first; j < inner_end; ++j) edge_length_[stencil_[j].e] = s.lengths[j - first];
 }

@@ -4,6 +4,7 @@
 // only the vertex's faces and its stencil edges (incident and opposite).
 
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "mrfmesh/smooth.h"
@@ -47,6 +48,23 @@ class LocalEnergy {
 
   /// Moves v to p and updates the caches with what delta(v, p, V, s) computed.
   void commit(int v, const Vec3& p, Positions& V, const Scratch& s);
+
+  /// The part of commit() that every length-free prior needs, with the new values read
+  /// through `face(i)` (unit normal and |area normal| of ring slot i) and `potential(k)` (the
+  /// k-th stencil edge of v, inner edges first): commit() reads them from its Scratch, the
+  /// batched sweep from its lanes (vertex_batch.cpp).
+  template <class Face, class Potential>
+  void store_move(int v, const Vec3& p, Positions& V, Face&& face, Potential&& potential) {
+    V.row(v) = p.transpose();
+    const auto faces = ring(v);
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+      const auto [normal, area2] = face(i);
+      face_normal_[faces[i].f] = normal;
+      face_area2_[faces[i].f] = area2;
+    }
+    const int first = stencil_begin_[v], last = stencil_begin_[v + 1];
+    for (int j = first; j < last; ++j) edge_potential_[stencil_[j].e] = potential(j - first);
+  }
 
   Scratch make_scratch() const;
 

@@ -351,22 +351,20 @@ int VertexBatch::run(VertexSampler& sampler, int count, std::uint64_t sweep, dou
     else avx2::propose_and_delta<Prior::Sqrt>(model, lanes_, count, z, b, p, delta_);
   }
 
-  // Metropolis test and LocalEnergy::commit lane by lane, from the batch's buffers.
+  // Metropolis test and commit (LocalEnergy::store_move) lane by lane, from the batch's buffers.
   int accepted = 0;
   for (int l = 0; l < count; ++l) {
     if (!metropolis_accept(delta_[l], T, u_[l])) continue;
     ++accepted;
     const int v = lanes_[l];
-    for (int c = 0; c < 3; ++c) sampler.V(v, c) = p_[c][l];
-    const auto ring = e.ring(v);
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      const std::size_t k = i * W + l;
-      e.face_normal_[ring[i].f] = Vec3(nx_[k], ny_[k], nz_[k]);
-      e.face_area2_[ring[i].f] = area_[k];
-    }
-    const int first = e.stencil_begin_[v], inner_end = e.inner_end_[v], last = e.stencil_begin_[v + 1];
-    for (int j = first; j < inner_end; ++j) e.edge_potential_[e.stencil_[j].e] = inner_[(j - first) * W + l];
-    for (int j = inner_end; j < last; ++j) e.edge_potential_[e.stencil_[j].e] = outer_[(j - inner_end) * W + l];
+    const int inner = e.inner_end_[v] - e.stencil_begin_[v];
+    e.store_move(
+        v, Vec3(p_[0][l], p_[1][l], p_[2][l]), sampler.V,
+        [&](std::size_t i) {
+          const std::size_t k = i * W + l;
+          return std::pair{Vec3(nx_[k], ny_[k], nz_[k]), area_[k]};
+        },
+        [&](int k) { return k < inner ? inner_[k * W + l] : outer_[(k - inner) * W + l]; });
   }
   return accepted;
 }
