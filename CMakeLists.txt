@@ -23,6 +23,8 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(mrfmesh_lib
   src/mesh/topology.cpp
   src/mesh/geometry.cpp
+  src/mesh/noise_estimate.cpp
+  src/model/discrepancy.cpp
   src/io/atomic_file.cpp
   src/io/polygon_soup.cpp
   src/io/read_obj.cpp
@@ -44,6 +46,8 @@ add_library(mrfmesh_lib
   src/solve/smooth.cpp
   src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
+  src/solve/low_pass.cpp
+  src/solve/denoise.cpp
   src/sample/edge_coloring.cpp
   src/sample/edge_sweep.cpp
   src/solve/ridges.cpp

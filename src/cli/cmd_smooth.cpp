@@ -1,5 +1,8 @@
-// mrfmesh smooth: feature-preserving denoising. Two methods:
-//   normal-field (default)  the coupled MRF on face normals with an edge process, then a
+// mrfmesh smooth: feature-preserving denoising. Methods:
+//   auto (default)          measured noise; the normal field below where it explains the data
+//                           within the noise, else the GCV low-pass (denoise.h)
+//   low-pass                Taubin's filter with GCV-chosen iterations (low_pass.h)
+//   normal-field            the coupled MRF on face normals with an edge process, then a
 //                           vertex fit (normal_mrf.h): the best results, in milliseconds
 //   metropolis              the thesis's vertex process (ch. 6-7): Metropolis sampling with
 //                           simulated annealing of one of the five smoothness priors; with
@@ -16,6 +19,7 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "mrfmesh/coupled.h"
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/presets.h"
@@ -30,7 +34,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Opts {
   std::string input, output, trace, labels, ridges, encoding;
-  std::string method = "normal-field";
+  std::string method = "auto";
   std::string prior = "curvature", proposal = "normal", sweep = "colored";
   SmoothOptions s;        // metropolis
   NormalMrfOptions n;     // normal-field
@@ -81,11 +85,13 @@ struct MethodOptions {
 };
 
 void check_method_options(const Opts& o, const MethodOptions& m) {
-  const auto& foreign = o.method == "metropolis" ? m.normal_field : m.metropolis;
-  for (const CLI::Option* opt : foreign)
-    if (opt->count())
-      throw UsageError(fmt::format("{} applies to --method {}, not to --method {}", opt->get_name(),
-                                   o.method == "metropolis" ? "normal-field" : "metropolis", o.method));
+  const auto check = [&o](const std::vector<CLI::Option*>& foreign, const char* owner) {
+    for (const CLI::Option* opt : foreign)
+      if (opt->count())
+        throw UsageError(fmt::format("{} applies to --method {}, not to --method {}", opt->get_name(), owner, o.method));
+  };
+  if (o.method != "metropolis") check(m.metropolis, "metropolis");
+  if (o.method == "metropolis" || o.method == "low-pass") check(m.normal_field, "auto or normal-field");
 }
 
 std::vector<int> pinned_vertices(const Opts& o, const Mesh& mesh, const Topology& t) {
@@ -106,14 +112,17 @@ void add_smooth(CLI::App& root, Globals& g) {
   MethodOptions m;
   auto* cmd = root.add_subcommand(
       "smooth",
-      "Denoise a mesh while keeping its sharp features. Default: the coupled MRF on face normals with an edge "
-      "process (no parameters needed). --method metropolis runs the thesis's vertex process (ch. 6) with the "
+      "Denoise a mesh while keeping its sharp features. Default (auto, no parameters needed): the noise is "
+      "measured; the coupled MRF on face normals with an edge process is used where it explains the data within "
+      "the noise, else a Taubin low-pass with GCV-chosen iterations (docs/defaults.md). --method metropolis runs the thesis's vertex process (ch. 6) with the "
       "typical parameters of 7.1 as defaults; lengths are in mean edge lengths of the input, alpha is for the "
       "mesh scaled to mean edge length 1");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
-  cmd->add_option("--method", o->method, "normal-field (default) or metropolis")
-      ->check(CLI::IsMember({"normal-field", "metropolis"}))
+  cmd->add_option("--method", o->method,
+                  "auto (default: normal-field or low-pass, chosen by the discrepancy), normal-field, low-pass or "
+                  "metropolis")
+      ->check(CLI::IsMember({"auto", "normal-field", "low-pass", "metropolis"}))
       ->capture_default_str();
   cmd->add_option("--phi0", o->phi0_deg,
                   "Feature angle in degrees: normal-field: a fixed ridge threshold instead of the automatic one; "
@@ -264,7 +273,7 @@ void add_smooth(CLI::App& root, Globals& g) {
     if (o->method == "metropolis") {
       const bool coupled = o->edges != "none";
       if (!coupled && (!o->labels.empty() || !o->ridges.empty()))
-        throw UsageError("--labels and --ridges need an edge process: give --edges METHOD or use --method normal-field");
+        throw UsageError("--labels and --ridges need an edge process: give --edges METHOD or use --method auto or normal-field");
       static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
                                                        {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
                                                        {"thresholded", Prior::Thresholded}};
@@ -311,7 +320,7 @@ void add_smooth(CLI::App& root, Globals& g) {
                             r.trace.front().energy.total(), last.energy.total(), last.accepted,
                             100 * last.accepted_fraction);
       }
-    } else {
+    } else if (o->method == "normal-field") {
       NormalMrfOptions n = o->n;
       if (phi0_given) n.phi0 = o->phi0_deg * kDeg;
       n.pinned = pinned;
@@ -321,6 +330,27 @@ void add_smooth(CLI::App& root, Globals& g) {
       labels = r.labels;
       summary = fmt::format("{} rounds, feature threshold {:.1f} deg, {} ridge edges", r.trace.size(),
                             r.trace.back().phi0 / kDeg, r.trace.back().ridge_edges);
+    } else if (o->method == "low-pass") {
+      LowPassOptions lp;
+      lp.pinned = pinned;
+      lp.threads = o->s.threads;
+      const LowPassResult r = low_pass_gcv(mesh, topo, lp);
+      out.V = r.V;
+      summary = fmt::format("low-pass, {} iterations (GCV {:.4g})", r.iterations, r.gcv);
+    } else {
+      DenoiseOptions d;
+      d.normal_field = o->n;
+      if (phi0_given) d.normal_field.phi0 = o->phi0_deg * kDeg;
+      d.pinned = pinned;
+      d.threads = o->s.threads;
+      const DenoiseResult r = denoise(mesh, topo, d);
+      out.V = r.V;
+      labels = r.labels;
+      summary = fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
+      if (!r.normal_field.trace.empty())
+        summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
+                               r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
+      if (r.model == DenoiseModel::LowPass) summary += fmt::format(", {} low-pass iterations", r.low_pass.iterations);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     save_mesh(o->output, out, o->encoding);

@@ -1,0 +1,55 @@
+#pragma once
+// The default of `mrfmesh smooth`: one command, no parameters, for every kind of mesh.
+//
+// 1. Measure the noise sigma from what a smooth surface cannot explain (noise_estimate.h).
+//    No measurable noise (sigma = 0): the mesh is returned as it is.
+// 2. Solve the piecewise-flat model: the coupled MRF on the face normals with its edge
+//    process (normal_mrf.h), the best model for CAD parts with sharp features.
+// 3. Accept it only if it explains the data: its RMS move along the normals must not exceed
+//    the noise (Morozov's discrepancy principle, model/discrepancy.h). A piecewise-flat result
+//    of a curved surface has to move further than the noise to flatten it: on the 27 cases of
+//    the development set every harmful normal-field result moved 1.03-2.96 sigma, every good
+//    one 0.89-0.99 sigma (docs/defaults.md).
+// 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass with
+//    GCV-chosen iterations (low_pass.h), stopped before it moves further than the noise.
+
+#include <vector>
+
+#include "mrfmesh/low_pass.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/noise_estimate.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh {
+
+enum class DenoiseModel { Unchanged, NormalField, LowPass };
+
+struct DenoiseOptions {
+  NormalMrfOptions normal_field{};  ///< the piecewise-flat model (its pinned and threads are overridden)
+  LowPassOptions low_pass{};        ///< the smooth model (its move bound, pinned and threads are overridden)
+  /// A normal-field result is accepted when its RMS move along the normals is at most this
+  /// multiple of the estimated noise; the low-pass stops there too. 1: the discrepancy principle.
+  double max_discrepancy = 1.0;
+  std::vector<int> pinned;          ///< vertices that never move
+  int threads = 0;                  ///< 0 = all cores; the result does not depend on it
+};
+
+struct DenoiseResult {
+  Positions V;                      ///< #V by 3 smoothed positions, same vertex order
+  std::vector<double> labels;       ///< per topology edge, 0 = ridge; the normal field's when it is the model, else all 1
+  DenoiseModel model = DenoiseModel::Unchanged;
+  NoiseEstimate noise;              ///< the measured noise (mean edge lengths)
+  double normal_field_move = 0;     ///< the normal-field result's RMS move along the normals / sigma (0 if not run)
+  NormalMrfResult normal_field;     ///< the normal-field run (its trace; empty when not run)
+  LowPassResult low_pass;           ///< the low-pass run (iterations 0 when not run)
+};
+
+/// \brief The default denoiser (above). Deterministic; throws UsageError for options outside
+/// their domain, InputError for a mesh without an edge of positive length.
+DenoiseResult denoise(const Mesh& mesh, const Topology& topology, const DenoiseOptions& options = {});
+
+/// The model's name as the CLI prints it: "unchanged", "normal-field", "low-pass".
+const char* model_name(DenoiseModel model);
+
+}  // namespace mrfmesh

@@ -1,0 +1,31 @@
+#pragma once
+// Noise level of a mesh, measured as what a smooth surface cannot explain: the residuals of
+// local quadric fits. The median dihedral angle (the old measure) is mostly shape on a coarse
+// curved mesh; a quadric height field over a vertex's two rings absorbs the curvature, so its
+// residuals are the noise (plus shape finer than the fit, and features where the two rings
+// cross a crease). Scale-free: the result is in mean edge lengths.
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh {
+
+struct NoiseEstimate {
+  double sigma = 0;   ///< standard deviation of the noise along the normal, in mean edge lengths
+  int fits = 0;       ///< vertices whose two rings held enough points for a fit
+  int dof = 0;        ///< median residual degrees of freedom of a fit (points - 6)
+};
+
+/// \brief Estimates the noise of mesh.V (#V by 3) on its connectivity t (built from mesh.F).
+///
+/// For every vertex with at least 10 points in its closed two-ring: the height field
+/// h = a x^2 + b xy + c y^2 + d x + e y + f is fitted by least squares in the frame of the
+/// area-weighted vertex normal, and s_v = sqrt(RSS / (k - 6)) is that patch's noise estimate.
+/// Patches that cross a feature or a detail finer than the fit only make s_v larger, so the
+/// estimate is a low quantile of s_v (the 10% quantile), scaled by the same quantile of
+/// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased
+/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when no vertex can be fitted
+/// (e.g. the 8-vertex cube). Deterministic, parallel over vertices.
+NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads = 0);
+
+}  // namespace mrfmesh

@@ -1,0 +1,26 @@
+// Discrepancy of a result along its normals (discrepancy.h).
+#include "model/discrepancy.h"
+
+#include <cmath>
+#include <vector>
+
+#include "mrfmesh/geometry.h"
+
+namespace mrfmesh::model {
+
+double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads) {
+  if (t.num_vertices == 0) return 0;
+  std::vector<double> term(t.num_vertices);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int v = 0; v < t.num_vertices; ++v) {
+    Vec3 n = Vec3::Zero();
+    for (int f : t.vertex_faces.row(v)) n += triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
+    const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
+    term[v] = n.norm() > 0 ? std::pow(d.dot(n.normalized()), 2) : d.squaredNorm();
+  }
+  double sum = 0;
+  for (double x : term) sum += x;
+  return std::sqrt(sum / t.num_vertices);
+}
+
+}  // namespace mrfmesh::model

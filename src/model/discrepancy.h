@@ -1,0 +1,17 @@
+#pragma once
+// The discrepancy of a result (Morozov's principle, the data term's limit): how far the
+// surface moved from the data along its normals. Noise of standard deviation sigma along the
+// normal is removed by moving about sigma; a result that moved further removed shape too.
+// The default (denoise.h) accepts a result only within this bound, the low-pass stops at it.
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh::model {
+
+/// RMS over the vertices of (x_v - x0_v) . n_v, with n_v the area-weighted unit vertex normal
+/// of X (a vertex without one counts its whole move), in the units of X. X, X0: #V by 3;
+/// F: the faces t was built from. Summed in vertex order: the same for any thread count.
+double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads);
+
+}  // namespace mrfmesh::model

@@ -1,0 +1,66 @@
+// The default denoiser: measured noise, piecewise-flat model within the discrepancy, else the
+// smooth low-pass (denoise.h).
+#include "mrfmesh/denoise.h"
+
+#include <cmath>
+#include <string>
+
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "model/discrepancy.h"
+#include "sample/threads.h"
+
+namespace mrfmesh {
+
+const char* model_name(DenoiseModel model) {
+  switch (model) {
+    case DenoiseModel::Unchanged:
+      return "unchanged";
+    case DenoiseModel::NormalField:
+      return "normal-field";
+    case DenoiseModel::LowPass:
+      return "low-pass";
+  }
+  return "?";
+}
+
+DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
+  if (!(std::isfinite(o.max_discrepancy) && o.max_discrepancy > 0))
+    throw UsageError("the discrepancy bound must be a finite number > 0");
+  if (o.threads < 0) throw UsageError("threads must be >= 0 (0 = all cores)");
+  for (int v : o.pinned)
+    if (v < 0 || v >= mesh.num_vertices()) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
+  const int threads = sample::resolve_threads(o.threads);
+  const double l = mean_edge_length(t, mesh.V);
+  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+
+  DenoiseResult r;
+  r.V = mesh.V;
+  r.labels.assign(t.num_edges, 1.0);
+  r.noise = estimate_noise(mesh, t, threads);
+  if (!(r.noise.sigma > 0)) return r;  // nothing a smooth surface cannot explain: leave it alone
+  const double bound = o.max_discrepancy * r.noise.sigma;
+
+  NormalMrfOptions nf = o.normal_field;
+  nf.pinned = o.pinned;
+  nf.threads = threads;
+  r.normal_field = smooth_normal_mrf(mesh, t, nf);
+  const double move = model::normal_residual_rms(t, mesh.F, r.normal_field.V / l, mesh.V / l, threads);
+  r.normal_field_move = move / r.noise.sigma;
+  if (move <= bound) {
+    r.model = DenoiseModel::NormalField;
+    r.V = r.normal_field.V;
+    r.labels = r.normal_field.labels;
+    return r;
+  }
+  LowPassOptions lp = o.low_pass;
+  lp.max_normal_move = bound;
+  lp.pinned = o.pinned;
+  lp.threads = threads;
+  r.low_pass = low_pass_gcv(mesh, t, lp);
+  r.V = r.low_pass.V;
+  r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
+  return r;
+}
+
+}  // namespace mrfmesh
