@@ -9,12 +9,19 @@ target_link_libraries(mrfmesh_tests PRIVATE mrfmesh_lib GTest::gtest_main fmt::f
 # Fandisk (the thesis's 13k-face model) from Debian's libcgal-demo, which scripts/setup.sh
 # installs; tests that need it skip with a message when it is missing.
 set(MRFMESH_FANDISK "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/fandisk.off")
-if(NOT EXISTS "${MRFMESH_FANDISK}" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
-  execute_process(COMMAND tar xzf /usr/share/doc/libcgal-dev/data.tar.gz data/meshes/fandisk.off
+# The default's tests also read a few other meshes of the same data (test_denoise.cpp).
+set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown cube hedra beam corner fandisk-box tetrahedron)
+if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/tetrahedron.off" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
+  set(members)
+  foreach(m ${MRFMESH_CGAL_MESHES})
+    list(APPEND members data/meshes/${m}.off)
+  endforeach()
+  execute_process(COMMAND tar xzf /usr/share/doc/libcgal-dev/data.tar.gz ${members}
                   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}" RESULT_VARIABLE untar)
 endif()
 target_compile_definitions(mrfmesh_tests PRIVATE
   MRFMESH_FANDISK="${MRFMESH_FANDISK}"
+  MRFMESH_CGAL_MESHES_DIR="${CMAKE_CURRENT_BINARY_DIR}/data/meshes"
   MRFMESH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MRFMESH_EXE="$<TARGET_FILE:mrfmesh>")
 add_dependencies(mrfmesh_tests mrfmesh)

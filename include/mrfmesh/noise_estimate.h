@@ -24,8 +24,9 @@ struct NoiseEstimate {
 /// Patches that cross a feature or a detail finer than the fit only make s_v larger, so the
 /// estimate is a low quantile of s_v (the 10% quantile), scaled by the same quantile of
 /// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased
-/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when no vertex can be fitted
-/// (e.g. the 8-vertex cube). Deterministic, parallel over vertices.
+/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when fewer than 50 vertices
+/// can be fitted (e.g. the 8-vertex cube, the 16-vertex corner.off): too few patches to tell
+/// noise from shape. Deterministic, parallel over vertices.
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads = 0);
 
 }  // namespace mrfmesh

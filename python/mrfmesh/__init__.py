@@ -146,8 +146,10 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     ``return_trace=True`` the trace (a dict of numpy columns, the CSV columns of ``--trace``)
     is appended: ``(V, trace)`` or ``(V, edges, labels, trace)``.
 
-    method: "normal-field" (default): the coupled MRF on face normals, no parameters needed;
-        options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
+    method: "auto" (default, no parameters needed): the noise is measured; the coupled MRF on
+        face normals ("normal-field") is used where it explains the data within the noise, else
+        "low-pass" (Taubin's filter, GCV-chosen iterations; no options). "auto" and
+        "normal-field" take the options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
         (degrees: a fixed feature threshold instead of the automatic one).
         Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement.
     method="metropolis": the thesis's vertex process (ch. 6), defaults of thesis 7.1:
@@ -183,11 +185,12 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
         if method is not None and method != "metropolis":
             raise UsageError(f"preset {preset} runs the thesis's model: use it with method='metropolis'")
         method = "metropolis"
-    method = _choice("method", "normal-field" if method is None else method, ("normal-field", "metropolis"))
-    foreign = _NORMAL_FIELD if method == "metropolis" else {**_METROPOLIS, **_EDGE}
+    method = _choice("method", "auto" if method is None else method, ("auto", "normal-field", "low-pass", "metropolis"))
+    foreign = {**_METROPOLIS, **_EDGE} if method in ("auto", "normal-field") else (
+        {**_NORMAL_FIELD, **_METROPOLIS, **_EDGE} if method == "low-pass" else _NORMAL_FIELD)
     for key in options:
         if key in foreign:
-            other = "normal-field" if method == "metropolis" else "metropolis"
+            other = "metropolis" if key in _METROPOLIS or key in _EDGE else "auto or normal-field"
             raise UsageError(f"{key} applies to method={other!r}, not to method={method!r}")
     o = {**known, **options}
     if preset is not None:
@@ -197,10 +200,12 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     phi0 = o["phi0"]
     if phi0 is not None:
         phi0 = _number("phi0", phi0, hi=179.0, positive=True)
-    if method == "normal-field":
+    if method != "metropolis":
         rounds = _integer("rounds", o["rounds"], 1)
         lam = _number("lambda_", o["lambda_"], lo=0.0)
-        W, edges, labels, trace = _mrfmesh.smooth_normal_field(V, F, rounds, lam, None if phi0 is None else phi0 * _DEG,
+        if method == "low-pass" and return_labels:
+            raise UsageError("return_labels needs an edge process: use method='auto' or 'normal-field'")
+        W, edges, labels, trace = _mrfmesh.smooth_normal_field(method, V, F, rounds, lam, None if phi0 is None else phi0 * _DEG,
                                                                pin, bool(o["pin_boundary"]), threads)
     else:
         edges_method = _choice("edges", o["edges"], ["none"] + edge_method_names())

@@ -22,6 +22,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/io.h"
 #include "mrfmesh/noise.h"
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/presets.h"
 #include "mrfmesh/ridges.h"
@@ -109,9 +110,11 @@ py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) 
   return py::make_tuple(from_edges(el.edges), column(el.labels));
 }
 
-// Returns (V, edges, labels, trace): edges/labels None when there is no edge process.
-py::tuple smooth_normal_field(const Varr& Va, const Farr& Fa, int rounds, double lambda, std::optional<double> phi0,
-                              const std::vector<int>& pin, bool pin_boundary, int threads) {
+// method "auto" (the default, denoise.h), "normal-field" or "low-pass", as `mrfmesh smooth
+// --method`. Returns (V, edges, labels, trace): edges/labels None when there is no edge
+// process; the trace is the normal field's (empty when it did not run).
+py::tuple smooth_normal_field(const std::string& method, const Varr& Va, const Farr& Fa, int rounds, double lambda,
+                              std::optional<double> phi0, const std::vector<int>& pin, bool pin_boundary, int threads) {
   const Mesh mesh = to_mesh(Va, Fa);
   NormalMrfResult r;
   std::optional<Topology> topo;
@@ -124,7 +127,23 @@ py::tuple smooth_normal_field(const Varr& Va, const Farr& Fa, int rounds, double
     n.phi0 = phi0;
     n.pinned = pinned_vertices(pin, pin_boundary, mesh, *topo);
     n.threads = threads;
-    r = smooth_normal_mrf(mesh, *topo, n);
+    if (method == "normal-field") {
+      r = smooth_normal_mrf(mesh, *topo, n);
+    } else if (method == "low-pass") {
+      LowPassOptions lp;
+      lp.pinned = n.pinned;
+      lp.threads = threads;
+      r.V = low_pass_gcv(mesh, *topo, lp).V;
+    } else {
+      DenoiseOptions d;
+      d.normal_field = n;
+      d.pinned = n.pinned;
+      d.threads = threads;
+      DenoiseResult dr = denoise(mesh, *topo, d);
+      r.V = std::move(dr.V);
+      r.labels = std::move(dr.labels);
+      r.trace = std::move(dr.normal_field.trace);
+    }
   }
   using R = NormalMrfRound;
   py::dict trace = trace_dict<R>(r.trace, {{"round", [](const R& x) { return double(x.round); }},
@@ -417,7 +436,7 @@ PYBIND11_MODULE(_mrfmesh, m) {
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
 
   m.def("smooth_defaults", &smooth_defaults);
-  m.def("smooth_normal_field", &smooth_normal_field, py::arg("V"), py::arg("F"), py::arg("rounds"),
+  m.def("smooth_normal_field", &smooth_normal_field, py::arg("method"), py::arg("V"), py::arg("F"), py::arg("rounds"),
         py::arg("lambda_"), py::arg("phi0"), py::arg("pin"), py::arg("pin_boundary"), py::arg("threads"));
   py::class_<MetropolisArgs>(m, "MetropolisArgs")
       .def(py::init<>())

@@ -15,6 +15,10 @@ namespace {
 
 constexpr int kMinPoints = 10;       // a 6-parameter fit with at least 4 residual degrees of freedom
 constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (features only raise them)
+// Fewer fits than this and the 10% quantile rests on fewer than 5 patches: on the 16-vertex
+// corner.off every patch crosses a crease and the "noise" came out 0.83 l. Such a mesh is too
+// small to tell noise from shape, so no noise is reported and the default leaves it alone.
+constexpr int kMinFits = 50;
 constexpr double kNormalQuantile10 = -1.2815515655446004;  // z of the 10% quantile of N(0, 1)
 
 // The 10% quantile of sqrt(chi2_nu / nu), by the Wilson-Hilferty cube-root approximation
@@ -106,7 +110,7 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
       nu.push_back(dofs[v]);
     }
   out.fits = static_cast<int>(s.size());
-  if (s.empty()) return out;
+  if (out.fits < kMinFits) return out;
   const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
   std::nth_element(s.begin(), s.begin() + q, s.end());
   std::nth_element(nu.begin(), nu.begin() + nu.size() / 2, nu.end());

@@ -1,0 +1,172 @@
+// The default denoiser (denoise.h): no harm on organic and irregular meshes, clean input left
+// alone, the noise estimate, the GCV low-pass. Meshes of Debian's libcgal-demo data (the
+// tests skip when it is missing; scripts/setup.sh installs it). The noise here is the
+// library's own (add_gaussian_noise), not the development set's: the same distribution,
+// other draws, so these runs also check that the default is not fitted to those files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "mrfmesh/denoise.h"
+#include "mrfmesh/distance.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/low_pass.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/noise_estimate.h"
+#include "mrfmesh/shapes.h"
+
+using namespace mrfmesh;
+
+namespace {
+
+// The symmetric mean distance in mean edge lengths of the clean mesh (`compare`'s mean_l).
+double mean_l(const Comparison& c) { return c.symmetric.mean / c.reference_mean_edge; }
+
+std::string cgal_mesh(const std::string& name) { return std::string(MRFMESH_CGAL_MESHES_DIR) + "/" + name + ".off"; }
+
+#define REQUIRE_CGAL_MESH(name)                                                          \
+  if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)"
+
+struct Trial {
+  Comparison noisy, result;
+  DenoiseResult r;
+};
+
+Trial run(const Mesh& clean, double sigma, std::uint64_t seed) {
+  Mesh noisy = clean;
+  noisy.V = add_gaussian_noise(clean, sigma, seed);
+  Trial out;
+  out.r = denoise(noisy, build_topology(noisy.F, noisy.num_vertices()));
+  out.noisy = compare_meshes(clean, noisy);
+  out.result = compare_meshes(clean, Mesh{out.r.V, clean.F});
+  std::printf("sigma %.1f: %s, noise %.3f, input %.2f deg / %.4f l, result %.2f deg / %.4f l\n", sigma,
+              model_name(out.r.model), out.r.noise.sigma, *out.noisy.normal_error_deg, mean_l(out.noisy),
+              *out.result.normal_error_deg, mean_l(out.result));
+  return out;
+}
+
+// Issue 13, "no harm": both the normal error and the mean distance below the input's.
+void expect_no_harm(const Trial& x) {
+  EXPECT_LT(*x.result.normal_error_deg, *x.noisy.normal_error_deg);
+  EXPECT_LT(mean_l(x.result), mean_l(x.noisy));
+}
+
+}  // namespace
+
+// The coarse curved elephant, where the piecewise-flat model facets the surface: the
+// discrepancy rejects it and the low-pass improves on the input.
+TEST(Denoise, ElephantNoHarm) {
+  REQUIRE_CGAL_MESH("elephant");
+  const Mesh clean = read_mesh(cgal_mesh("elephant"));
+  for (double sigma : {0.1, 0.3}) {
+    const Trial x = run(clean, sigma, 11);
+    expect_no_harm(x);
+    EXPECT_EQ(x.r.model, DenoiseModel::LowPass) << "sigma " << sigma;
+  }
+}
+
+// Long thin triangles and fans (a CAD export): the old default cracked it after one round.
+TEST(Denoise, CouplingdownNoHarm) {
+  REQUIRE_CGAL_MESH("couplingdown");
+  expect_no_harm(run(read_mesh(cgal_mesh("couplingdown")), 0.2, 11));
+}
+
+// A noisy sphere (generated): smooth everywhere, no ridge is reported.
+TEST(Denoise, SphereNoHarmNoRidges) {
+  const Shape sphere = make_sphere(4);
+  for (double sigma : {0.1, 0.3}) {
+    const Trial x = run(sphere.mesh, sigma, 5);
+    expect_no_harm(x);
+    int ridges = 0;
+    for (double e : x.r.labels) ridges += e < 0.5;
+    EXPECT_EQ(ridges, 0) << "sigma " << sigma;
+  }
+}
+
+// The CAD results stay: on the noisy cube and fandisk the normal field is accepted, so the
+// default keeps the numbers the normal-field tests assert (test_default_denoiser.cpp,
+// test_fandisk.cpp), and its ridges.
+TEST(Denoise, CubeAndFandiskKeepTheNormalField) {
+  const Shape cube = make_cube(10);
+  for (double sigma : {0.1, 0.2, 0.3}) EXPECT_EQ(run(cube.mesh, sigma, 7).r.model, DenoiseModel::NormalField);
+  REQUIRE_CGAL_MESH("fandisk");
+  const Mesh fandisk = read_mesh(cgal_mesh("fandisk"));
+  for (double sigma : {0.1, 0.3}) {
+    const Trial x = run(fandisk, sigma, 3);
+    EXPECT_EQ(x.r.model, DenoiseModel::NormalField) << "sigma " << sigma;
+    expect_no_harm(x);
+  }
+}
+
+// Clean input is left alone (issue 13, point 8): the small CAD solids keep their shape (the
+// old default turned cube.off inside out: 111 degrees), and clean fandisk barely moves.
+TEST(Denoise, CleanSolidsUnchanged) {
+  for (const char* name : {"cube", "hedra", "beam", "corner", "fandisk-box", "tetrahedron", "fandisk"}) {
+    if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
+    const Mesh clean = read_mesh(cgal_mesh(name));
+    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
+    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    std::printf("%s: %s, noise %.4f, moved %.5f l, normals %.4f deg\n", name, model_name(r.model), r.noise.sigma,
+                mean_l(c), *c.normal_error_deg);
+    EXPECT_LT(*c.normal_error_deg, 0.5) << name;
+    EXPECT_LE(mean_l(c), 0.02) << name;
+    EXPECT_EQ(*c.flipped_faces, 0) << name;
+  }
+}
+
+// The noise estimate: close to the truth on a noisy plane-like surface (the cube's sides) and
+// a sphere, 0 on a clean piecewise-flat mesh, and proportional under scaling (scale-free).
+TEST(NoiseEstimate, MeasuresTheNoise) {
+  const Shape sphere = make_sphere(5);  // 10242 vertices
+  const Topology ts = build_topology(sphere.mesh.F, sphere.mesh.num_vertices());
+  for (double sigma : {0.05, 0.1, 0.2}) {
+    Mesh noisy = sphere.mesh;
+    noisy.V = add_gaussian_noise(sphere.mesh, sigma, 3);
+    const double est = estimate_noise(noisy, ts).sigma;
+    std::printf("sphere sigma %.2f: estimate %.4f\n", sigma, est);
+    EXPECT_NEAR(est, sigma, 0.15 * sigma);
+    noisy.V *= 1000.0;
+    EXPECT_NEAR(estimate_noise(noisy, ts).sigma, est, 1e-9 * est);
+  }
+  const Shape cube = make_cube(10);
+  EXPECT_EQ(estimate_noise(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices())).sigma, 0.0);
+}
+
+// GCV stops the low-pass at a finite number of iterations on noise, and never leaves the move
+// bound; with a zero bound the input comes back bit for bit.
+TEST(LowPass, GcvStopsAndBoundHolds) {
+  const Shape sphere = make_sphere(4);
+  Mesh noisy = sphere.mesh;
+  noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 9);
+  const Topology t = build_topology(noisy.F, noisy.num_vertices());
+  const LowPassResult free_run = low_pass_gcv(noisy, t, {});
+  EXPECT_GT(free_run.iterations, 0);
+  EXPECT_LT(free_run.iterations, LowPassOptions{}.max_iterations);
+  EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{free_run.V, noisy.F}).normal_error_deg,
+            *compare_meshes(sphere.mesh, noisy).normal_error_deg);
+  LowPassOptions o;
+  o.max_normal_move = 0.05;
+  const LowPassResult bounded = low_pass_gcv(noisy, t, o);
+  EXPECT_LE(bounded.normal_move, 0.05);
+  o.max_normal_move = 0;
+  EXPECT_TRUE(low_pass_gcv(noisy, t, o).V == noisy.V);
+  o.lambda = 1.5;
+  EXPECT_THROW(low_pass_gcv(noisy, t, o), UsageError);
+}
+
+// Results do not depend on the thread count.
+TEST(Denoise, SameResultForAnyThreadCount) {
+  const Shape sphere = make_sphere(4);
+  Mesh noisy = sphere.mesh;
+  noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 2);
+  const Topology t = build_topology(noisy.F, noisy.num_vertices());
+  DenoiseOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  EXPECT_TRUE(denoise(noisy, t, one).V == denoise(noisy, t, two).V);
+}
