@@ -15,6 +15,7 @@
 // turned them over), and the flattening of curved parts by the smoothing is added back
 // (twicing).
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -71,6 +72,10 @@ struct NormalMrfOptions {
   /// are the thesis's binary threshold labels (8.3: eps = 0 iff phi > phi_0): a soft cut-off
   /// lets a ridge just above a fixed phi_0 leak, lose angle and fall below it.
   std::optional<double> phi0;
+  /// Mean edge lengths: no vertex ends further than this from its input position (checked
+  /// after every vertex sweep). The default (denoise.h) sets a high quantile of the measured
+  /// noise; infinity: no bound.
+  double max_vertex_move = std::numeric_limits<double>::infinity();
   std::vector<int> pinned;      ///< vertices that never move
   int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };

@@ -2,6 +2,7 @@
 // smooth low-pass (denoise.h).
 #include "mrfmesh/denoise.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -11,6 +12,14 @@
 #include "sample/threads.h"
 
 namespace mrfmesh {
+namespace {
+
+// Radius of the ball around a noisy vertex that holds its clean position with probability
+// 0.999 under isotropic Gaussian noise of sigma per axis: sqrt of the 0.999 quantile of
+// chi-squared with 3 degrees of freedom (16.266), in units of sigma.
+constexpr double kNoiseBall = 4.0331;
+
+}  // namespace
 
 const char* model_name(DenoiseModel model) {
   switch (model) {
@@ -44,6 +53,7 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   NormalMrfOptions nf = o.normal_field;
   nf.pinned = o.pinned;
   nf.threads = threads;
+  nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
   r.normal_field = smooth_normal_mrf(mesh, t, nf);
   const double move = model::normal_residual_rms(t, mesh.F, r.normal_field.V / l, mesh.V / l, threads);
   r.normal_field_move = move / r.noise.sigma;

@@ -34,6 +34,7 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   require(std::isfinite(o.bias_gate) && o.bias_gate >= 0, "the bias gate must be a finite number >= 0");
   require(std::isfinite(o.bias_gain) && o.bias_gain >= 0, "the bias gain must be a finite number >= 0");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
+  require(!std::isnan(o.max_vertex_move) && o.max_vertex_move >= 0, "the vertex move bound must be >= 0");
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
 
@@ -438,6 +439,18 @@ int untangle_folds(const Topology& t, const Triangles& F, const Positions& N, co
   return faces;
 }
 
+// The data bound: every vertex is put back into the ball of radius `radius` around its input
+// position (the nearest point of the ball), a set that holds the clean position with high
+// probability when the radius is a high quantile of the noise (denoise.h).
+void clamp_moves(const Positions& V0, double radius, int threads, Positions& V) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
+    const Vec3 d = Vec3(V.row(v)) - Vec3(V0.row(v));
+    const double len = d.norm();
+    if (len > radius) V.row(v) = (Vec3(V0.row(v)) + d * (radius / len)).transpose();
+  }
+}
+
 }  // namespace
 
 NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
@@ -497,6 +510,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
     for (int i = 0; i < o.vertex_iterations; ++i) {
       untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, before_untangle);
       fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
+      if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
     NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
