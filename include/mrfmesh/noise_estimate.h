@@ -13,14 +13,16 @@ namespace mrfmesh {
 struct NoiseEstimate {
   double sigma = 0;   ///< standard deviation of the noise along the normal, in mean edge lengths
   int fits = 0;       ///< vertices whose two rings held enough points for a fit
-  int dof = 0;        ///< median residual degrees of freedom of a fit (points - 6)
+  int dof = 0;        ///< median residual degrees of freedom of a fit (points - 10)
 };
 
 /// \brief Estimates the noise of mesh.V (#V by 3) on its connectivity t (built from mesh.F).
 ///
-/// For every vertex with at least 10 points in its closed two-ring: the height field
-/// h = a x^2 + b xy + c y^2 + d x + e y + f is fitted by least squares in the frame of the
-/// area-weighted vertex normal, and s_v = sqrt(RSS / (k - 6)) is that patch's noise estimate.
+/// For every vertex with at least 14 points in its closed two-ring: a cubic height field
+/// h(x, y) (10 coefficients) is fitted by least squares in the frame of the area-weighted
+/// vertex normal, and s_v = sqrt(RSS / (k - 10)) is that patch's noise estimate. (A quadric
+/// left 0.09 l of shape in the residuals of the clean, coarse elephant, the cubic 0.05 l; on
+/// the noisy inputs both are within a few percent of each other.)
 /// Patches that cross a feature or a detail finer than the fit only make s_v larger, so the
 /// estimate is a low quantile of s_v (the 10% quantile), scaled by the same quantile of
 /// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased

@@ -76,6 +76,11 @@ struct NormalMrfOptions {
   /// after every vertex sweep). The default (denoise.h) sets a high quantile of the measured
   /// noise; infinity: no bound.
   double max_vertex_move = std::numeric_limits<double>::infinity();
+  /// Mean edge lengths: stop after the first round whose RMS move along the normals
+  /// (model/discrepancy.h) exceeds this. The default rejects such a result anyway; the move
+  /// grows with the rounds, so it is rejected after the round that crosses the bound instead
+  /// of after all of them. Infinity: run every round.
+  double stop_above_move = std::numeric_limits<double>::infinity();
   std::vector<int> pinned;      ///< vertices that never move
   int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
@@ -86,12 +91,14 @@ struct NormalMrfRound {
   double normal_energy = 0;      ///< U_N after the round's normal smoothing (and bias correction)
   int ridge_edges = 0;           ///< edges with label < 0.5
   double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
+  double normal_move = 0;        ///< RMS move from the input along the normals after the round, mean edge lengths
 };
 
 struct NormalMrfResult {
   Positions V;                       ///< smoothed positions, same vertex order as the input
   std::vector<double> labels;        ///< edge labels eps_e in [0, 1] per topology edge (0 = ridge)
   std::vector<NormalMrfRound> trace;
+  bool stopped_above_move = false;   ///< the rounds stopped at NormalMrfOptions::stop_above_move
 };
 
 /// \brief Feature-preserving denoising by the coupled MRF on face normals (see above).

@@ -28,7 +28,7 @@ from . import _mrfmesh
 from ._mrfmesh import InputError, UsageError
 
 __all__ = ["smooth", "ridges", "noise", "compare", "generate", "read", "write", "read_labels", "write_labels",
-           "unique_edges", "presets", "edge_method_names", "InputError", "UsageError"]
+           "unique_edges", "presets", "edge_method_names", "estimate_noise", "InputError", "UsageError"]
 __version__ = "0.1.0"
 
 InputError.__doc__ = "A file or mesh that cannot be used (the CLI's exit code 1). A ValueError."
@@ -114,6 +114,16 @@ def presets():
     return _mrfmesh.presets()
 
 
+def estimate_noise(V, F, *, threads=0):
+    """The noise of a mesh from local cubic fits (the default's measurement, noise_estimate.h).
+
+    Returns the standard deviation of the noise along the normal in mean edge lengths; 0 when
+    the mesh shows none or is too small to tell (fewer than 50 fittable vertices).
+    """
+    V, F = _mesh(V, F)
+    return _mrfmesh.estimate_noise(V, F, _integer("threads", threads, 0))[0]
+
+
 def edge_method_names():
     """Every accepted edge-process name (``ridges(method=...)``, ``smooth(edges=...)``)."""
     return list(_mrfmesh.edge_method_names())
@@ -151,7 +161,8 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
         "low-pass" (Taubin's filter, GCV-chosen iterations; no options). "auto" and
         "normal-field" take the options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
         (degrees: a fixed feature threshold instead of the automatic one).
-        Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement.
+        Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement,
+        normal_move (RMS move from the input along the normals, mean edge lengths).
     method="metropolis": the thesis's vertex process (ch. 6), defaults of thesis 7.1:
         ``prior`` "curvature"|"angle"|"quadratic"|"sqrt"|"thresholded", ``phi0`` (degrees, the
         thresholded prior's threshold, 60), ``alpha`` (0.5) or ``auto_alpha=True`` (7.5),

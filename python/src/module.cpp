@@ -150,7 +150,8 @@ py::tuple smooth_normal_field(const std::string& method, const Varr& Va, const F
                                            {"phi0", [](const R& x) { return x.phi0; }},
                                            {"normal_energy", [](const R& x) { return x.normal_energy; }},
                                            {"ridge_edges", [](const R& x) { return double(x.ridge_edges); }},
-                                           {"mean_displacement", [](const R& x) { return x.mean_displacement; }}});
+                                           {"mean_displacement", [](const R& x) { return x.mean_displacement; }},
+                                           {"normal_move", [](const R& x) { return x.normal_move; }}});
   py::tuple l = labels_tuple(*topo, r.labels);
   return py::make_tuple(from_positions(r.V), l[0], l[1], trace);
 }
@@ -436,6 +437,15 @@ PYBIND11_MODULE(_mrfmesh, m) {
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
 
   m.def("smooth_defaults", &smooth_defaults);
+  m.def("estimate_noise", [](const Varr& Va, const Farr& Fa, int threads) {
+    const Mesh mesh = to_mesh(Va, Fa);
+    NoiseEstimate e;
+    {
+      py::gil_scoped_release release;
+      e = estimate_noise(mesh, build_topology(mesh.F, mesh.num_vertices()), threads);
+    }
+    return py::make_tuple(e.sigma, e.fits, e.dof);
+  }, py::arg("V"), py::arg("F"), py::arg("threads") = 0);
   m.def("smooth_normal_field", &smooth_normal_field, py::arg("method"), py::arg("V"), py::arg("F"), py::arg("rounds"),
         py::arg("lambda_"), py::arg("phi0"), py::arg("pin"), py::arg("pin_boundary"), py::arg("threads"));
   py::class_<MetropolisArgs>(m, "MetropolisArgs")

@@ -13,7 +13,8 @@
 namespace mrfmesh {
 namespace {
 
-constexpr int kMinPoints = 10;       // a 6-parameter fit with at least 4 residual degrees of freedom
+constexpr int kParams = 10;          // the cubic height field
+constexpr int kMinPoints = 14;       // a 10-parameter fit with at least 4 residual degrees of freedom
 constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (features only raise them)
 // Fewer fits than this and the 10% quantile rests on fewer than 5 patches: on the 16-vertex
 // corner.off every patch crosses a crease and the "noise" came out 0.83 l. Such a mesh is too
@@ -54,34 +55,37 @@ double patch_rms(const Topology& t, const Positions& V, const Triangles& F, int 
   n.normalize();
   const Vec3 helper = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
   const Vec3 u = n.cross(helper).normalized(), w = n.cross(u);
-  // Normal equations of the 6-parameter fit: fixed-size, no allocation per vertex.
-  using Vec6 = Eigen::Matrix<double, 6, 1>;
-  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
-  Vec6 rhs = Vec6::Zero();
+  // Normal equations of the fit: fixed-size, no allocation per vertex.
+  using VecP = Eigen::Matrix<double, kParams, 1>;
+  using MatP = Eigen::Matrix<double, kParams, kParams>;
+  MatP A = MatP::Zero();
+  VecP rhs = VecP::Zero();
   const Vec3 p = V.row(v);
   const auto row = [&](int i, double& height) {
     const Vec3 d = Vec3(V.row(ring[i])) - p;
     const double x = d.dot(u), y = d.dot(w);
     height = d.dot(n);
-    return Vec6(x * x, x * y, y * y, x, y, 1.0);
+    VecP m;
+    m << x * x * x, x * x * y, x * y * y, y * y * y, x * x, x * y, y * y, x, y, 1.0;
+    return m;
   };
   for (int i = 0; i < k; ++i) {
     double height;
-    const Vec6 m = row(i, height);
+    const VecP m = row(i, height);
     A.selfadjointView<Eigen::Lower>().rankUpdate(m);
     rhs += height * m;
   }
   A = A.selfadjointView<Eigen::Lower>();
-  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(A);
-  if (lu.rank() < 6) return -1;  // points on a line or a curve: no surface to fit
-  const Vec6 c = lu.solve(rhs);
+  const Eigen::FullPivLU<MatP> lu(A);
+  if (lu.rank() < kParams) return -1;  // points on a line or a curve: no surface to fit
+  const VecP c = lu.solve(rhs);
   double rss = 0;
   for (int i = 0; i < k; ++i) {
     double height;
-    const Vec6 m = row(i, height);
+    const VecP m = row(i, height);
     rss += (height - m.dot(c)) * (height - m.dot(c));
   }
-  dof = k - 6;
+  dof = k - kParams;
   return std::sqrt(rss / dof);
 }
 

@@ -54,8 +54,9 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   nf.pinned = o.pinned;
   nf.threads = threads;
   nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
+  nf.stop_above_move = bound;  // rejected anyway once it crosses: the move grows with the rounds
   r.normal_field = smooth_normal_mrf(mesh, t, nf);
-  const double move = model::normal_residual_rms(t, mesh.F, r.normal_field.V / l, mesh.V / l, threads);
+  const double move = r.normal_field.trace.back().normal_move;
   r.normal_field_move = move / r.noise.sigma;
   if (move <= bound) {
     r.model = DenoiseModel::NormalField;

@@ -10,6 +10,7 @@
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
+#include "model/discrepancy.h"
 #include "sample/threads.h"
 
 namespace mrfmesh {
@@ -35,6 +36,7 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   require(std::isfinite(o.bias_gain) && o.bias_gain >= 0, "the bias gain must be a finite number >= 0");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   require(!std::isnan(o.max_vertex_move) && o.max_vertex_move >= 0, "the vertex move bound must be >= 0");
+  require(!std::isnan(o.stop_above_move) && o.stop_above_move >= 0, "the discrepancy bound must be >= 0");
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
 
@@ -512,9 +514,14 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
       if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
-    NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l};
+    NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l,
+                       model::normal_residual_rms(t, mesh.F, V, mesh.V, threads) / l};
     for (double e : field.eps) rec.ridge_edges += e < 0.5;
     r.trace.push_back(rec);
+    if (rec.normal_move > o.stop_above_move) {
+      r.stopped_above_move = true;
+      break;
+    }
   }
   r.V = V;
   r.labels = field.eps;
