@@ -46,6 +46,9 @@ add_library(mrfmesh_lib
   src/solve/smooth.cpp
   src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
+  src/solve/normal_field.cpp
+  src/solve/normal_labels.cpp
+  src/solve/vertex_fit.cpp
   src/solve/low_pass.cpp
   src/solve/denoise.cpp
   src/sample/edge_coloring.cpp

@@ -1,0 +1,109 @@
+#pragma once
+// The normal field of the default's piecewise-flat model (normal_mrf.h), internal to
+// src/solve: the MRF on the face normals with its edge labels. The normal step (sweeps,
+// unfold, bias correction, energy) is in normal_field.cpp, the label step (thesis 8.3 cut-off
+// labels on line-averaged angles, isolated faces) in normal_labels.cpp.
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh::normal_field {
+
+// Median dihedral angle of the interior edges, phi the angles of the normal field
+// (NormalField::compute_angles; they were computed twice before, once here): most edges
+// lie in smooth parts, so this measures the noise left in the normals.
+double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work);
+
+// The edges continuing each edge along a line: at each end vertex a, the other edge of a
+// most nearly opposite to e, if the two make at least `straightness` there (else -1).
+// Boundary edges are never continuations (their angle is 0 by convention, not measured).
+// Each edge writes only its own entry: parallel, and the same for any thread count. Into
+// `cont`, with `unit` as scratch: both are kept across rounds (fresh 100 MB a round were
+// page faults, 3% of the 1M-vertex run).
+void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
+                        std::vector<std::array<int, 2>>& cont, std::vector<Vec3>& unit);
+
+/// The field n of unit face normals with its data normals m, weights w and edge labels eps.
+struct NormalField {
+  const Topology& t;
+  Positions m{};              // data normals of this round
+  std::vector<double> w{};    // lambda * a_f / mean a
+  Positions n{}, next{};
+  std::vector<double> eps{};
+  int threads = 1;
+  std::vector<std::array<int, 2>> continuation{};  // line_continuations of this round, or empty
+  std::vector<double> phi{};                       // dihedral angles of the field n
+  std::vector<std::uint8_t> unfolded{};            // faces whose data normal this round's unfold turned over
+  bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
+
+  // Per-face copies of the edge structure, for the sweeps (50 per round): the face across
+  // each edge of f (-1 on the border) once per call, and the labels of f's edges after each
+  // label update. The sweeps then read two contiguous rows per face instead of chasing
+  // face_edges -> edge_faces -> eps. Same values, same order of summation: same result.
+  std::vector<std::array<int, 3>> across{};
+  std::vector<std::array<double, 3>> face_eps{};
+  // Scratch reused across rounds (fresh 50 MB buffers each round cost page faults).
+  Positions d{}, x{}, y{};
+  std::vector<double> sorted{};
+  std::vector<std::uint8_t> candidate{};
+
+  void build_across();
+
+  void refresh_face_eps();
+
+  // The dihedral angles phi of the field n (used by the median and by the labels).
+  void compute_angles();
+
+  // Labels from the field's dihedral angles phi (compute_angles first). `adaptive` labels use
+  // the cut-off h of 8.3 on the line-averaged angle and join isolated faces; fixed-threshold
+  // labels are binary on each edge's own angle (see NormalMrfOptions::phi0).
+  void update_labels(double phi0, double s, bool binary, bool connect_isolated);
+
+  // The mean angle of e and the edges continuing it. On fandisk (sigma 0.1) a 22-degree
+  // crease edge read 4 degrees in the noisy field while its neighbours along the crease read
+  // 20-45: alone it was smoothed away, and the crease next to it grew to 76 degrees instead.
+  double line_average(int e) const;
+
+  // A face with all three labels below 1/2 is smoothed with nothing and keeps its noisy
+  // normal; at a cube corner (sigma 0.1, seed 1) such a face pulled the corner vertex 0.4 l
+  // off. A real feature rarely cuts a single triangle out on all sides, so the edge to the
+  // neighbour nearest in normal is made smooth. Serial: a face reads labels another face
+  // may set, and the order must not depend on the thread count.
+  //
+  // An isolated face that the unfold turned over (undo_isolated_unfolds, the first round) is
+  // turned back first: an unfolded face should agree with the neighbours it was turned
+  // towards, and one that agrees with none of them was no fold. The unfold's reference, the
+  // sum of three neighbours' normals, fails where they lie on different planes: at the cube
+  // corner (5,5,-5) of sigma 0.1, seed 1, it turned a face 35 degrees off its plane to 145,
+  // which was then joined to the bottom face and cut the corner (docs/defaults.md).
+  //
+  // Labels only ever rise to 1 in this loop, so a face with a label >= 1/2 before it stays
+  // joined: a parallel pre-pass marks the few faces that may be isolated, and the serial
+  // loop (unchanged, in face order) visits only those.
+  void join_isolated_faces();
+
+  // Twicing (Tukey) against the flattening of curved parts: the part of the residual
+  // d = m - n that survives the same smoothing again is the signal the smoothing removed
+  // (noise averages out, curvature does not); it is added back where it stands out from
+  // the median face, which lies in a flat or evenly curved part where smoothing is unbiased.
+  void restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work);
+
+  // One Jacobi sweep: n_f <- normalise(w_f m_f + sum_g eps_fg n_g), the minimiser of U_N
+  // in n_f with the neighbours fixed (up to the unit-length constraint).
+  void sweep();
+
+  // A face whose normal points against the sum of its neighbours' normals is folded over
+  // (noise pushed a vertex through the surface; no feature turns the surface back on itself
+  // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
+  int unfold_data_normals();
+
+  // The terms are computed in parallel into `terms`, the sum is taken serially in the order
+  // it always had (faces, then interior edges), so that it does not depend on the threads.
+  double energy(std::vector<double>& terms) const;
+};
+
+}  // namespace mrfmesh::normal_field

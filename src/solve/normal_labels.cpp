@@ -1,0 +1,112 @@
+// The label step of the normal field (normal_field.h): thesis 8.3 cut-off labels on angles
+// averaged along feature lines, isolated faces joined.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "mrfmesh/geometry.h"
+#include "model/edge_potentials.h"
+#include "solve/median.h"
+#include "solve/normal_field.h"
+
+namespace mrfmesh::normal_field {
+
+double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work) {
+  return median_of_nonnegative(phi, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
+}
+
+void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
+                        std::vector<std::array<int, 2>>& cont, std::vector<Vec3>& unit) {
+  const double max_cos = std::cos(straightness);
+  // The unit vector of each edge once, instead of once per edge end it is compared at (a
+  // dozen times). Seen from the other end it is the exact negation: q - p = -(p - q) and
+  // the norm and the division are symmetric in sign, so the cosines are the same bits.
+  unit.resize(t.num_edges);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int e = 0; e < t.num_edges; ++e) {
+    const auto [x, y] = t.edge_vertices[e];
+    unit[e] = (Vec3(V.row(y)) - Vec3(V.row(x))).normalized();
+  }
+  cont.resize(t.num_edges);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int e = 0; e < t.num_edges; ++e) {
+    cont[e] = {-1, -1};
+    for (int k = 0; k < 2; ++k) {
+      const int a = t.edge_vertices[e][k];
+      const Vec3 along = k == 0 ? unit[e] : Vec3(-unit[e]);
+      double best = max_cos;
+      for (int c : t.vertex_edges.row(a)) {
+        if (c == e || t.is_boundary_edge(c)) continue;
+        const int x = t.edge_vertices[c][0];
+        const double cos_c = along.dot(x == a ? unit[c] : Vec3(-unit[c]));
+        if (cos_c < best) {
+          best = cos_c;
+          cont[e][k] = c;
+        }
+      }
+    }
+  }
+}
+
+void NormalField::update_labels(double phi0, double s, bool binary, bool connect_isolated) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int e = 0; e < t.num_edges; ++e) {
+    if (t.is_boundary_edge(e)) {
+      eps[e] = 1.0;
+    } else if (binary) {
+      eps[e] = model::threshold_label(phi[e], phi0);
+    } else {
+      eps[e] = model::cutoff_h(line_average(e), phi0, s);
+    }
+  }
+  if (connect_isolated && !binary) join_isolated_faces();
+  refresh_face_eps();
+}
+
+double NormalField::line_average(int e) const {
+  if (continuation.empty()) return phi[e];
+  double sum = phi[e];
+  int count = 1;
+  for (int c : continuation[e])
+    if (c >= 0) {
+      sum += phi[c];
+      ++count;
+    }
+  return sum / count;
+}
+
+void NormalField::join_isolated_faces() {
+  candidate.resize(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int f = 0; f < t.num_faces; ++f) {
+    const auto& fe = t.face_edges[f];
+    candidate[f] = model::is_detected(eps[fe[0]]) && model::is_detected(eps[fe[1]]) && model::is_detected(eps[fe[2]]);
+  }
+  for (int f = 0; f < t.num_faces; ++f) {
+    if (!candidate[f]) continue;
+    int nearest = -1;
+    bool isolated = true;
+    for (int e : t.face_edges[f]) {
+      if (!model::is_detected(eps[e])) {
+        isolated = false;
+        break;
+      }
+      if (!t.is_boundary_edge(e) && (nearest < 0 || phi[e] < phi[nearest])) nearest = e;
+    }
+    if (!isolated) continue;
+    if (undo_isolated_unfolds && unfolded[f]) {
+      unfolded[f] = 0;  // once: the face is now joined in its original orientation
+      m.row(f) = -m.row(f);
+      n.row(f) = -n.row(f);
+      nearest = -1;
+      for (int e : t.face_edges[f]) {
+        if (t.is_boundary_edge(e)) continue;
+        phi[e] = std::numbers::pi - phi[e];
+        if (nearest < 0 || phi[e] < phi[nearest]) nearest = e;
+      }
+    }
+    if (nearest >= 0) eps[nearest] = 1.0;
+  }
+}
+
+}  // namespace mrfmesh::normal_field
