@@ -242,9 +242,9 @@ void add_smooth(CLI::App& root, Globals& g) {
   cmd->add_option("--pin", o->pin, "Vertices (0-based indices) that must not move")->delimiter(',');
   cmd->add_flag("--pin-boundary", o->pin_boundary, "Keep boundary vertices in place (default: they are smoothed "
                                                    "like the others)");
-  cmd->add_option("--labels", o->labels, "normal-field or --edges: write the final edge labels as CSV 'v0,v1,label' "
+  cmd->add_option("--labels", o->labels, "auto, normal-field or --edges: write the final edge labels as CSV 'v0,v1,label' (auto: all 1 when the low-pass was chosen) "
                                          "(0 = ridge)");
-  cmd->add_option("--ridges", o->ridges, "normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
+  cmd->add_option("--ridges", o->ridges, "auto, normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
                                          "'l' lines");
   cmd->add_option("--threads", o->s.threads, "Threads (0 = all cores); the output does not depend on it")
       ->check(integer_at_least(0))
@@ -331,6 +331,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       summary = fmt::format("{} rounds, feature threshold {:.1f} deg, {} ridge edges", r.trace.size(),
                             r.trace.back().phi0 / kDeg, r.trace.back().ridge_edges);
     } else if (o->method == "low-pass") {
+      if (!o->labels.empty() || !o->ridges.empty())
+        throw UsageError("--labels and --ridges need an edge process: the low-pass has none (use --method auto)");
       LowPassOptions lp;
       lp.pinned = pinned;
       lp.threads = o->s.threads;
