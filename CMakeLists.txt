@@ -24,6 +24,7 @@ add_library(mrfmesh_lib
   src/mesh/topology.cpp
   src/mesh/geometry.cpp
   src/mesh/noise_estimate.cpp
+  src/mesh/local_fit.cpp
   src/model/discrepancy.cpp
   src/io/atomic_file.cpp
   src/io/polygon_soup.cpp

@@ -73,6 +73,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--mrfmesh", default=os.path.join(os.path.dirname(HERE), "build", "mrfmesh"))
     ap.add_argument("--baseline", help="a second mrfmesh binary to compare (e.g. an older default)")
+    ap.add_argument("--kinds", default="iso,normal,impulse", help="comma-separated noise kinds to run")
     a = ap.parse_args()
     exes = [("default", a.mrfmesh)] + ([("baseline", a.baseline)] if a.baseline else [])
     work = tempfile.mkdtemp()
@@ -90,8 +91,11 @@ def main():
         subprocess.run([a.mrfmesh, "convert", src, "-o", gt, "-q"], check=True)  # repaired, as smooth reads it
         V, F = read_off(gt)
         for kind in ("iso", "normal", "impulse"):
+            noisy_V = noisy(V, F, kind, rng)  # drawn for every kind: the same inputs whatever --kinds
+            if kind not in a.kinds.split(","):
+                continue
             inp = os.path.join(work, f"{m}_{kind}.off")
-            write_off(inp, noisy(V, F, kind, rng), F)
+            write_off(inp, noisy_V, F)
             n_mad, n_mean = measure(a.mrfmesh, gt, inp)
             cells = []
             for k, exe in exes:

@@ -1,0 +1,31 @@
+#pragma once
+// The local smooth-surface model shared by the noise estimate and the impulse test: a cubic
+// height field h(x, y) (10 coefficients) fitted by least squares to a vertex's closed two-ring,
+// in the frame of the area-weighted normal of the vertex's faces. Internal to src/.
+
+#include <vector>
+
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh::local_fit {
+
+inline constexpr int kParams = 10;      ///< coefficients of the cubic height field
+inline constexpr int kMinPoints = 14;   ///< points for a fit with at least 4 residual degrees of freedom
+
+struct PatchFit {
+  bool ok = false;            ///< enough points, a frame, full rank
+  double rms = 0;             ///< sqrt(RSS / dof) over the fitted points
+  int dof = 0;                ///< fitted points - kParams
+  Vec3 normal = Vec3::Zero(); ///< the frame's normal
+  double height = 0;          ///< the fit's height at the vertex (x = y = 0) above the vertex, along `normal`
+  double height_scale = 0;    ///< sqrt(1 + e^T (M^T M)^-1 e), e the constant term: sd of the vertex's residual / sigma
+};
+
+/// \brief Fits the cubic height field to the two-ring of v in X (#V by 3); F: the faces t was
+/// built from. `leave_out`: the vertex itself is not a fitted point (then `height` predicts it
+/// from its neighbours). `ring` is scratch.
+PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, bool leave_out,
+                      std::vector<int>& ring);
+
+}  // namespace mrfmesh::local_fit
