@@ -137,16 +137,24 @@ TEST(NoiseEstimate, MeasuresTheNoise) {
   EXPECT_EQ(estimate_noise(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices())).sigma, 0.0);
 }
 
-// GCV stops the low-pass at a finite number of iterations on noise, and never leaves the move
-// bound; with a zero bound the input comes back bit for bit.
+// GCV stops the low-pass at a finite number of iterations on noise (Taubin's pass band 0.1;
+// on a sphere the narrower bands keep gaining up to the iteration limit, a sphere having no
+// detail to lose), the bank keeps the band of lowest GCV, the move bound holds, and with a
+// zero bound the input comes back bit for bit.
 TEST(LowPass, GcvStopsAndBoundHolds) {
   const Shape sphere = make_sphere(4);
   Mesh noisy = sphere.mesh;
   noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 9);
   const Topology t = build_topology(noisy.F, noisy.num_vertices());
-  const LowPassResult free_run = low_pass_gcv(noisy, t, {});
+  LowPassOptions one_band;
+  one_band.pass_bands = {0.1};
+  const LowPassResult free_run = low_pass_gcv(noisy, t, one_band);
   EXPECT_GT(free_run.iterations, 0);
   EXPECT_LT(free_run.iterations, LowPassOptions{}.max_iterations);
+  const LowPassResult bank = low_pass_gcv(noisy, t, {});
+  EXPECT_LE(bank.gcv, free_run.gcv);
+  EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{bank.V, noisy.F}).normal_error_deg,
+            *compare_meshes(sphere.mesh, noisy).normal_error_deg);
   EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{free_run.V, noisy.F}).normal_error_deg,
             *compare_meshes(sphere.mesh, noisy).normal_error_deg);
   LowPassOptions o;

@@ -20,7 +20,10 @@ namespace mrfmesh {
 
 struct LowPassOptions {
   double lambda = 0.25;      ///< smoothing step (0, 1); mu follows from the pass band
-  double pass_band = 0.1;    ///< k_pb = 1/lambda + 1/mu (Taubin's usual value)
+  /// Pass bands k_pb = 1/lambda + 1/mu tried (a bank of filters stepped together); the one
+  /// whose best iterate has the lowest GCV is kept: GCV chooses the filter as well as its
+  /// iterations. 0.1 is Taubin's usual value; smaller ones smooth more per iteration.
+  std::vector<double> pass_bands{0.1, 0.05, 0.02};
   int max_iterations = 300;  ///< lambda|mu pairs at most
   int patience = 5;          ///< stop after this many iterations without a lower GCV
   /// Stop before the RMS move along the normals (model/discrepancy.h) exceeds this, in mean
@@ -34,8 +37,9 @@ struct LowPassResult {
   Positions V;               ///< #V by 3, the iterate of lowest GCV (the input if none)
   int iterations = 0;        ///< lambda|mu pairs of that iterate
   double gcv = 0;            ///< its GCV score (mesh scaled to mean edge length 1)
+  double pass_band = 0;      ///< the pass band of the kept filter
   double normal_move = 0;    ///< its RMS move along the normals, in mean edge lengths
-  bool capped = false;       ///< the move bound stopped the iterations
+  bool capped = false;       ///< the move bound stopped the kept filter's iterations
 };
 
 /// \brief Taubin low-pass with GCV-chosen iterations (above). Deterministic; throws

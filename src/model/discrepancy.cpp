@@ -10,13 +10,19 @@ namespace mrfmesh::model {
 
 double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads) {
   if (t.num_vertices == 0) return 0;
+  // The area normal of each face once (each was computed three times, once per corner).
+  std::vector<Vec3> face(t.num_faces);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int f = 0; f < t.num_faces; ++f) face[f] = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
   std::vector<double> term(t.num_vertices);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < t.num_vertices; ++v) {
     Vec3 n = Vec3::Zero();
-    for (int f : t.vertex_faces.row(v)) n += triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
+    for (int f : t.vertex_faces.row(v)) n += face[f];
     const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
-    term[v] = n.norm() > 0 ? std::pow(d.dot(n.normalized()), 2) : d.squaredNorm();
+    const double len = n.norm();
+    const double along = len > 0 ? d.dot(n / len) : 0;
+    term[v] = len > 0 ? along * along : d.squaredNorm();
   }
   double sum = 0;
   for (double x : term) sum += x;
