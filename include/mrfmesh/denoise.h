@@ -41,8 +41,8 @@ struct DenoiseResult {
   DenoiseModel model = DenoiseModel::Unchanged;
   NoiseEstimate noise;              ///< the measured noise (mean edge lengths)
   double normal_field_move = 0;     ///< the normal-field result's RMS move along the normals / sigma (0 if not run)
-  NormalMrfResult normal_field;     ///< the normal-field run (its trace; empty when not run)
-  LowPassResult low_pass;           ///< the low-pass run (iterations 0 when not run)
+  NormalMrfResult normal_field;     ///< the normal-field run: its trace (positions and labels moved to V, labels)
+  LowPassResult low_pass;           ///< the low-pass run (iterations 0 when not run; positions moved to V)
 };
 
 /// \brief The default denoiser (above). Deterministic; throws UsageError for options outside

@@ -12,7 +12,7 @@ namespace mrfmesh {
 
 struct NoiseEstimate {
   double sigma = 0;   ///< standard deviation of the noise along the normal, in mean edge lengths
-  int fits = 0;       ///< vertices whose two rings held enough points for a fit
+  int fits = 0;       ///< fitted patches (vertices whose two rings held enough points)
   int dof = 0;        ///< median residual degrees of freedom of a fit (points - 10)
 };
 
@@ -28,7 +28,8 @@ struct NoiseEstimate {
 /// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased
 /// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when fewer than 50 vertices
 /// can be fitted (e.g. the 8-vertex cube, the 16-vertex corner.off): too few patches to tell
-/// noise from shape. Deterministic, parallel over vertices.
+/// noise from shape. On meshes above 50 000 vertices every k-th vertex is fitted (at most
+/// 50 000 patches): the quantile's standard error is then far below a percent. Deterministic, parallel over vertices.
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads = 0);
 
 }  // namespace mrfmesh

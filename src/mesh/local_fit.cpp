@@ -27,7 +27,7 @@ void two_ring(const Topology& t, int v, std::vector<int>& ring) {
 
 }  // namespace
 
-PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, bool leave_out,
+PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
                       std::vector<int>& ring) {
   PatchFit out;
   two_ring(t, v, ring);
@@ -47,7 +47,7 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   VecP rhs = VecP::Zero();
   const Vec3 p = X.row(v);
   const auto row = [&](int i, double& height) {
-    const Vec3 d = Vec3(X.row(ring[i])) - p;
+    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
     const double x = d.dot(u), y = d.dot(w);
     height = d.dot(n);
     VecP m;

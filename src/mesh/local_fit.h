@@ -22,10 +22,11 @@ struct PatchFit {
   double height_scale = 0;    ///< sqrt(1 + e^T (M^T M)^-1 e), e the constant term: sd of the vertex's residual / sigma
 };
 
-/// \brief Fits the cubic height field to the two-ring of v in X (#V by 3); F: the faces t was
-/// built from. `leave_out`: the vertex itself is not a fitted point (then `height` predicts it
-/// from its neighbours). `ring` is scratch.
-PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, bool leave_out,
+/// \brief Fits the cubic height field to the two-ring of v in X (#V by 3), with every
+/// offset from v multiplied by `scale` (1 / mean edge length: the fit is on the mesh scaled to
+/// l = 1 without copying it); F: the faces t was built from. `leave_out`: the vertex itself is
+/// not a fitted point (then `height` predicts it from its neighbours). `ring` is scratch.
+PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
                       std::vector<int>& ring);
 
 }  // namespace mrfmesh::local_fit

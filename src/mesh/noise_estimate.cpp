@@ -17,6 +17,10 @@ constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (fea
 // corner.off every patch crosses a crease and the "noise" came out 0.83 l. Such a mesh is too
 // small to tell noise from shape, so no noise is reported and the default leaves it alone.
 constexpr int kMinFits = 50;
+// The quantile is read from at most this many patches, every k-th vertex on larger meshes:
+// its standard error is then far below a percent, and the 1M-vertex cube spends 0.2 s
+// instead of 3.3 s here.
+constexpr int kMaxFits = 50000;
 constexpr double kNormalQuantile10 = -1.2815515655446004;  // z of the 10% quantile of N(0, 1)
 
 // The 10% quantile of sqrt(chi2_nu / nu), by the Wilson-Hilferty cube-root approximation
@@ -35,25 +39,26 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
   NoiseEstimate out;
   const double l = mean_edge_length(t, V);
   if (!(l > 0) || !std::isfinite(l)) return out;
-  const Positions X = V / l;
-  std::vector<double> rms(t.num_vertices, -1);
-  std::vector<int> dofs(t.num_vertices, 0);
+  const int stride = (t.num_vertices + kMaxFits - 1) / kMaxFits;
+  const int samples = (t.num_vertices + stride - 1) / std::max(1, stride);
+  std::vector<double> rms(samples, -1);
+  std::vector<int> dofs(samples, 0);
 #pragma omp parallel num_threads(threads)
   {
     std::vector<int> ring;
 #pragma omp for schedule(dynamic, 256)
-    for (int v = 0; v < t.num_vertices; ++v) {
-      const local_fit::PatchFit fit = local_fit::fit_two_ring(t, X, mesh.F, v, false, ring);
-      rms[v] = fit.ok ? fit.rms : -1;
-      dofs[v] = fit.dof;
+    for (int i = 0; i < samples; ++i) {
+      const local_fit::PatchFit fit = local_fit::fit_two_ring(t, V, mesh.F, i * stride, 1.0 / l, false, ring);
+      rms[i] = fit.ok ? fit.rms : -1;
+      dofs[i] = fit.dof;
     }
   }
   std::vector<double> s;
   std::vector<int> nu;
-  for (int v = 0; v < t.num_vertices; ++v)
-    if (rms[v] >= 0) {
-      s.push_back(rms[v]);
-      nu.push_back(dofs[v]);
+  for (int i = 0; i < samples; ++i)
+    if (rms[i] >= 0) {
+      s.push_back(rms[i]);
+      nu.push_back(dofs[i]);
     }
   out.fits = static_cast<int>(s.size());
   if (out.fits < kMinFits) return out;

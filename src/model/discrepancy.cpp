@@ -8,17 +8,20 @@
 
 namespace mrfmesh::model {
 
-double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads) {
+double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads,
+                           Positions& face_scratch) {
   if (t.num_vertices == 0) return 0;
   // The area normal of each face once (each was computed three times, once per corner).
-  std::vector<Vec3> face(t.num_faces);
+  Positions& face = face_scratch;
+  face.resize(t.num_faces, 3);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f) face[f] = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
+  for (int f = 0; f < t.num_faces; ++f)
+    face.row(f) = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))).transpose();
   std::vector<double> term(t.num_vertices);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < t.num_vertices; ++v) {
     Vec3 n = Vec3::Zero();
-    for (int f : t.vertex_faces.row(v)) n += face[f];
+    for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
     const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
     const double len = n.norm();
     const double along = len > 0 ? d.dot(n / len) : 0;

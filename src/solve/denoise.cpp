@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <string>
 
 #include "mrfmesh/errors.h"
@@ -44,10 +45,12 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
 
   DenoiseResult r;
-  r.V = mesh.V;
-  r.labels.assign(t.num_edges, 1.0);
   r.noise = estimate_noise(mesh, t, threads);
-  if (!(r.noise.sigma > 0)) return r;  // nothing a smooth surface cannot explain: leave it alone
+  if (!(r.noise.sigma > 0)) {  // nothing a smooth surface cannot explain: leave it alone
+    r.V = mesh.V;
+    r.labels.assign(t.num_edges, 1.0);
+    return r;
+  }
   const double bound = o.max_discrepancy * r.noise.sigma;
 
   NormalMrfOptions nf = o.normal_field;
@@ -59,17 +62,20 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   const double move = r.normal_field.trace.back().normal_move;
   r.normal_field_move = move / r.noise.sigma;
   if (move <= bound) {
+    // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
     r.model = DenoiseModel::NormalField;
-    r.V = r.normal_field.V;
-    r.labels = r.normal_field.labels;
+    r.V = std::move(r.normal_field.V);
+    r.labels = std::move(r.normal_field.labels);
     return r;
   }
   LowPassOptions lp = o.low_pass;
   lp.max_normal_move = bound;
   lp.pinned = o.pinned;
   lp.threads = threads;
+  r.normal_field.V = Positions();  // rejected: its memory is not needed any more
+  r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
   r.low_pass = low_pass_gcv(mesh, t, lp);
-  r.V = r.low_pass.V;
+  r.V = std::move(r.low_pass.V);
   r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
   return r;
 }

@@ -106,6 +106,7 @@ LowPassResult low_pass_gcv(const Mesh& mesh, const Topology& t, const LowPassOpt
     chains[i].best.pass_band = o.pass_bands[i];
   }
   std::vector<double> rss_terms(X0.rows()), trace_terms(X0.rows());
+  Positions face_normals;  // scratch of the move bound
   for (int it = 1; it <= o.max_iterations && free_coords > 0; ++it) {
     bool active = false;
     for (Chain& ch : chains) {
@@ -116,7 +117,7 @@ LowPassResult low_pass_gcv(const Mesh& mesh, const Topology& t, const LowPassOpt
         ch.X.swap(ch.tmp_x);
         ch.Sb.swap(ch.tmp_b);
       }
-      const double move = model::normal_residual_rms(t, mesh.F, ch.X, X0, threads);
+      const double move = model::normal_residual_rms(t, mesh.F, ch.X, X0, threads, face_normals);
       if (move > o.max_normal_move) {
         ch.best.capped = true;
         ch.done = true;

@@ -110,7 +110,7 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
       if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
     NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l,
-                       model::normal_residual_rms(t, mesh.F, V, mesh.V, threads) / l};
+                       model::normal_residual_rms(t, mesh.F, V, mesh.V, threads, field.next) / l};
     for (double e : field.eps) rec.ridge_edges += model::is_detected(e);
     r.trace.push_back(rec);
     if (rec.normal_move > o.stop_above_move) {
