@@ -9,11 +9,11 @@
 
 #include "cli/commands.h"
 #include "cli/report.h"
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/shapes.h"
-#include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh::cli {
@@ -42,7 +42,7 @@ void add_demo(CLI::App& root, Globals& g) {
     write_edge_labels(path("cube_ridges.csv"), ridge_truth(cube));
     save_mesh(path("cube_noisy.off"), noisy, "");
     Mesh smoothed = noisy;
-    smoothed.V = smooth_normal_mrf(noisy, build_topology(noisy.F, noisy.num_vertices()), {}).V;
+    smoothed.V = denoise(noisy, build_topology(noisy.F, noisy.num_vertices())).V;  // the default of `smooth`
     save_mesh(path("cube_smoothed.off"), smoothed, "");
     info(g, fmt::format("wrote {}, {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off"),
                         path("cube_smoothed.off")));
