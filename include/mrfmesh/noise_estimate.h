@@ -26,9 +26,9 @@ struct NoiseEstimate {
 /// Patches that cross a feature or a detail finer than the fit only make s_v larger, so the
 /// estimate is a low quantile of s_v (the 10% quantile), scaled by the same quantile of
 /// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased
-/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when fewer than 50 vertices
-/// can be fitted (e.g. the 8-vertex cube, the 16-vertex corner.off): too few patches to tell
-/// noise from shape. On meshes above 50 000 vertices every k-th vertex is fitted (at most
+/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when the mesh holds fewer than
+/// 10 disjoint patches (#V < 10 x the median points per patch, about 200 vertices): too few to
+/// tell noise from shape (the 8-vertex cube, the 16-vertex corner.off, the 90-vertex mpi.off). On meshes above 50 000 vertices every k-th vertex is fitted (at most
 /// 50 000 patches): the quantile's standard error is then far below a percent. Deterministic, parallel over vertices.
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads = 0);
 

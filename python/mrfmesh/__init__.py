@@ -118,7 +118,8 @@ def estimate_noise(V, F, *, threads=0):
     """The noise of a mesh from local cubic fits (the default's measurement, noise_estimate.h).
 
     Returns the standard deviation of the noise along the normal in mean edge lengths; 0 when
-    the mesh shows none or is too small to tell (fewer than 50 fittable vertices).
+    the mesh shows none or is too small to tell (fewer than 10 disjoint fit patches, about
+    200 vertices).
     """
     V, F = _mesh(V, F)
     return _mrfmesh.estimate_noise(V, F, _integer("threads", threads, 0))[0]

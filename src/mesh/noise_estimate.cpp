@@ -13,10 +13,13 @@ namespace mrfmesh {
 namespace {
 
 constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (features only raise them)
-// Fewer fits than this and the 10% quantile rests on fewer than 5 patches: on the 16-vertex
-// corner.off every patch crosses a crease and the "noise" came out 0.83 l. Such a mesh is too
-// small to tell noise from shape, so no noise is reported and the default leaves it alone.
-constexpr int kMinFits = 50;
+// The patches overlap: a mesh of #V vertices holds #V / (points per patch) disjoint ones. With
+// fewer than 10 the 10% quantile is not set by the data (it would be below the smallest of
+// them), and every patch spans a large part of the mesh, so misfit of the shape reads as noise:
+// the clean 16-vertex corner.off came out at 0.83 l, the clean 90-vertex mpi.off at 0.22 l
+// (and was moved 0.12 l). Such a mesh is too small to tell noise from shape; no noise is
+// reported and the default leaves it alone. (The thesis's 602-vertex cube holds 31.)
+constexpr int kMinDisjointPatches = 10;
 // The quantile is read from at most this many patches, every k-th vertex on larger meshes:
 // its standard error is then far below a percent, and the 1M-vertex cube spends 0.2 s
 // instead of 3.3 s here.
@@ -61,11 +64,12 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
       nu.push_back(dofs[i]);
     }
   out.fits = static_cast<int>(s.size());
-  if (out.fits < kMinFits) return out;
-  const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
-  std::nth_element(s.begin(), s.begin() + q, s.end());
+  if (out.fits == 0) return out;
   std::nth_element(nu.begin(), nu.begin() + nu.size() / 2, nu.end());
   out.dof = nu[nu.size() / 2];
+  if (t.num_vertices < kMinDisjointPatches * (out.dof + local_fit::kParams)) return out;
+  const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
+  std::nth_element(s.begin(), s.begin() + q, s.end());
   out.sigma = s[q] / chi_ratio_quantile(out.dof);
   return out;
 }

@@ -5,6 +5,7 @@
 
 #include "mrfmesh/geometry.h"
 #include "model/edge_potentials.h"
+#include "model/normal_energy.h"
 #include "solve/median.h"
 #include "solve/normal_field.h"
 
@@ -122,11 +123,11 @@ int NormalField::unfold_data_normals() {
 double NormalField::energy(std::vector<double>& terms) const {
   terms.resize(static_cast<size_t>(t.num_faces) + t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f) terms[f] = w[f] * (n.row(f) - m.row(f)).squaredNorm();
+  for (int f = 0; f < t.num_faces; ++f) terms[f] = model::normal_data_term(w[f], n.row(f), m.row(f));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int e = 0; e < t.num_edges; ++e)
     terms[t.num_faces + e] = t.edge_faces[e][1] >= 0
-                                 ? eps[e] * (n.row(t.edge_faces[e][0]) - n.row(t.edge_faces[e][1])).squaredNorm()
+                                 ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
                                  : 0.0;
   double u = 0;  // boundary terms are +0.0: adding them leaves u's bits unchanged
   for (double term : terms) u += term;
