@@ -45,6 +45,7 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   using MatP = Eigen::Matrix<double, kParams, kParams>;
   MatP A = MatP::Zero();
   VecP rhs = VecP::Zero();
+  double hh = 0;  // sum of the squared heights: RSS = h.h - c.rhs at the least-squares c
   const Vec3 p = X.row(v);
   const auto row = [&](int i, double& height) {
     const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
@@ -59,17 +60,15 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
     const VecP m = row(i, height);
     A.selfadjointView<Eigen::Lower>().rankUpdate(m);
     rhs += height * m;
+    hh += height * height;
   }
-  A = A.selfadjointView<Eigen::Lower>();
-  const Eigen::FullPivLU<MatP> lu(A);
-  if (lu.rank() < kParams) return out;  // points on a line or a curve: no surface to fit
-  const VecP c = lu.solve(rhs);
-  double rss = 0;
-  for (int i = 0; i < k; ++i) {
-    double height;
-    const VecP m = row(i, height);
-    rss += (height - m.dot(c)) * (height - m.dot(c));
-  }
+  // LDLT of the normal equations (symmetric positive semi-definite); a pivot that vanishes
+  // against the largest means points on a line or a curve: no surface to fit.
+  const Eigen::LDLT<MatP, Eigen::Lower> ldlt(A);
+  const auto d = ldlt.vectorD().cwiseAbs();
+  if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-12 * d.maxCoeff())) return out;
+  const VecP c = ldlt.solve(rhs);
+  const double rss = std::max(0.0, hh - c.dot(rhs));
   VecP e = VecP::Zero();
   e[kParams - 1] = 1.0;
   out.ok = true;
@@ -77,7 +76,7 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   out.rms = std::sqrt(rss / out.dof);
   out.normal = n;
   out.height = c[kParams - 1];
-  out.height_scale = std::sqrt(1.0 + e.dot(lu.solve(e)));
+  out.height_scale = std::sqrt(1.0 + e.dot(ldlt.solve(e)));
   return out;
 }
 
