@@ -166,3 +166,22 @@ def test_gil_released_during_sweeps():
     # A held GIL would starve this loop; released, it ticks all along (>= a quarter of the ms).
     assert elapsed > 0.05, "the run was too short to tell"
     assert ticks > elapsed * 1000 / 4
+
+
+def test_estimate_noise_measures_the_noise():
+    # The default's noise measure (noise_estimate.h): close to the noise on a noisy sphere,
+    # 0 on the clean cube (flat sides), 0 on a mesh too small to tell.
+    V, F = mrfmesh.generate("cube", n=10)
+    assert mrfmesh.estimate_noise(V, F) == 0.0
+    W = mrfmesh.noise(V, F, 0.2, seed=4)
+    assert abs(mrfmesh.estimate_noise(W, F) - 0.2) < 0.05
+    small, sF = mrfmesh.generate("cube", n=2)
+    assert mrfmesh.estimate_noise(mrfmesh.noise(small, sF, 0.2, seed=1), sF) == 0.0
+
+
+def test_low_pass_has_no_labels(cube):
+    V, F, W = cube
+    with pytest.raises(mrfmesh.UsageError):
+        mrfmesh.smooth(W, F, method="low-pass", return_labels=True)
+    with pytest.raises(mrfmesh.UsageError):
+        mrfmesh.smooth(W, F, method="low-pass", rounds=3)

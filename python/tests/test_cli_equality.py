@@ -34,6 +34,8 @@ def test_generate_and_noise_equal_cli(noisy_cube):
 
 @pytest.mark.parametrize("args, kwargs", [
     ([], {}),
+    (["--method", "normal-field"], {"method": "normal-field"}),
+    (["--method", "low-pass"], {"method": "low-pass"}),
     (["--method", "metropolis", "--seed", "3", "--iterations", "20"], {"method": "metropolis", "seed": 3, "iterations": 20}),
     (["--method", "metropolis", "--seed", "5", "--edges", "linear", "--iterations", "10"],
      {"method": "metropolis", "seed": 5, "edges": "linear", "iterations": 10}),
