@@ -10,7 +10,6 @@
 // explain within the noise (organic, coarse curved meshes). Uniform weights also even out the
 // tangential noise, which on meshes of long thin triangles decides their normals.
 
-#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -30,10 +29,6 @@ struct LowPassOptions {
   /// Stop before the RMS move along the normals (model/discrepancy.h) exceeds this, in mean
   /// edge lengths: the estimated noise in the default. Infinity: GCV alone decides.
   double max_normal_move = std::numeric_limits<double>::infinity();
-  /// Ridge edges (per topology edge, 1 = ridge; empty = none): the filter does not smooth
-  /// across them. A vertex on one or two ridge edges moves along them only (its neighbours
-  /// are the ridge's), one on three or more (a corner) stays. Empty: Taubin's plain filter.
-  std::vector<std::uint8_t> ridges;
   std::vector<int> pinned;   ///< vertices that never move
   int threads = 0;           ///< 0 = all cores; the result does not depend on it
 };

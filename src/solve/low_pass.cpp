@@ -77,7 +77,6 @@ LowPassResult low_pass_gcv(const Mesh& mesh, const Topology& t, const LowPassOpt
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     require(v >= 0 && v < mesh.num_vertices(), "pinned vertex " + std::to_string(v) + " does not exist");
-  require(o.ridges.empty() || static_cast<int>(o.ridges.size()) == t.num_edges, "one ridge flag per edge, or none");
   const int threads = sample::resolve_threads(o.threads);
   const double l = mean_edge_length(t, mesh.V);
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
@@ -92,20 +91,10 @@ LowPassResult low_pass_gcv(const Mesh& mesh, const Topology& t, const LowPassOpt
   for (Eigen::Index v = 0; v < X0.rows(); ++v)
     for (int k = 0; k < 3; ++k) probe(v, k) = movable[v] ? rademacher(3 * static_cast<std::uint64_t>(v) + k) : 0.0;
 
-  // The neighbours of each vertex, in vertex_edges order: all of them, or along the ridges
-  // only for a vertex on one or two ridge edges, none for a corner (LowPassOptions::ridges).
-  const bool with_ridges = !o.ridges.empty();
-  std::vector<int> ridge_count(t.num_vertices, 0);
-  if (with_ridges)
-    for (int e = 0; e < t.num_edges; ++e)
-      if (o.ridges[e])
-        for (int v : t.edge_vertices[e]) ++ridge_count[v];
-  const Csr neighbours = build_csr(t.num_vertices, [&](auto&& emit) {
+  // The neighbours of each vertex, in vertex_edges order (the same sums as through the edges).
+  const Csr neighbours = build_csr(t.num_vertices, [&t](auto&& emit) {
     for (int v = 0; v < t.num_vertices; ++v)
-      for (int e : t.vertex_edges.row(v)) {
-        const bool along = ridge_count[v] == 0 || (ridge_count[v] <= 2 && o.ridges[e]);
-        if (along) emit(v, t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
-      }
+      for (int e : t.vertex_edges.row(v)) emit(v, t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
   });
   // The bank: one chain per pass band, stepped together; each stops on its own.
   std::vector<Chain> chains(o.pass_bands.size());
