@@ -4,14 +4,16 @@
 // 1. Measure the noise sigma from what a smooth surface cannot explain (noise_estimate.h).
 //    No measurable noise (sigma = 0): the mesh is returned as it is.
 // 2. Solve the piecewise-flat model: the coupled MRF on the face normals with its edge
-//    process (normal_mrf.h), the best model for CAD parts with sharp features.
+//    process (normal_mrf.h), the best model for CAD parts with sharp features. No vertex
+//    leaves the ball of 4.03 sigma around its input (the 0.999 quantile of 3-D noise).
 // 3. Accept it only if it explains the data: its RMS move along the normals must not exceed
 //    the noise (Morozov's discrepancy principle, model/discrepancy.h). A piecewise-flat result
 //    of a curved surface has to move further than the noise to flatten it: on the 27 cases of
-//    the development set every harmful normal-field result moved 1.03-2.96 sigma, every good
-//    one 0.89-0.99 sigma (docs/defaults.md).
-// 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass with
-//    GCV-chosen iterations (low_pass.h), stopped before it moves further than the noise.
+//    the development set every harmful normal-field result moved 1.04-2.88 sigma, every good
+//    one 0.84-0.97 sigma (docs/defaults.md). The rounds stop once the bound is crossed.
+// 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its pass
+//    band and iterations chosen by GCV (low_pass.h), stopped before it moves further than the
+//    noise.
 
 #include <vector>
 

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <string>
+#include <utility>
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -73,6 +73,7 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   lp.pinned = o.pinned;
   lp.threads = threads;
   r.normal_field.V = Positions();  // rejected: its memory is not needed any more
+  r.normal_field.labels = std::vector<double>();
   r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
   r.low_pass = low_pass_gcv(mesh, t, lp);
   r.V = std::move(r.low_pass.V);
