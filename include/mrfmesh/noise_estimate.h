@@ -14,6 +14,7 @@ struct NoiseEstimate {
   double sigma = 0;   ///< standard deviation of the noise along the normal, in mean edge lengths
   int fits = 0;       ///< fitted patches (vertices whose two rings held enough points)
   int dof = 0;        ///< median residual degrees of freedom of a fit (points - 10)
+  bool too_small = false;  ///< sigma is 0 because the mesh holds too few disjoint patches (or none)
 };
 
 /// \brief Estimates the noise of mesh.V (#V by 3) on its connectivity t (built from mesh.F).

@@ -348,7 +348,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       const DenoiseResult r = denoise(mesh, topo, d);
       out.V = r.V;
       labels = r.labels;
-      summary = fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
+      summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
+                : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
       if (!r.normal_field.trace.empty())
         summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
                                r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");

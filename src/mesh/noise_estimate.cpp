@@ -64,10 +64,12 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
       nu.push_back(dofs[i]);
     }
   out.fits = static_cast<int>(s.size());
+  out.too_small = true;
   if (out.fits == 0) return out;
   std::nth_element(nu.begin(), nu.begin() + nu.size() / 2, nu.end());
   out.dof = nu[nu.size() / 2];
   if (t.num_vertices < kMinDisjointPatches * (out.dof + local_fit::kParams)) return out;
+  out.too_small = false;
   const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
   std::nth_element(s.begin(), s.begin() + q, s.end());
   out.sigma = s[q] / chi_ratio_quantile(out.dof);
