@@ -1,13 +1,12 @@
 // The normal step of the normal field (normal_field.h): sweeps, unfold, bias correction, energy.
+#include "solve/normal_field.h"
+
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "mrfmesh/geometry.h"
-#include "model/edge_potentials.h"
 #include "model/normal_energy.h"
 #include "solve/median.h"
-#include "solve/normal_field.h"
 
 namespace mrfmesh::normal_field {
 

@@ -1,5 +1,7 @@
 // The label step of the normal field (normal_field.h): thesis 8.3 cut-off labels on angles
 // averaged along feature lines, isolated faces joined.
+#include "solve/normal_field.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,7 +9,6 @@
 #include "mrfmesh/geometry.h"
 #include "model/edge_potentials.h"
 #include "solve/median.h"
-#include "solve/normal_field.h"
 
 namespace mrfmesh::normal_field {
 
