@@ -1,5 +1,5 @@
 // The default denoiser (denoise.h): no harm on organic and irregular meshes, clean input left
-// alone, the noise estimate, the GCV low-pass. Meshes of Debian's libcgal-demo data (the
+// alone, the noise estimate, the SURE low-pass. Meshes of Debian's libcgal-demo data (the
 // tests skip when it is missing; scripts/setup.sh installs it). The noise here is the
 // library's own (add_gaussian_noise), not the development set's: the same distribution,
 // other draws, so these runs also check that the default is not fitted to those files.
@@ -137,34 +137,80 @@ TEST(NoiseEstimate, MeasuresTheNoise) {
   EXPECT_EQ(estimate_noise(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices())).sigma, 0.0);
 }
 
-// GCV stops the low-pass at a finite number of iterations on noise (Taubin's pass band 0.1;
-// on a sphere the narrower bands keep gaining up to the iteration limit, a sphere having no
-// detail to lose), the bank keeps the band of lowest GCV, the move bound holds, and with a
-// zero bound the input comes back bit for bit.
-TEST(LowPass, GcvStopsAndBoundHolds) {
+// SURE stops the low-pass at a finite number of iterations on noise; its risk estimate is
+// close to the true squared error along the normals (Stein: unbiased for a linear filter);
+// the bank keeps the filter of lowest risk; the move bound holds; with a zero bound, or
+// with no noise, the input comes back bit for bit.
+TEST(LowPass, SureTracksTheErrorAndBoundHolds) {
   const Shape sphere = make_sphere(4);
   Mesh noisy = sphere.mesh;
   noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 9);
   const Topology t = build_topology(noisy.F, noisy.num_vertices());
-  LowPassOptions one_band;
-  one_band.pass_bands = {0.1};
-  const LowPassResult free_run = low_pass_gcv(noisy, t, one_band);
+  const double l = mean_edge_length(t, noisy.V);
+  LowPassOptions one;
+  one.sigma = 0.2 * mean_edge_length(t, sphere.mesh.V) / l;  // the true noise, in the input's l
+  one.pass_bands = {0.1};
+  one.weightings = {UmbrellaWeights::Uniform};
+  const LowPassResult free_run = low_pass(noisy, t, one);
   EXPECT_GT(free_run.iterations, 0);
   EXPECT_LT(free_run.iterations, LowPassOptions{}.max_iterations);
-  const LowPassResult bank = low_pass_gcv(noisy, t, {});
-  EXPECT_LE(bank.gcv, free_run.gcv);
+  // The true error along the result's normals, per vertex, in l^2 (the risk's unit).
+  const Positions N = vertex_normals(free_run.V, noisy.F);
+  double err = 0;
+  for (int v = 0; v < noisy.num_vertices(); ++v) {
+    const double d = (free_run.V.row(v) - sphere.mesh.V.row(v)).dot(N.row(v)) / l;
+    err += d * d;
+  }
+  err /= noisy.num_vertices();
+  EXPECT_NEAR(free_run.risk, err, 0.25 * err);
+  LowPassOptions bank_options;
+  bank_options.sigma = one.sigma;
+  const LowPassResult bank = low_pass(noisy, t, bank_options);
+  EXPECT_LE(bank.risk, free_run.risk);
   EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{bank.V, noisy.F}).normal_error_deg,
-            *compare_meshes(sphere.mesh, noisy).normal_error_deg);
-  EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{free_run.V, noisy.F}).normal_error_deg,
             *compare_meshes(sphere.mesh, noisy).normal_error_deg);
   LowPassOptions o;
   o.max_normal_move = 0.05;
-  const LowPassResult bounded = low_pass_gcv(noisy, t, o);
+  const LowPassResult bounded = low_pass(noisy, t, o);
+  EXPECT_GT(bounded.sigma, 0.1);  // estimated
   EXPECT_LE(bounded.normal_move, 0.05);
   o.max_normal_move = 0;
-  EXPECT_TRUE(low_pass_gcv(noisy, t, o).V == noisy.V);
+  EXPECT_TRUE(low_pass(noisy, t, o).V == noisy.V);
+  const Shape cube = make_cube(6);  // clean and piecewise flat: no noise measured
+  EXPECT_TRUE(low_pass(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices()), {}).V == cube.mesh.V);
   o.lambda = 1.5;
-  EXPECT_THROW(low_pass_gcv(noisy, t, o), UsageError);
+  EXPECT_THROW(low_pass(noisy, t, o), UsageError);
+  LowPassOptions no_weighting;
+  no_weighting.weightings.clear();
+  EXPECT_THROW(low_pass(noisy, t, no_weighting), UsageError);
+}
+
+// The scale-dependent umbrella does not drag the vertices of an irregular CAD export along
+// its long thin triangles and fans: ten filter iterations on the clean couplingdown move the
+// vertices far less with inverse-distance weights than with uniform ones (measured: RMS
+// 0.13 l against 0.70 l), and bend its surface less (normal error 14 against 27 degrees).
+TEST(LowPass, InverseDistanceDriftsLessOnIrregularMeshes) {
+  REQUIRE_CGAL_MESH("couplingdown");
+  const Mesh clean = read_mesh(cgal_mesh("couplingdown"));
+  const Topology t = build_topology(clean.F, clean.num_vertices());
+  const double l = mean_edge_length(t, clean.V);
+  double drift[2], normal_error[2];
+  for (int k = 0; k < 2; ++k) {
+    LowPassOptions o;
+    o.sigma = 10;  // so large that the risk falls with every iteration: all ten are kept
+    o.max_iterations = 10;
+    o.patience = 100;
+    o.weightings = {k == 0 ? UmbrellaWeights::Uniform : UmbrellaWeights::InverseDistance};
+    o.pass_bands = {0.1};
+    const LowPassResult r = low_pass(clean, t, o);
+    ASSERT_EQ(r.iterations, 10);
+    drift[k] = std::sqrt((r.V - clean.V).rowwise().squaredNorm().mean()) / l;
+    normal_error[k] = *compare_meshes(clean, Mesh{r.V, clean.F}).normal_error_deg;
+  }
+  std::printf("RMS move %.3f l / %.3f l, normal error %.2f / %.2f deg (uniform / inverse distance)\n", drift[0],
+              drift[1], normal_error[0], normal_error[1]);
+  EXPECT_LT(drift[1], 0.5 * drift[0]);
+  EXPECT_LT(normal_error[1], 0.75 * normal_error[0]);
 }
 
 // Results do not depend on the thread count.

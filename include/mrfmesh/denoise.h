@@ -11,9 +11,9 @@
 //    of a curved surface has to move further than the noise to flatten it: on the 27 cases of
 //    the development set every harmful normal-field result moved 1.04-2.88 sigma, every good
 //    one 0.84-0.97 sigma (docs/defaults.md). The rounds stop once the bound is crossed.
-// 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its pass
-//    band and iterations chosen by GCV (low_pass.h), stopped before it moves further than the
-//    noise.
+// 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
+//    neighbour weights, pass band and iterations chosen by SURE with the measured noise
+//    (low_pass.h), stopped before it moves further than the noise.
 
 #include <vector>
 

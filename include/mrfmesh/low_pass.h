@@ -1,14 +1,21 @@
 #pragma once
 // Taubin's lambda|mu low-pass filter (G. Taubin, "A signal processing approach to fair
-// surface design", SIGGRAPH 1995) on the uniform (umbrella) Laplacian, with the number of
-// iterations chosen from the data by generalised cross-validation (Craven & Wahba 1979):
-// GCV(k) = n |X_k - X_0|^2 / (n - tr S_k)^2, S_k the filter after k iterations, tr S_k
-// estimated with one Rademacher probe b (Hutchinson: b . S_k b). No noise level is needed,
-// and GCV weighs what the filter removes against how many degrees of freedom it leaves.
+// surface design", SIGGRAPH 1995) with its filter and its number of iterations chosen from
+// the data by Stein's unbiased risk estimate (C. Stein 1981; SURE) of the move along the
+// normals:
+//   R(k) = |N^T (X_k - X_0)|^2 - n sigma^2 + 2 sigma^2 tr(N^T S_k N),
+// S_k the filter after k iterations, N the unit vertex normals, sigma the noise. R(k)
+// estimates the squared error of the surface along its normals without knowing the clean
+// surface; tr is estimated with one Rademacher probe along the normals (Hutchinson).
+//
+// The bank of filters: two Laplacians times three pass bands. The uniform umbrella
+// (Taubin's) suits regular meshes; the scale-dependent umbrella (neighbours weighted by
+// 1/|x_u - x_v|: Fujiwara 1995, Desbrun et al. SIGGRAPH 1999) does not drift along long
+// thin triangles and fans, where the uniform one pulls vertices towards far neighbours and
+// bends creases. SURE compares all of them on the same scale and keeps the lowest.
 //
 // The default (denoise.h) uses it for surfaces that the piecewise-flat normal field cannot
-// explain within the noise (organic, coarse curved meshes). Uniform weights also even out the
-// tangential noise, which on meshes of long thin triangles decides their normals.
+// explain within the noise (organic, coarse curved meshes, irregular CAD exports).
 
 #include <limits>
 #include <vector>
@@ -18,32 +25,46 @@
 
 namespace mrfmesh {
 
+/// The neighbour weights of the umbrella Laplacian (L x)_v = sum_u w_vu x_u / sum_u w_vu - x_v.
+enum class UmbrellaWeights {
+  Uniform,          ///< w = 1 (Taubin 1995)
+  InverseDistance,  ///< w = 1 / |x_u - x_v| of the input (scale-dependent umbrella)
+};
+
 struct LowPassOptions {
-  double lambda = 0.25;      ///< smoothing step (0, 1); mu follows from the pass band
-  /// Pass bands k_pb = 1/lambda + 1/mu tried (a bank of filters stepped together); the one
-  /// whose best iterate has the lowest GCV is kept: GCV chooses the filter as well as its
-  /// iterations. 0.1 is Taubin's usual value; smaller ones smooth more per iteration.
+  /// Noise per axis in mean edge lengths of the input; 0: estimated (noise_estimate.h).
+  double sigma = 0;
+  double lambda = 0.5;  ///< smoothing step in (0, 1); mu follows from the pass band
+  /// Pass bands k_pb = 1/lambda + 1/mu; 0.1 is Taubin's usual value, smaller ones smooth more
+  /// per iteration. Every pass band is run with every weighting (a bank stepped together).
   std::vector<double> pass_bands{0.1, 0.05, 0.02};
+  std::vector<UmbrellaWeights> weightings{UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance};
   int max_iterations = 300;  ///< lambda|mu pairs at most
-  int patience = 5;          ///< stop after this many iterations without a lower GCV
+  int patience = 5;          ///< a filter stops after this many iterations without a lower risk
   /// Stop before the RMS move along the normals (model/discrepancy.h) exceeds this, in mean
-  /// edge lengths: the estimated noise in the default. Infinity: GCV alone decides.
+  /// edge lengths: the estimated noise in the default. Infinity: the risk alone decides.
   double max_normal_move = std::numeric_limits<double>::infinity();
-  std::vector<int> pinned;   ///< vertices that never move
-  int threads = 0;           ///< 0 = all cores; the result does not depend on it
+  std::vector<int> pinned;  ///< vertices that never move
+  int threads = 0;          ///< 0 = all cores; the result does not depend on it
 };
 
 struct LowPassResult {
-  Positions V;               ///< #V by 3, the iterate of lowest GCV (the input if none)
-  int iterations = 0;        ///< lambda|mu pairs of that iterate
-  double gcv = 0;            ///< its GCV score (mesh scaled to mean edge length 1)
-  double pass_band = 0;      ///< the pass band of the kept filter
-  double normal_move = 0;    ///< its RMS move along the normals, in mean edge lengths
-  bool capped = false;       ///< the move bound stopped the kept filter's iterations
+  Positions V;              ///< #V by 3, the iterate of lowest risk (the input if none)
+  int iterations = 0;       ///< lambda|mu pairs of that iterate
+  double risk = 0;          ///< its risk estimate R(k) / n (mesh scaled to mean edge length 1)
+  double sigma = 0;         ///< the noise used, mean edge lengths
+  double pass_band = 0;     ///< the pass band of the kept filter
+  UmbrellaWeights weights = UmbrellaWeights::Uniform;  ///< the weighting of the kept filter
+  double normal_move = 0;   ///< its RMS move along the normals, in mean edge lengths
+  bool capped = false;      ///< the move bound stopped the kept filter's iterations
 };
 
-/// \brief Taubin low-pass with GCV-chosen iterations (above). Deterministic; throws
-/// UsageError for options outside their domain, InputError for a mesh without edge length.
-LowPassResult low_pass_gcv(const Mesh& mesh, const Topology& topology, const LowPassOptions& options);
+/// \brief Taubin low-pass with the filter and its iterations chosen by SURE (above).
+/// Deterministic; throws UsageError for options outside their domain, InputError for a mesh
+/// without edge length. With no measurable noise the input comes back unchanged.
+LowPassResult low_pass(const Mesh& mesh, const Topology& topology, const LowPassOptions& options = {});
+
+/// "uniform" or "inverse-distance".
+const char* weights_name(UmbrellaWeights weights);
 
 }  // namespace mrfmesh

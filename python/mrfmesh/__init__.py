@@ -159,7 +159,7 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
 
     method: "auto" (default, no parameters needed): the noise is measured; the coupled MRF on
         face normals ("normal-field") is used where it explains the data within the noise, else
-        "low-pass" (Taubin's filter, GCV-chosen iterations; no options). "auto" and
+        "low-pass" (Taubin's filter bank, filter and iterations chosen by SURE; no options). "auto" and
         "normal-field" take the options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
         (degrees: a fixed feature threshold instead of the automatic one).
         Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement,

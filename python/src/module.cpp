@@ -133,7 +133,7 @@ py::tuple smooth_normal_field(const std::string& method, const Varr& Va, const F
       LowPassOptions lp;
       lp.pinned = n.pinned;
       lp.threads = threads;
-      r.V = low_pass_gcv(mesh, *topo, lp).V;
+      r.V = low_pass(mesh, *topo, lp).V;
     } else {
       DenoiseOptions d;
       d.normal_field = n;

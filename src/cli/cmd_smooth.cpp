@@ -1,7 +1,7 @@
 // mrfmesh smooth: feature-preserving denoising. Methods:
 //   auto (default)          measured noise; the normal field below where it explains the data
-//                           within the noise, else the GCV low-pass (denoise.h)
-//   low-pass                Taubin's filter with GCV-chosen iterations (low_pass.h)
+//                           within the noise, else the SURE low-pass (denoise.h)
+//   low-pass                Taubin's filter, filter and iterations chosen by SURE (low_pass.h)
 //   normal-field            the coupled MRF on face normals with an edge process, then a
 //                           vertex fit (normal_mrf.h): the best results, in milliseconds
 //   metropolis              the thesis's vertex process (ch. 6-7): Metropolis sampling with
@@ -114,7 +114,7 @@ void add_smooth(CLI::App& root, Globals& g) {
       "smooth",
       "Denoise a mesh while keeping its sharp features. Default (auto, no parameters needed): the noise is "
       "measured; the coupled MRF on face normals with an edge process is used where it explains the data within "
-      "the noise, else a Taubin low-pass with GCV-chosen iterations (docs/defaults.md). --method metropolis runs the thesis's vertex process (ch. 6) with the "
+      "the noise, else a Taubin low-pass whose filter and iterations minimise SURE (docs/defaults.md). --method metropolis runs the thesis's vertex process (ch. 6) with the "
       "typical parameters of 7.1 as defaults; lengths are in mean edge lengths of the input, alpha is for the "
       "mesh scaled to mean edge length 1");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
@@ -336,9 +336,10 @@ void add_smooth(CLI::App& root, Globals& g) {
       LowPassOptions lp;
       lp.pinned = pinned;
       lp.threads = o->s.threads;
-      const LowPassResult r = low_pass_gcv(mesh, topo, lp);
+      const LowPassResult r = low_pass(mesh, topo, lp);
       out.V = r.V;
-      summary = fmt::format("low-pass, {} iterations (GCV {:.4g})", r.iterations, r.gcv);
+      summary = fmt::format("noise {:.3g} l; low-pass, {} iterations ({}, pass band {})", r.sigma, r.iterations,
+                            weights_name(r.weights), r.pass_band);
     } else {
       DenoiseOptions d;
       d.normal_field = o->n;
@@ -353,7 +354,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       if (!r.normal_field.trace.empty())
         summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
                                r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
-      if (r.model == DenoiseModel::LowPass) summary += fmt::format(", {} low-pass iterations", r.low_pass.iterations);
+      if (r.model == DenoiseModel::LowPass) summary += fmt::format(", {} low-pass iterations ({}, pass band {})", r.low_pass.iterations,
+                               weights_name(r.low_pass.weights), r.low_pass.pass_band);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     save_mesh(o->output, out, o->encoding);

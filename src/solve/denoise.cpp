@@ -69,13 +69,14 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
     return r;
   }
   LowPassOptions lp = o.low_pass;
+  lp.sigma = r.noise.sigma;
   lp.max_normal_move = bound;
   lp.pinned = o.pinned;
   lp.threads = threads;
   r.normal_field.V = Positions();  // rejected: its memory is not needed any more
   r.normal_field.labels = std::vector<double>();
   r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
-  r.low_pass = low_pass_gcv(mesh, t, lp);
+  r.low_pass = low_pass(mesh, t, lp);
   r.V = std::move(r.low_pass.V);
   r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
   return r;
