@@ -13,7 +13,7 @@
 //    one 0.84-0.97 sigma (docs/defaults.md). The rounds stop once the bound is crossed.
 // 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
 //    neighbour weights, pass band and iterations chosen by SURE with the measured noise
-//    (low_pass.h), stopped before it moves further than the noise.
+//    (low_pass.h). SURE stops it; no move bound (docs/defaults.md).
 
 #include <vector>
 
@@ -29,9 +29,9 @@ enum class DenoiseModel { Unchanged, NormalField, LowPass };
 
 struct DenoiseOptions {
   NormalMrfOptions normal_field{};  ///< the piecewise-flat model (its pinned and threads are overridden)
-  LowPassOptions low_pass{};        ///< the smooth model (its move bound, pinned and threads are overridden)
+  LowPassOptions low_pass{};        ///< the smooth model (its sigma, pinned and threads are overridden)
   /// A normal-field result is accepted when its RMS move along the normals is at most this
-  /// multiple of the estimated noise; the low-pass stops there too. 1: the discrepancy principle.
+  /// multiple of the estimated noise. 1: the discrepancy principle.
   double max_discrepancy = 1.0;
   std::vector<int> pinned;          ///< vertices that never move
   int threads = 0;                  ///< 0 = all cores; the result does not depend on it

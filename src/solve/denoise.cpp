@@ -70,7 +70,9 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   }
   LowPassOptions lp = o.low_pass;
   lp.sigma = r.noise.sigma;
-  lp.max_normal_move = bound;
+  // No move bound here: SURE with the measured sigma already stops where the filter starts
+  // removing shape, and an RMS bound of sigma stopped it after one step on impulsive noise
+  // (5% of the vertices thrown 1 l), where the RMS move of a good result is far above sigma.
   lp.pinned = o.pinned;
   lp.threads = threads;
   r.normal_field.V = Positions();  // rejected: its memory is not needed any more

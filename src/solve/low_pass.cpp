@@ -140,6 +140,9 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
       ch.Sb = probe;
       ch.best.pass_band = band;
       ch.best.weights = o.weightings[i];
+      // The input itself is the iterate k = 0: nothing moved, tr S_0 = n, so R(0) / n =
+      // sigma^2. A filter is kept only where it beats leaving the mesh alone.
+      ch.best_risk = s2;
     }
   std::vector<double> trace_terms(X0.rows());
   Positions face_normals;  // scratch of the move bound
