@@ -76,7 +76,7 @@ void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const st
 struct Chain {
   const std::vector<double>* weights = nullptr;
   double mu = 0;
-  Positions X, Sb, tmp_x, tmp_b;
+  Positions X, Sb;
   LowPassResult best;
   double best_risk = std::numeric_limits<double>::infinity();
   int since_best = 0;
@@ -140,11 +140,9 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
       ch.Sb = probe;
       ch.best.pass_band = band;
       ch.best.weights = o.weightings[i];
-      // The input itself is the iterate k = 0: nothing moved, tr S_0 = n, so R(0) / n =
-      // sigma^2. A filter is kept only where it beats leaving the mesh alone.
-      ch.best_risk = s2;
     }
   std::vector<double> trace_terms(X0.rows());
+  Positions tmp_x, tmp_b;  // the step's output, swapped in: one pair for the whole bank
   Positions face_normals;  // scratch of the move bound
   for (int it = 1; it <= o.max_iterations; ++it) {
     bool active = false;
@@ -152,9 +150,9 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
       if (ch.done) continue;
       active = true;
       for (double c : {o.lambda, ch.mu}) {
-        umbrella_step(neighbours, *ch.weights, movable, c, threads, ch.X, ch.Sb, ch.tmp_x, ch.tmp_b);
-        ch.X.swap(ch.tmp_x);
-        ch.Sb.swap(ch.tmp_b);
+        umbrella_step(neighbours, *ch.weights, movable, c, threads, ch.X, ch.Sb, tmp_x, tmp_b);
+        ch.X.swap(tmp_x);
+        ch.Sb.swap(tmp_b);
       }
       const double move = model::normal_residual_rms(t, mesh.F, ch.X, X0, threads, face_normals);
       if (move > o.max_normal_move) {
