@@ -105,7 +105,7 @@ target_link_libraries(edge_experiments PRIVATE mrfmesh_lib)
 add_executable(default_quality bench/default_quality.cpp)
 target_link_libraries(default_quality PRIVATE mrfmesh_lib)
 
-# Speed of the sweeps (issue 6; bench/README-perf.md, bench/perf.sh). Reads private headers.
+# Speed of the sweeps (issue 6; bench/README.md "Speed of the sweeps", bench/perf.sh). Reads private headers.
 add_executable(perf_sweeps bench/perf_sweeps.cpp)
 target_include_directories(perf_sweeps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(perf_sweeps PRIVATE mrfmesh_lib)

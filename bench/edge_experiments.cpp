@@ -2,7 +2,7 @@
 // where the thesis shows pictures. Tables: Fig. 9.3 (zigzag model), Figs. 9.1/9.2/9.4 (noisy
 // cube, sigma = 0.1, 0.2, 0.3), Fig. 9.2 (noisy fandisk, sigma = 0.1) and sweep speed.
 // Usage: edge_experiments [FANDISK.off] [noise seeds (default 5)]
-// bench/README-edges.md shows the output and reads it.
+// bench/README.md ("Edge process as a ridge detector") shows the output and reads it.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

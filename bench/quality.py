@@ -6,7 +6,7 @@ each with isotropic Gaussian noise of sigma = 0.1, 0.2, 0.3 mean edge lengths (s
 Rows per case: the noisy input; the five pure priors (metropolis vertex process); the thesis
 presets; the default (`mrfmesh smooth IN -o OUT`); MeshLab (meshlabserver under xvfb-run:
 Taubin, HC Laplacian, TwoStep, each at its defaults) and Open3D Taubin (its default of one
-iteration, and ten iterations). See bench/README-quality.md.
+iteration, and ten iterations). See bench/README.md, "Quality benchmark: mrfmesh against peer denoisers".
 
 Run with Debian's python: /usr/bin/python3 bench/quality.py [--mrfmesh PATH] [--fandisk PATH]
 Progress goes to stderr, the table to stdout.

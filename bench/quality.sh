@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Quality benchmark (bench/README-quality.md): builds mrfmesh in a separate Release tree
+# Quality benchmark (bench/README.md, "Quality benchmark: mrfmesh against peer denoisers"): builds mrfmesh in a separate Release tree
 # (build-bench, so it does not disturb build/) and runs bench/quality.py with Debian's python.
 # Usage: bash bench/quality.sh [quality.py options...]   e.g. --fandisk PATH --repeats 1
 set -euo pipefail

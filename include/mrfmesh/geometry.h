@@ -115,14 +115,6 @@ struct AngleArgs {
 };
 inline AngleArgs angle_args(const Vec3& a, const Vec3& b) { return {a.cross(b).norm(), a.dot(b)}; }
 
-/// The angle of angle_between through atan2_nonneg: for the edge process's phi_e and theta
-/// (thesis 8.3, 8.4), recomputed for every moved clique in every coupled sweep. angle_between
-/// itself stays on libm, so that the vertex process's energies keep their values.
-inline double angle_between_edge_process(const Vec3& a, const Vec3& b) {
-  const AngleArgs x = angle_args(a, b);
-  return atan2_nonneg(x.s, x.c);
-}
-
 /// Corner angle at p of the triangle (p, q, r), in [0, pi]; 0 when degenerate.
 inline double corner_angle(const Vec3& p, const Vec3& q, const Vec3& r) { return angle_between(q - p, r - p); }
 
@@ -140,7 +132,7 @@ std::vector<double> dihedral_angles(const Topology& topo, const Positions& V);
 /// Length of every edge.
 std::vector<double> edge_lengths(const Topology& topo, const Positions& V);
 
-/// Mean edge length l, the unit of every length parameter (DESIGN.md section 3).
+/// Mean edge length l, the unit of every length parameter (docs/thesis-notes.md, conventions).
 double mean_edge_length(const Topology& topo, const Positions& V);
 
 /// Mean edge length of a mesh without a prebuilt topology (each undirected edge once).

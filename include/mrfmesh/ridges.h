@@ -161,7 +161,6 @@ class EdgeProcess {
   EdgeEnergy energy() const;
 
   int detected() const;
-  const EdgeOptions& options() const;
 
  private:
   struct State;

@@ -34,7 +34,7 @@ enum class Proposal {
   Face,       ///< s = sum_f s_f phi_f n_f / sum_f phi_f, s_f ~ N(0, sigma_n^2) (Fig. 6.8)
 };
 
-/// Order of the updates within a sweep (thesis 6.7.1, DESIGN.md erratum 7).
+/// Order of the updates within a sweep (thesis 6.7.1, docs/thesis-notes.md, erratum 7).
 enum class SweepOrder {
   Colored,      ///< exact: vertices with disjoint energy stencils move together, colour by colour
   Synchronous,  ///< the thesis's: every proposal scored against the previous sweep's positions

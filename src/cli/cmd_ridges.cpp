@@ -36,7 +36,7 @@ void add_ridges(CLI::App& root, Globals& g) {
       "ridges",
       "Detect ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9). Labels are 0 = ridge; an edge "
       "is detected when its label is < 0.5. Defaults: the edge process of Fig. 11.5; the settings of Figs. "
-      "9.2-9.4 are in bench/README-edges.md");
+      "9.2-9.4 are in bench/README.md, \"Edge process as a ridge detector\"");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
   cmd->add_option("-o,--output", o->output, "Output OBJ: the mesh's vertices and the detected edges as 'l' lines")
       ->required();

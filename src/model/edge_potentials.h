@@ -79,17 +79,12 @@ inline double support(Support kind, double theta, double theta0, double eps1, do
 /// the angle between the directions a ridge line takes along them, v - p then q - v; 0 when q
 /// continues straight on, pi when the line folds back. Symmetric in p and q. A zero-length
 /// edge has no direction: it gets pi/2, the "relatively neutral" orthogonal case (8.4.1).
-/// support_angle_args gives the two arguments of its atan2_nonneg (geometry.h, angle_args),
+/// support_angle_args gives the two arguments (s, c) of its atan2_nonneg (geometry.h, angle_args),
 /// for set_geometry's batches; a zero-length edge gives (1, 0), whose angle is pi/2 exactly.
 inline AngleArgs support_angle_args(const Vec3& p, const Vec3& v, const Vec3& q) {
   const Vec3 in = v - p, out = q - v;
   if (in.squaredNorm() == 0 || out.squaredNorm() == 0) return {1.0, 0.0};
   return angle_args(in, out);
-}
-
-inline double support_angle(const Vec3& p, const Vec3& v, const Vec3& q) {
-  const AngleArgs a = support_angle_args(p, v, q);
-  return atan2_nonneg(a.s, a.c);
 }
 
 /// Label of the Threshold solver: 0 (ridge) when phi_e > phi_0 (thesis 8.3, first paragraph).

@@ -1,5 +1,5 @@
 #pragma once
-// Graph colouring for exact parallel sweeps (DESIGN.md erratum 7): sites whose updates
+// Graph colouring for exact parallel sweeps (docs/thesis-notes.md, erratum 7): sites whose updates
 // interact get different colours, so the sites of one colour can move at the same time and
 // the energy change is the sum of their local changes.
 

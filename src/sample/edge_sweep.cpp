@@ -16,7 +16,7 @@ using model::is_detected;
 namespace {
 
 // The corners of the support angle of neighbouring edges e and n (thesis 8.4, Fig. 8.4): their
-// shared vertex v, e's other end p and n's other end q; theta = support_angle(p, v, q).
+// shared vertex v, e's other end p and n's other end q; theta = atan2_nonneg of model::support_angle_args(p, v, q).
 struct PairCorners {
   int p, v, q;
 };
@@ -139,7 +139,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
         const PairCorners c = pair_corners(topo_, e, nb.indices[k]);
         args[j] = model::support_angle_args(V.row(c.p), V.row(c.v), V.row(c.q));
       }
-      for (int j = 0; j < size; ++j) theta[j] = atan2_nonneg(args[j].s, args[j].c);  // = support_angle
+      for (int j = 0; j < size; ++j) theta[j] = atan2_nonneg(args[j].s, args[j].c);  // theta, thesis 8.4
       for (int j = 0; j < size; ++j) {
         const auto [e, k] = moved_pairs_[begin + j];
         const int n = nb.indices[k];
@@ -334,15 +334,12 @@ SweepCounts EdgeSampler::metropolis_sweep(std::uint64_t sweep, double T) {
   });
 }
 
-SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next, double& max_change) {
+SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next) {
   SweepCounts c;
-  max_change = 0;
   const int n = field.topology().num_edges;
   for (int e = 0; e < n; ++e) next[e] = model::support_g(field.label_gap(e), gamma);  // thesis 8.6
   for (int e = 0; e < n; ++e) {
-    const double change = std::fabs(next[e] - field.eps[e]);
-    max_change = std::max(max_change, change);
-    if (change > 1e-9) ++c.changed;
+    if (std::fabs(next[e] - field.eps[e]) > 1e-9) ++c.changed;
     if (is_detected(next[e]) != is_detected(field.eps[e])) {
       ++c.flipped;
       c.detected_change += is_detected(next[e]) ? 1 : -1;

@@ -171,8 +171,7 @@ EdgeSweepStats EdgeProcess::sweep(std::uint64_t sweep_index, double T) {
     case EdgeSolver::Cutoff:
       break;  // a function of phi_e alone: init() already set it
     case EdgeSolver::Support: {
-      double max_change = 0;
-      c = sample::support_jacobi_sweep(s.field, s.options.gamma, s.next, max_change);
+      c = sample::support_jacobi_sweep(s.field, s.options.gamma, s.next);
       s.energy = s.field.full_energy();  // every label moved at once
       break;
     }
@@ -216,7 +215,6 @@ std::vector<double> EdgeProcess::dihedral_angles() const {
 
 EdgeEnergy EdgeProcess::energy() const { return state_->field.full_energy(); }
 int EdgeProcess::detected() const { return state_->detected; }
-const EdgeOptions& EdgeProcess::options() const { return state_->options; }
 
 EdgeLabels to_edge_labels(const Topology& topo, const std::vector<double>& labels) {
   EdgeLabels l;

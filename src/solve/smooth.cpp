@@ -53,7 +53,7 @@ double VertexProcess::checked_length(const Mesh& mesh, const Topology& topo, con
   return l;
 }
 
-// Work on the mesh translated to its centroid and scaled to l = 1 (DESIGN.md section 3):
+// Work on the mesh translated to its centroid and scaled to l = 1 (docs/thesis-notes.md, conventions):
 // alpha, steps and temperatures then mean the same on every mesh, and coordinates far
 // from the origin keep their precision.
 VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const SmoothOptions& o)
