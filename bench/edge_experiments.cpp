@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/io.h"
 #include "mrfmesh/noise.h"
@@ -20,7 +21,6 @@
 #include "mrfmesh/shapes.h"
 
 using namespace mrfmesh;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 

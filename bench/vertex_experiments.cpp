@@ -17,7 +17,6 @@
 #include "mrfmesh/smooth.h"
 
 using namespace mrfmesh;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 

@@ -14,7 +14,6 @@
 #include "mrfmesh/shapes.h"
 
 using namespace mrfmesh;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 struct Outcome {

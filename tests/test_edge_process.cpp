@@ -7,6 +7,7 @@
 #include <set>
 
 #include "model/edge_potentials.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/ridge_metrics.h"
@@ -17,7 +18,6 @@
 #include "sample/random.h"
 
 using namespace mrfmesh;
-constexpr double kDeg = std::numbers::pi / 180;
 
 namespace {
 

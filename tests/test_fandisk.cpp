@@ -18,7 +18,6 @@
 using namespace mrfmesh;
 
 namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180;
 
 struct Fandisk {
   Mesh clean, noisy;

@@ -13,7 +13,6 @@
 using namespace mrfmesh;
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180;
 
 // Dihedral angle (degrees) of each edge, and whether it is a designed ridge (its line or -1).
 struct EdgeAngles {

@@ -8,12 +8,16 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh {
+
+/// Radians per degree: options and messages are in degrees, the code works in radians.
+inline constexpr double kDeg = std::numbers::pi / 180.0;
 
 /// Unnormalised normal (v1-v0) x (v2-v0) of a triangle: twice its area times its unit normal.
 inline Vec3 triangle_area_normal(const Vec3& a, const Vec3& b, const Vec3& c) {

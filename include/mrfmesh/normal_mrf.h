@@ -19,6 +19,7 @@
 #include <optional>
 #include <vector>
 
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
 
@@ -35,7 +36,7 @@ struct NormalMrfOptions {
   double alpha = 0.0;           ///< weight of the likelihood alpha |v0 - v|^2 (6.5) in the vertex fit
   double s = 4;                 ///< steepness of the cut-off h(phi) = 1/(1+(phi/phi_0)^s) (8.3)
   double threshold_factor = 2.5;  ///< phi_0 = max(min_phi0, factor * median dihedral angle)
-  double min_phi0 = 8.0 * 3.14159265358979323846 / 180.0;  ///< radians: floor of phi_0 (docs/defaults.md; 7 invents ridges on the sigma 0.3 sphere)
+  double min_phi0 = 8.0 * kDeg;  ///< radians: floor of phi_0 (docs/defaults.md; 7 invents ridges on the sigma 0.3 sphere)
   /// Adaptive labels read each edge's angle averaged along its feature line: with the edges
   /// that continue it straight on at either end (thesis 8.4: ridges are continuous lines).
   /// Noise is independent from edge to edge, a ridge is not, so the average keeps ridges and

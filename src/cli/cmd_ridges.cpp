@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/ridge_metrics.h"
@@ -16,7 +17,6 @@
 namespace mrfmesh::cli {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 bool ends_with_csv(std::string path) {
   std::transform(path.begin(), path.end(), path.begin(), [](unsigned char c) { return std::tolower(c); });

@@ -18,6 +18,7 @@
 
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
@@ -30,7 +31,6 @@
 namespace mrfmesh::cli {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Opts {
   std::string input, output, trace, labels, ridges, encoding;

@@ -1,4 +1,5 @@
 // Synthetic models of the thesis with known ridges (Figs. 7.1, 7.13, 9.3, 11.8).
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/shapes.h"
 
 #include <cmath>
@@ -10,7 +11,6 @@
 namespace mrfmesh {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 void add_ridge_edge(Shape& s, int a, int b, int line) {
   s.ridge_edges.push_back({std::min(a, b), std::max(a, b)});

@@ -13,13 +13,12 @@
 #include "mrfmesh/geometry.h"
 #include "sample/threads.h"
 #include "solve/vertex_process.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw UsageError(what);
-}
+using solve::require;
 
 }  // namespace
 
@@ -36,8 +35,7 @@ SmoothOptions CoupledOptions::default_vertex() {
 }
 
 double auto_alpha(const Mesh& mesh, const Topology& topo, const PriorParams& prior) {
-  const double l = mean_edge_length(topo, mesh.V);
-  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const double l = solve::unit_length(topo, mesh.V);
   const Positions W0 = (mesh.V.rowwise() - mesh.V.colwise().mean()) / l;
   const EnergyTerms e = vertex_energy(topo, mesh.F, W0, W0, prior, 0.0, {});
   int interior = 0;

@@ -11,6 +11,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
 #include "sample/threads.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
@@ -41,8 +42,7 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   for (int v : o.pinned)
     if (v < 0 || v >= mesh.num_vertices()) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
   const int threads = sample::resolve_threads(o.threads);
-  const double l = mean_edge_length(t, mesh.V);
-  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const double l = solve::unit_length(t, mesh.V);
 
   DenoiseResult r;
   r.noise = estimate_noise(mesh, t, threads);

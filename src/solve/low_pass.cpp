@@ -11,13 +11,12 @@
 #include "mrfmesh/noise_estimate.h"
 #include "model/discrepancy.h"
 #include "sample/threads.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw UsageError(what);
-}
+using solve::require;
 
 // Shortest edge length the inverse-distance weights divide by (mesh scaled to l = 1): a
 // zero-length edge then ties its two vertices together instead of dividing by zero.
@@ -101,8 +100,7 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
   for (int v : o.pinned)
     require(v >= 0 && v < mesh.num_vertices(), "pinned vertex " + std::to_string(v) + " does not exist");
   const int threads = sample::resolve_threads(o.threads);
-  const double l = mean_edge_length(t, mesh.V);
-  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const double l = solve::unit_length(t, mesh.V);
 
   LowPassResult r;
   r.V = mesh.V;  // bit for bit the input when no iterate is taken

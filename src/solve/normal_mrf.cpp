@@ -15,13 +15,12 @@
 #include "sample/threads.h"
 #include "solve/normal_field.h"
 #include "solve/vertex_fit.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw UsageError(what);
-}
+using solve::require;
 
 void validate(const NormalMrfOptions& o, int num_vertices) {
   require(o.rounds >= 1 && o.label_updates >= 1 && o.normal_iterations >= 1 && o.vertex_iterations >= 1,
@@ -53,8 +52,7 @@ using vertex_fit::untangle_folds;
 NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
   validate(o, mesh.num_vertices());
   const int threads = sample::resolve_threads(o.threads);
-  const double l = mean_edge_length(t, mesh.V);
-  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const double l = solve::unit_length(t, mesh.V);
   std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
   for (int v : o.pinned) movable[v] = 0;
 

@@ -9,13 +9,12 @@
 #include "mrfmesh/errors.h"
 #include "sample/edge_coloring.h"
 #include "sample/edge_sweep.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw UsageError(what);
-}
+using solve::require;
 
 bool finite(double x) { return std::isfinite(x); }
 

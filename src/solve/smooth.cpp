@@ -9,13 +9,12 @@
 #include "sample/threads.h"
 #include "sample/vertex_sweep.h"
 #include "solve/vertex_process.h"
+#include "solve/checks.h"
 
 namespace mrfmesh {
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw UsageError(what);
-}
+using solve::require;
 
 bool finite(double x) { return std::isfinite(x); }
 
@@ -48,8 +47,7 @@ namespace solve {
 
 double VertexProcess::checked_length(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
   validate_options(o, mesh.num_vertices(), topo.num_edges);
-  const double l = mrfmesh::mean_edge_length(topo, mesh.V);
-  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const double l = solve::unit_length(topo, mesh.V);
   return l;
 }
 
