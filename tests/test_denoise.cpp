@@ -139,9 +139,9 @@ TEST(NoiseEstimate, MeasuresTheNoise) {
 
 // SURE stops the low-pass at a finite number of iterations on noise; its risk estimate is
 // close to the true squared error along the normals (Stein: unbiased for a linear filter);
-// the bank keeps the filter of lowest risk; the move bound holds; with a zero bound, or
+// the bank keeps the filter of lowest risk; pinned vertices stay; with no iteration, or
 // with no noise, the input comes back bit for bit.
-TEST(LowPass, SureTracksTheErrorAndBoundHolds) {
+TEST(LowPass, SureTracksTheErrorAndPinsHold) {
   const Shape sphere = make_sphere(4);
   Mesh noisy = sphere.mesh;
   noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 9);
@@ -169,12 +169,17 @@ TEST(LowPass, SureTracksTheErrorAndBoundHolds) {
   EXPECT_LE(bank.risk, free_run.risk);
   EXPECT_LT(*compare_meshes(sphere.mesh, Mesh{bank.V, noisy.F}).normal_error_deg,
             *compare_meshes(sphere.mesh, noisy).normal_error_deg);
+  // Pinned vertices stay (the bank runs in another vertex order: they must map back), the
+  // rest comes back in the caller's order: the result is closer to the clean sphere vertex
+  // by vertex than the input.
   LowPassOptions o;
-  o.max_normal_move = 0.05;
-  const LowPassResult bounded = low_pass(noisy, t, o);
-  EXPECT_GT(bounded.sigma, 0.1);  // estimated
-  EXPECT_LE(bounded.normal_move, 0.05);
-  o.max_normal_move = 0;
+  o.pinned = {0, 17, 400};
+  const LowPassResult pinned = low_pass(noisy, t, o);
+  EXPECT_GT(pinned.sigma, 0.1);  // estimated
+  EXPECT_GT(pinned.normal_move, 0);
+  for (int v : o.pinned) EXPECT_TRUE(pinned.V.row(v) == noisy.V.row(v)) << v;
+  EXPECT_LT((pinned.V - sphere.mesh.V).rowwise().norm().mean(), 0.8 * (noisy.V - sphere.mesh.V).rowwise().norm().mean());
+  o.max_iterations = 0;
   EXPECT_TRUE(low_pass(noisy, t, o).V == noisy.V);
   const Shape cube = make_cube(6);  // clean and piecewise flat: no noise measured
   EXPECT_TRUE(low_pass(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices()), {}).V == cube.mesh.V);

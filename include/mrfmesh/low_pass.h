@@ -6,7 +6,8 @@
 //   R(k) = |N^T (X_k - X_0)|^2 - n sigma^2 + 2 sigma^2 tr(N^T S_k N),
 // S_k the filter after k iterations, N the unit vertex normals, sigma the noise. R(k)
 // estimates the squared error of the surface along its normals without knowing the clean
-// surface; tr is estimated with one Rademacher probe along the normals (Hutchinson).
+// surface; tr S_k (the normals drop out of the trace: S_k acts on each coordinate alike) is
+// estimated with three Rademacher probes (Hutchinson).
 //
 // The bank of filters: two Laplacians times three pass bands. The uniform umbrella
 // (Taubin's) suits regular meshes; the scale-dependent umbrella (neighbours weighted by
@@ -41,9 +42,6 @@ struct LowPassOptions {
   std::vector<UmbrellaWeights> weightings{UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance};
   int max_iterations = 300;  ///< lambda|mu pairs at most
   int patience = 5;          ///< a filter stops after this many iterations without a lower risk
-  /// Stop before the RMS move along the normals (model/discrepancy.h) exceeds this, in mean
-  /// edge lengths: the estimated noise in the default. Infinity: the risk alone decides.
-  double max_normal_move = std::numeric_limits<double>::infinity();
   std::vector<int> pinned;  ///< vertices that never move
   int threads = 0;          ///< 0 = all cores; the result does not depend on it
 };
@@ -55,8 +53,7 @@ struct LowPassResult {
   double sigma = 0;         ///< the noise used, mean edge lengths
   double pass_band = 0;     ///< the pass band of the kept filter
   UmbrellaWeights weights = UmbrellaWeights::Uniform;  ///< the weighting of the kept filter
-  double normal_move = 0;   ///< its RMS move along the normals, in mean edge lengths
-  bool capped = false;      ///< the move bound stopped the kept filter's iterations
+  double normal_move = 0;   ///< its RMS move along its own normals (model/discrepancy.h), mean edge lengths
 };
 
 /// \brief Taubin low-pass with the filter and its iterations chosen by SURE (above).

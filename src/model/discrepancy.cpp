@@ -8,7 +8,7 @@
 
 namespace mrfmesh::model {
 
-double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads,
+double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, const Positions& X0, int threads,
                            Positions& face_scratch) {
   if (t.num_vertices == 0) return 0;
   // The area normal of each face once (each was computed three times, once per corner).

@@ -14,7 +14,10 @@ namespace mrfmesh::model {
 /// F: the faces t was built from. Summed in vertex order: the same for any thread count.
 /// `face_scratch` (#F by 3, resized) holds the area normals of the faces: the normal field
 /// passes its sweep scratch, which is free at the end of a round, so no memory is added.
-double normal_residual_rms(const Topology& t, const Triangles& F, const Positions& X, const Positions& X0, int threads,
+/// X may be a view of the first three columns of a wider row-major array (the low-pass keeps
+/// positions and probe side by side).
+using PositionsView = Eigen::Ref<const Positions, 0, Eigen::OuterStride<>>;
+double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, const Positions& X0, int threads,
                            Positions& face_scratch);
 
 }  // namespace mrfmesh::model

@@ -42,7 +42,7 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   for (int v : o.pinned)
     if (v < 0 || v >= mesh.num_vertices()) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
   const int threads = sample::resolve_threads(o.threads);
-  const double l = solve::unit_length(t, mesh.V);
+  solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
 
   DenoiseResult r;
   r.noise = estimate_noise(mesh, t, threads);

@@ -8,6 +8,7 @@
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
+#include "mesh/reorder.h"
 #include "mrfmesh/noise_estimate.h"
 #include "model/discrepancy.h"
 #include "sample/threads.h"
@@ -42,40 +43,40 @@ std::vector<double> umbrella_weights(const Csr& neighbours, const Positions& X0,
   return w;
 }
 
-// One step Y <- Y + c (L Y) of the umbrella Laplacian on both arrays of `in` (the positions
-// and the probe: the same linear filter), Jacobi: every vertex reads the previous values
-// only. One pass over the neighbour lists for both.
+// The positions (columns 0-2) and the probe's image (columns 3-5) side by side: the filter
+// is linear and the same for both, and one row holds everything a neighbour contributes, so
+// each neighbour costs one memory access instead of two (the step is memory-bound).
+using Pair = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// One step Y <- Y + c (L Y) of the umbrella Laplacian on both halves of Y. Jacobi: every
+// vertex reads the previous values only.
 void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const std::vector<std::uint8_t>& movable,
-                   double c, int threads, const Positions& X, const Positions& B, Positions& X_out, Positions& B_out) {
-  X_out.resize(X.rows(), 3);
-  B_out.resize(B.rows(), 3);
+                   double c, int threads, const Pair& Y, Pair& out) {
+  out.resize(Y.rows(), 6);
   const int n = neighbours.rows();
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int v = 0; v < n; ++v) {
     const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
     if (!movable[v] || begin == end) {
-      X_out.row(v) = X.row(v);
-      B_out.row(v) = B.row(v);
+      out.row(v) = Y.row(v);
       continue;
     }
-    Vec3 mx = Vec3::Zero(), mb = Vec3::Zero();
+    Vec6 mean = Vec6::Zero();
     double sum = 0;
     for (int j = begin; j < end; ++j) {
-      const int u = neighbours.indices[j];
-      mx += w[j] * Vec3(X.row(u));
-      mb += w[j] * Vec3(B.row(u));
+      mean += w[j] * Y.row(neighbours.indices[j]).transpose();
       sum += w[j];
     }
-    X_out.row(v) = (Vec3(X.row(v)) + c * (mx / sum - Vec3(X.row(v)))).transpose();
-    B_out.row(v) = (Vec3(B.row(v)) + c * (mb / sum - Vec3(B.row(v)))).transpose();
+    out.row(v) = Y.row(v) + c * (mean.transpose() / sum - Y.row(v));
   }
 }
 
-// One filter of the bank: its iterate, its probe image and the best iterate so far.
+// One filter of the bank: its iterate and the best iterate so far.
 struct Chain {
   const std::vector<double>* weights = nullptr;
   double mu = 0;
-  Positions X, Sb;
+  Pair Y;
   LowPassResult best;
   double best_risk = std::numeric_limits<double>::infinity();
   int since_best = 0;
@@ -88,14 +89,14 @@ const char* weights_name(UmbrellaWeights weights) {
   return weights == UmbrellaWeights::Uniform ? "uniform" : "inverse-distance";
 }
 
-LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
+// The filter bank on a mesh whose vertices are in a cache-friendly order (low_pass below).
+static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
   require(std::isfinite(o.sigma) && o.sigma >= 0, "the low-pass noise sigma must be >= 0 (0 = estimated)");
   require(std::isfinite(o.lambda) && o.lambda > 0 && o.lambda < 1, "the low-pass lambda must be in (0, 1)");
   require(!o.pass_bands.empty() && !o.weightings.empty(), "give at least one pass band and one weighting");
   for (double band : o.pass_bands)
     require(std::isfinite(band) && band > 0 && band < 1 / o.lambda, "the pass band must be in (0, 1/lambda)");
   require(o.max_iterations >= 0 && o.patience >= 1, "iteration counts must be >= 0 (patience >= 1)");
-  require(!std::isnan(o.max_normal_move) && o.max_normal_move >= 0, "the move bound must be >= 0");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     require(v >= 0 && v < mesh.num_vertices(), "pinned vertex " + std::to_string(v) + " does not exist");
@@ -114,11 +115,17 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
   for (std::uint8_t m : movable) free_vertices += m;
   if (free_vertices == 0) return r;
 
-  const Positions X0 = mesh.V / l;  // on the mesh scaled to l = 1: the risk and the bound are scale-free
-  // The probe: a random sign along each vertex normal, so that b . S_k b estimates the trace
-  // of the filter restricted to the normals (the directions the risk measures).
-  Positions probe = vertex_normals(X0, mesh.F);
-  for (Eigen::Index v = 0; v < X0.rows(); ++v) probe.row(v) *= movable[v] ? rademacher(static_cast<std::uint64_t>(v)) : 0.0;
+  const Positions X0 = mesh.V / l;  // on the mesh scaled to l = 1: the risk is scale-free
+  // The trace. The filter acts on each coordinate alike, S_k = s_k(W) (x) I_3, so for unit
+  // normals tr(N^T S_k N) = sum_v n_v^T s_k(W)_vv n_v = tr s_k(W): the normals drop out, and
+  // the three columns carry three independent Rademacher probes of the scalar filter (their
+  // mean has a third of the variance of one probe, at no extra cost).
+  Pair start(X0.rows(), 6);
+  for (Eigen::Index v = 0; v < X0.rows(); ++v) {
+    start.block<1, 3>(v, 0) = X0.row(v);
+    for (int k = 0; k < 3; ++k)
+      start(v, 3 + k) = movable[v] ? rademacher(3 * static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(k)) : 0.0;
+  }
 
   // The neighbours of each vertex, in vertex_edges order (the same sums as through the edges).
   const Csr neighbours = build_csr(t.num_vertices, [&t](auto&& emit) {
@@ -134,41 +141,35 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
       Chain& ch = chains.emplace_back();
       ch.weights = &weights[i];
       ch.mu = 1.0 / (band - 1.0 / o.lambda);  // negative: the inflating step
-      ch.X = X0;
-      ch.Sb = probe;
+      ch.Y = start;
       ch.best.pass_band = band;
       ch.best.weights = o.weightings[i];
     }
-  std::vector<double> trace_terms(X0.rows());
-  Positions tmp_x, tmp_b;  // the step's output, swapped in: one pair for the whole bank
-  Positions face_normals;  // scratch of the move bound
+  Pair scratch;            // the step's output, swapped in: one for the whole bank
+  Positions face_normals;  // scratch of the normal move
   for (int it = 1; it <= o.max_iterations; ++it) {
     bool active = false;
     for (Chain& ch : chains) {
       if (ch.done) continue;
       active = true;
       for (double c : {o.lambda, ch.mu}) {
-        umbrella_step(neighbours, *ch.weights, movable, c, threads, ch.X, ch.Sb, tmp_x, tmp_b);
-        ch.X.swap(tmp_x);
-        ch.Sb.swap(tmp_b);
+        umbrella_step(neighbours, *ch.weights, movable, c, threads, ch.Y, scratch);
+        ch.Y.swap(scratch);
       }
-      const double move = model::normal_residual_rms(t, mesh.F, ch.X, X0, threads, face_normals);
-      if (move > o.max_normal_move) {
-        ch.best.capped = true;
-        ch.done = true;
-        continue;
-      }
-#pragma omp parallel for schedule(static) num_threads(threads)
-      for (Eigen::Index v = 0; v < X0.rows(); ++v) trace_terms[v] = probe.row(v).dot(ch.Sb.row(v));
-      double trace = 0;  // in vertex order: the same for any thread count
-      for (double x : trace_terms) trace += x;
-      // R(k) / n; pinned vertices neither move nor carry probe, so n counts the free ones.
+      // R(k) / n: the move along the iterate's own normals (model/discrepancy.h; the input's
+      // noisy normals made SURE stop far too early on bunny 0.3: 17.95 deg against 3.22) and
+      // the probe's trace in vertex order (the same for any thread count). Pinned vertices
+      // neither move nor carry probe, so n counts the free ones.
+      const double move = model::normal_residual_rms(t, mesh.F, ch.Y.leftCols<3>(), X0, threads, face_normals);
       const double rss = move * move * static_cast<double>(X0.rows());
+      double trace = 0;
+      for (Eigen::Index v = 0; v < X0.rows(); ++v) trace += start.block<1, 3>(v, 3).dot(ch.Y.block<1, 3>(v, 3));
+      trace /= 3;
       const double risk = (rss + 2 * s2 * trace) / free_vertices - s2;
       if (risk < ch.best_risk) {
         ch.best_risk = risk;
         ch.since_best = 0;
-        ch.best.V = ch.X;
+        ch.best.V = ch.Y.leftCols<3>();
         ch.best.iterations = it;
         ch.best.risk = risk;
         ch.best.normal_move = move;
@@ -182,14 +183,41 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
   Chain* kept = nullptr;
   for (Chain& ch : chains)
     if (ch.best.iterations > 0 && (!kept || ch.best.risk < kept->best.risk)) kept = &ch;
-  if (!kept) {
-    for (const Chain& ch : chains) r.capped = r.capped || ch.best.capped;
-    return r;
-  }
+  if (!kept) return r;
   const double sigma = r.sigma;
   r = std::move(kept->best);
   r.sigma = sigma;
   r.V *= l;
+  return r;
+}
+
+// The steps gather every neighbour's row; in file order those are scattered over the whole
+// array (mesh/reorder.h), so the bank runs on the mesh in breadth-first order and the result
+// is put back in the caller's order. The noise is measured on the caller's mesh.
+LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
+  const std::vector<int> order = reorder::breadth_first_order(t);
+  const std::vector<int> rank = reorder::inverse(order);
+  const Mesh m = reorder::permuted(mesh, order);
+  const Topology mt = build_topology(m.F, m.num_vertices());
+  LowPassOptions po = o;
+  for (int& v : po.pinned) v = v >= 0 && v < mesh.num_vertices() ? rank[v] : v;  // bad ones fail validation
+  if (o.sigma == 0) {  // measured here, on the caller's mesh; nothing measurable: unchanged
+    po.sigma = estimate_noise(mesh, t, o.threads).sigma;
+    if (!(po.sigma > 0)) {
+      LowPassResult r;
+      r.V = mesh.V;
+      return r;
+    }
+  }
+  LowPassResult r = low_pass_in_order(m, mt, po);
+  if (r.iterations == 0) {
+    r.V = mesh.V;  // bit for bit the input
+    return r;
+  }
+  Positions V(r.V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(order[i]) = r.V.row(i);
+  for (int v : o.pinned) V.row(v) = mesh.V.row(v);  // exactly: the scaling to l = 1 and back rounds
+  r.V = std::move(V);
   return r;
 }
 
