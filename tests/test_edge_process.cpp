@@ -16,6 +16,7 @@
 #include "sample/edge_coloring.h"
 #include "sample/edge_sweep.h"
 #include "sample/random.h"
+#include "sample/metropolis.h"
 
 using namespace mrfmesh;
 
@@ -108,8 +109,8 @@ TEST(EdgePotentials, CutoffFunctions) {
   EXPECT_NEAR((model::support_g(d, 2) - model::support_g(-d, 2)) / (2 * d), 2 / std::numbers::pi, 1e-6);
   EXPECT_GT(model::support_g(100, 2), 0.99);
   EXPECT_LT(model::support_g(-100, 2), 0.01);
-  EXPECT_NEAR(model::gibbs_p0(0, 0.1), 0.5, 1e-15);
-  EXPECT_EQ(model::gibbs_p0(1e6, 1e-3), 0.0);
+  EXPECT_NEAR(sample::gibbs_p0(0, 0.1), 0.5, 1e-15);
+  EXPECT_EQ(sample::gibbs_p0(1e6, 1e-3), 0.0);
   for (double x : {-3.7, -1.0, -0.2, 0.0, 0.3, 1.0, 1.4, 2.5, 7.9}) {
     const double r = model::reflect_unit(x);
     EXPECT_GE(r, 0.0);

@@ -93,13 +93,6 @@ inline double threshold_label(double phi, double phi0) { return phi > phi0 ? 0.0
 /// Whether a label counts as a detected ridge edge (thesis 9: label < 0.5).
 inline bool is_detected(double eps) { return eps < 0.5; }
 
-/// Gibbs probability of label 0 from dU = U(0) - U(1) (thesis 8.5.1 with erratum 2:
-/// P(0) / (P(0) + P(1)) = 1 / (1 + exp(dU / T))). T > 0.
-inline double gibbs_p0(double dU, double T) {
-  const double x = dU / T;
-  return x > 700 ? 0.0 : 1.0 / (1.0 + std::exp(x));  // exp overflows past ~709
-}
-
 /// Reflects x into [0, 1] (period 2 triangle wave): a Gaussian step followed by reflection is
 /// a symmetric proposal on [0, 1], so plain Metropolis acceptance stays exact.
 inline double reflect_unit(double x) {

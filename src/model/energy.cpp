@@ -1,4 +1,5 @@
 // Full posterior energy U_POST = U_L + U_V (thesis 6.6), evaluated from scratch.
+#include "model/likelihood.h"
 #include "model/smoothness.h"
 #include "mrfmesh/smooth.h"
 

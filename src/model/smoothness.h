@@ -32,7 +32,4 @@ inline double edge_potential(const PriorParams& p, const Vec3& n1, const Vec3& n
 /// Whether the prior reads the edge length (then incident edges change with their lengths).
 inline bool uses_length(Prior prior) { return prior == Prior::Curvature || prior == Prior::Thresholded; }
 
-/// Likelihood potential of one vertex, alpha |v0 - v|^2 (thesis 6.5).
-inline double likelihood(double alpha, const Vec3& v0, const Vec3& v) { return alpha * (v0 - v).squaredNorm(); }
-
 }  // namespace mrfmesh::model

@@ -306,7 +306,7 @@ SweepCounts EdgeSampler::gibbs_sweep(std::uint64_t sweep, double T) {
     const EdgeEnergy gap = field_.local_delta(e, 1.0, 0.0);  // U(0) - U(1)
     const double dU = gap.total();
     if (T > 0)
-      to = accept_rng_.uniforms(sweep, static_cast<std::uint64_t>(e))[0] < model::gibbs_p0(dU, T) ? 0.0 : 1.0;
+      to = accept_rng_.uniforms(sweep, static_cast<std::uint64_t>(e))[0] < sample::gibbs_p0(dU, T) ? 0.0 : 1.0;
     else if (dU != 0)
       to = dU < 0 ? 0.0 : 1.0;
     if (to == eps[e]) return false;

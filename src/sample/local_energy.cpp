@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "model/likelihood.h"
 #include "model/smoothness.h"
 
 namespace mrfmesh::sample {

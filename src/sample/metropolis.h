@@ -1,5 +1,6 @@
 #pragma once
-// The Metropolis criterion (thesis 4.1): accept a change dU with probability min(1, exp(-dU/T)).
+// The two acceptance rules of the samplers: the Metropolis criterion (thesis 4.1), accept a
+// change dU with probability min(1, exp(-dU/T)), and the Gibbs probability of a binary label.
 #include <cmath>
 
 namespace mrfmesh::sample {
@@ -18,6 +19,13 @@ inline bool metropolis_accept(double dU, double T, double u) {
   const double x = dU / T;
   if (u * (1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6)))) >= 1.0 + 1e-12) return false;
   return u < std::exp(-x);
+}
+
+/// Gibbs probability of label 0 from dU = U(0) - U(1) (thesis 8.5.1, docs/thesis-notes.md erratum 2:
+/// P(0) / (P(0) + P(1)) = 1 / (1 + exp(dU / T))). T > 0.
+inline double gibbs_p0(double dU, double T) {
+  const double x = dU / T;
+  return x > 700 ? 0.0 : 1.0 / (1.0 + std::exp(x));  // exp overflows past ~709
 }
 
 }  // namespace mrfmesh::sample

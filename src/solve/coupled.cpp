@@ -14,6 +14,7 @@
 #include "sample/threads.h"
 #include "solve/vertex_process.h"
 #include "solve/checks.h"
+#include "sample/annealing.h"
 
 namespace mrfmesh {
 namespace {
@@ -109,8 +110,9 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
   r.t0 = vp.initial_temperature();
   record(0, 0, 0, r.t0, 0.0, false);
 
-  double T_V = r.t0, T_E = o.edge.temperature;
+  sample::GeometricSchedule vertex_schedule(r.t0, vo.k), edge_schedule(o.edge.temperature, o.edge.k);
   for (int i = 1; i <= n; ++i) {
+    const double T_V = vertex_schedule.temperature();
     if (i == edges_from && !labeled && i <= edges_to) start_edges();
     const int updated = vp.sweep(i, T_V);
     int changed = 0;
@@ -123,20 +125,20 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
         ee = ep.init(vp.scaled()).energy;
         for (std::size_t e = 0; e < before.size(); ++e) changed += std::abs(before[e] - ep.labels()[e]) > 1e-9;
       } else {
-        const EdgeSweepStats st = ep.sweep(vp.scaled(), i, T_E);
+        const EdgeSweepStats st = ep.sweep(vp.scaled(), i, edge_schedule.temperature());
         changed = st.changed;
         ee = st.energy;
       }
       vp.set_weights(ep.labels());
-      t_e = T_E;
-      T_E *= o.edge.k;
+      t_e = edge_schedule.temperature();
+      edge_schedule.cool();  // the edge temperature falls only with edge sweeps
     } else if (labeled) {
       // Edges off: labels frozen, but the edge energy is reported for the new geometry.
       ep.set_geometry(vp.scaled());
       ee = ep.energy();
     }
     record(i, updated, changed, T_V, t_e, edge_sweep);
-    T_V *= vo.k;
+    vertex_schedule.cool();
     if (i > o.vertex_only_sweeps && vp.fraction(updated) < vo.stop_fraction && changed == 0) {
       r.stopped_early = i < n;
       break;

@@ -10,6 +10,7 @@
 #include "sample/edge_coloring.h"
 #include "sample/edge_sweep.h"
 #include "solve/checks.h"
+#include "sample/annealing.h"
 
 namespace mrfmesh {
 namespace {
@@ -246,8 +247,9 @@ RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOpti
       for (size_t e = 0; e < a.size(); ++e) d += std::abs(a[e] - b[e]);
       return d;
     };
-    double T = o.temperature;
+    sample::GeometricSchedule schedule(o.temperature, o.k);
     for (int i = 1; i <= o.iterations; ++i) {
+      const double T = schedule.temperature();
       if (solver == EdgeSolver::Support) {
         two_ago.swap(one_ago);
         one_ago = process.labels();
@@ -264,7 +266,7 @@ RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOpti
         r.converged = true;
         break;
       }
-      T *= o.k;
+      schedule.cool();
     }
   }
   r.labels = to_edge_labels(topo, process.labels());

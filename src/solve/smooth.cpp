@@ -10,6 +10,7 @@
 #include "sample/vertex_sweep.h"
 #include "solve/vertex_process.h"
 #include "solve/checks.h"
+#include "sample/annealing.h"
 
 namespace mrfmesh {
 namespace {
@@ -83,7 +84,7 @@ VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const Smoot
 double VertexProcess::initial_temperature() {
   // Thesis 6.7.2: T0 such that the worst move of a dummy sweep (sweep index 0) is accepted
   // with probability p0.
-  return o_.t0 ? *o_.t0 : -sampler_.max_dummy_increase(0) / std::log(o_.p0);
+  return o_.t0 ? *o_.t0 : sample::initial_temperature(sampler_.max_dummy_increase(0), o_.p0);
 }
 
 int VertexProcess::sweep(std::uint64_t i, double T) {
@@ -97,13 +98,14 @@ SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions&
   SmoothResult r;
   r.t0 = vp.initial_temperature();
   r.trace.push_back({0, r.t0, vp.energy(), 0, 0.0});
-  double T = r.t0;
+  sample::GeometricSchedule schedule(r.t0, o.k);
   for (int i = 1; i <= o.iterations; ++i) {
+    const double T = schedule.temperature();
     const int accepted = vp.sweep(i, T);
     const double fraction = vp.fraction(accepted);
     r.trace.push_back({i, T, vp.energy(), accepted, fraction});
     if (o.on_sweep) o.on_sweep(r.trace.back());
-    T *= o.k;
+    schedule.cool();
     if (fraction < o.stop_fraction) {
       r.stopped_early = i < o.iterations;
       break;
