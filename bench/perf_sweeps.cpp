@@ -102,6 +102,7 @@ void edge_table(const char* name, const Mesh& mesh, const Topology& topo, int th
   for (const char* method : {"linear", "linear-binary"}) {
     EdgeOptions eo;
     eo.formulation = parse_edge_method(method);
+    eo.threads = threads;
     EdgeProcess ep(topo, eo);
     const double l = mean_edge_length(topo, mesh.V);
     const Positions W = mesh.V / l;
@@ -122,13 +123,6 @@ void edge_table(const char* name, const Mesh& mesh, const Topology& topo, int th
                 threads, ts[1] * 1e3, topo.num_edges / ts[1] / 1e6, tg[1] * 1e3, topo.num_edges / tg[1] / 1e6);
   }
 }
-
-#ifdef _OPENMP
-#include <omp.h>
-void set_edge_threads(int n) { omp_set_num_threads(n); }
-#else
-void set_edge_threads(int) {}
-#endif
 
 double time_coupled(const Mesh& mesh, const Topology& topo, int threads, int reps = 5) {
   CoupledOptions c;
@@ -232,7 +226,6 @@ void vertex_table(const Mesh& fandisk, const Topology& ftopo, int sweeps) {
 void end_to_end_table(const Mesh& fandisk, const Topology& ftopo, int reps) {
   std::printf("## fandisk end to end (library calls, median of %d)\n\n| run | threads | seconds |\n|---|---|---|\n", reps);
   for (int th : {1, 2}) {
-    set_edge_threads(th);
     std::printf("| 100 coupled sweeps (--edges linear) | %d | %.4f |\n", th, time_coupled(fandisk, ftopo, th, reps));
   }
   for (int th : {1, 2})
@@ -256,7 +249,6 @@ int main(int argc, char** argv) {
     const Mesh fandisk = noisy(read_mesh(argv[2]));
     const Topology ftopo = build_topology(fandisk.F, fandisk.num_vertices());
     const int th = argc > 3 ? std::atoi(argv[3]) : 1;
-    set_edge_threads(th);
     return coupled_once(fandisk, ftopo, th);
   }
   if (mode == "--vertex" || mode == "--coupled") {
@@ -303,7 +295,6 @@ int main(int argc, char** argv) {
   std::printf("| mesh | edges | method | threads | ms/sweep | M edges/s | ms/geometry | M edges/s |\n"
               "|---|---|---|---|---|---|---|---|\n");
   for (int th : {1, 2}) {
-    set_edge_threads(th);
     edge_table("fandisk", fandisk, ftopo, th, sweeps * 5);
     for (auto& [name, mesh] : meshes) {
       if (mesh.num_vertices() < 50000) continue;
@@ -311,7 +302,6 @@ int main(int argc, char** argv) {
       edge_table(name.c_str(), mesh, topo, th, std::max(2, sweeps / 4));
     }
   }
-  set_edge_threads(2);
 
   std::printf("\n");
   end_to_end_table(fandisk, ftopo, 5);

@@ -128,7 +128,7 @@ TEST(EdgePotentials, CutoffFunctions) {
 TEST(EdgeGeometry, SupportAnglesOnTheCube) {
   const Shape cube = make_cube(4);
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
-  sample::EdgeField field(t, sample::EdgeModel::from(EdgeOptions{}));
+  sample::EdgeField field(t, sample::EdgeModel::from(EdgeOptions{}), 1);
   field.set_geometry(cube.mesh.V);
   const Csr& nb = field.neighbors();
   const auto& theta = field.theta();
@@ -245,7 +245,7 @@ TEST(EdgeEnergy, LocalChangeEqualsFullEnergyDifference) {
     if (!stochastic(name)) continue;
     EdgeOptions o = with(name, 70, 0);
     o.beta = 0.7;
-    sample::EdgeField field(t, sample::EdgeModel::from(o));
+    sample::EdgeField field(t, sample::EdgeModel::from(o), 1);
     field.set_geometry(m.V);
     const bool binary = o.formulation.labels == LabelKind::Binary;
     for (int e = 0; e < t.num_edges; ++e) {

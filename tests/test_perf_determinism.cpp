@@ -82,7 +82,7 @@ TEST(PerfDeterminism, EdgeSweepsOneAndTwoThreadsGiveIdenticalResults) {
     std::vector<double> labels[2];
     double energy[2] = {0, 0};
     for (int t : {1, 2}) {
-      const sample::ScopedThreads threads(t);
+      o.threads = t;
       EdgeProcess ep(topo, o);
       ep.init(s.mesh.V);
       EdgeSweepStats last{};

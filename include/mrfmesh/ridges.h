@@ -88,6 +88,7 @@ struct EdgeOptions {
   int iterations = 10;        ///< sweeps after the initial labeling, >= 0 (Fig. 9.2: 10)
   std::uint64_t seed = 1;
   double step = 0.25;         ///< continuous labels: Metropolis proposal eps' = eps + step N(0,1), reflected into [0,1]
+  int threads = 0;            ///< 0 = all cores; the result does not depend on it
 
   /// theta0, or the default of the formulation's support potential.
   double support_threshold() const;

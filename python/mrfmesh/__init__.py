@@ -270,7 +270,7 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
 
 
 def ridges(V, F, *, method="linear", phi0=60.0, theta0=None, beta=0.5, s=4.0, gamma=_math.pi, temperature=0.05,
-           k=1.0, iterations=10, step=0.25, seed=1, return_trace=False):
+           k=1.0, iterations=10, step=0.25, seed=1, threads=0, return_trace=False):
     """Detects ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9); ``mrfmesh ridges``.
 
     Returns ``(edges, labels)``: every edge (m x 2 int32, v0 < v1, sorted) and its label in
@@ -281,7 +281,8 @@ def ridges(V, F, *, method="linear", phi0=60.0, theta0=None, beta=0.5, s=4.0, ga
     (default "linear" = linear-linear, the edge process of Fig. 11.5). phi0 / theta0 in degrees
     (theta0 None: 90 for linear support, 40 for difference support); beta support weight; s, gamma
     steepness of h and g; temperature T_E of the first sweep with cooling k; iterations sweeps at
-    most; step the Metropolis step of continuous labels; seed.
+    most; step the Metropolis step of continuous labels; seed; threads (0 = all cores; the
+    result does not depend on it).
     """
     V, F = _mesh(V, F)
     method = _choice("method", method, edge_method_names())
@@ -290,7 +291,8 @@ def ridges(V, F, *, method="linear", phi0=60.0, theta0=None, beta=0.5, s=4.0, ga
         V, F, method, _number("phi0", phi0, hi=180.0, positive=True) * _DEG, th, _number("beta", beta, lo=0.0),
         _number("s", s, positive=True), _number("gamma", gamma, positive=True),
         _number("temperature", temperature, lo=0.0), _number("k", k, hi=1.0, positive=True),
-        _integer("iterations", iterations, 0), _number("step", step, positive=True), _integer("seed", seed, 0))
+        _integer("iterations", iterations, 0), _number("step", step, positive=True), _integer("seed", seed, 0),
+        _integer("threads", threads, 0))
     return (edges, labels, trace) if return_trace else (edges, labels)
 
 

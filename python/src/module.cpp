@@ -244,7 +244,7 @@ py::tuple smooth_metropolis(const Varr& Va, const Farr& Fa, const MetropolisArgs
 // `mrfmesh ridges`: returns (edges, labels, trace, converged, flickering).
 py::tuple ridges(const Varr& Va, const Farr& Fa, const std::string& method, double phi0, std::optional<double> theta0,
                  double beta, double s, double gamma, double temperature, double k, int iterations, double step,
-                 std::uint64_t seed) {
+                 std::uint64_t seed, int threads) {
   EdgeOptions e;
   e.formulation = parse_edge_method(method);
   e.phi0 = phi0;
@@ -257,6 +257,7 @@ py::tuple ridges(const Varr& Va, const Farr& Fa, const std::string& method, doub
   e.iterations = iterations;
   e.step = step;
   e.seed = seed;
+  e.threads = threads;
   validate_edge_options(e);
   const Mesh mesh = to_mesh(Va, Fa);
   RidgeResult r;
@@ -478,7 +479,7 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("smooth_metropolis", &smooth_metropolis, py::arg("V"), py::arg("F"), py::arg("args"));
   m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
         py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
-        py::arg("step"), py::arg("seed"));
+        py::arg("step"), py::arg("seed"), py::arg("threads"));
   m.def("noise", &noise, py::arg("V"), py::arg("F"), py::arg("sigma"), py::arg("seed"), py::arg("direction"));
   m.def("compare", &compare, py::arg("V_ref"), py::arg("F_ref"), py::arg("V"), py::arg("F"));
   m.def("generate", &generate, py::arg("model"), py::arg("n"), py::arg("angle"));

@@ -74,6 +74,9 @@ void add_ridges(CLI::App& root, Globals& g) {
       ->check(finite_positive())
       ->capture_default_str();
   cmd->add_option("--seed", o->e.seed, "Random seed; the same seed gives the same output")->capture_default_str();
+  cmd->add_option("--threads", o->e.threads, "Threads (0 = all cores); the output does not depend on it")
+      ->check(integer_at_least(0))
+      ->capture_default_str();
   cmd->add_option("--truth", o->truth,
                   "Score the labeling: a clean mesh with the same vertices (truth = its edges sharper than "
                   "--truth-phi0) or a labels CSV (label < 0.5 = ridge); prints precision, recall and F1 on stdout")

@@ -37,6 +37,7 @@ double chi_ratio_quantile(int nu) {
 }  // namespace
 
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
+  const sample::AdaptiveThreads adaptive(threads);
   const Positions& V = mesh.V;
   threads = sample::resolve_threads(threads);
   NoiseEstimate out;

@@ -31,11 +31,12 @@ PairCorners pair_corners(const Topology& topo, int e, int n) {
 
 }  // namespace
 
-EdgeField::EdgeField(const Topology& topo, const EdgeModel& model)
+EdgeField::EdgeField(const Topology& topo, const EdgeModel& model, int threads)
     : eps(topo.num_edges, 1.0),
       topo_(topo),
       model_(model),
       neighbors_(build_edge_neighbors(topo)),
+      threads_(threads),
       sharp_(topo.num_edges, {0.0, 1.0}),
       theta_(neighbors_.indices.size(), 0.0),
       mirror_(neighbors_.indices.size(), -1),
@@ -72,7 +73,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
   // same for any number of threads; all other writes are disjoint (a vertex or edge flag, an
   // edge's phi/h, a pair's theta in both rows).
   int n_edges = 0, n_pairs = 0;
-#pragma omp parallel if (topo_.num_edges > 2048)
+#pragma omp parallel if (topo_.num_edges > 2048) num_threads(threads_)
   {
 #pragma omp for schedule(static)
     for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
@@ -227,13 +228,14 @@ EdgeEnergy EdgeField::full_energy() const {
 }
 
 
-EdgeSampler::EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step)
+EdgeSampler::EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step, int threads)
     : field_(field),
       colors_(colors),
       proposal_rng_(seed, Purpose::EdgeProposal),
       accept_rng_(seed, Purpose::EdgeAccept),
       order_rng_(seed, Purpose::SweepOrder),
       step_(step),
+      threads_(threads),
       order_(colors.rows()),
       delta_(field.topology().num_edges) {}
 
@@ -277,7 +279,7 @@ SweepCounts EdgeSampler::colored_sweep(std::uint64_t sweep, Propose&& propose) {
   // One parallel region per sweep, a work-shared loop per class (its closing barrier keeps
   // the classes in order); serial when the classes are small on average.
   const bool parallel = colors_.indices.size() > 512 * static_cast<std::size_t>(colors_.rows());
-#pragma omp parallel reduction(+ : changed, flipped, detected_change) if (parallel)
+#pragma omp parallel reduction(+ : changed, flipped, detected_change) if (parallel) num_threads(threads_)
   for (int color : order_) {
     const auto members = colors_.row(color);
     const int n = static_cast<int>(members.size());

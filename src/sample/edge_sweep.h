@@ -30,7 +30,8 @@ struct EdgeModel {
 /// Labels and geometry of the edge process on one topology.
 class EdgeField {
  public:
-  EdgeField(const Topology& topo, const EdgeModel& model);
+  /// threads: the count of its parallel loops (resolved: >= 1).
+  EdgeField(const Topology& topo, const EdgeModel& model, int threads);
 
   /// Recomputes phi_e and (if model().uses_h) h(phi_e) per edge and theta per entry of
   /// neighbors() (theta[k] belongs to the pair (e, neighbors().indices[k]); thesis 8.4, Fig. 8.4).
@@ -75,6 +76,7 @@ class EdgeField {
   const Topology& topo_;
   EdgeModel model_;
   Csr neighbors_;
+  int threads_;
   std::vector<model::EdgeSharpness> sharp_;  ///< per edge
   std::vector<double> theta_;                ///< parallel to neighbors_.indices
   std::vector<int> mirror_;                  ///< k of (e, n) -> index of (n, e) in n's row
@@ -113,7 +115,8 @@ struct SweepCounts {
 /// summed in a fixed order.
 class EdgeSampler {
  public:
-  EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step);
+  /// threads: the count of its parallel loops (resolved: >= 1).
+  EdgeSampler(EdgeField& field, const Csr& colors, std::uint64_t seed, double step, int threads);
 
   /// Binary labels: each edge set to 0 with probability 1 / (1 + exp((U(0) - U(1)) / T))
   /// (erratum 2); at T = 0 to the better label, keeping the current one on a tie.
@@ -138,6 +141,7 @@ class EdgeSampler {
   RandomStream accept_rng_;    ///< Gibbs: the draw of (sweep, edge)
   RandomStream order_rng_;     ///< colour order of a sweep
   double step_;
+  int threads_;
   std::vector<int> order_;  ///< colour order of the current sweep
   std::vector<EdgeEnergy> delta_;  ///< per edge: energy change of its accepted update this sweep (else 0)
 };

@@ -24,44 +24,42 @@ inline int team_size() {
 #endif
 }
 
-/// The number of threads to use: `requested`, or every core when it is 0. For 0 the OpenMP
-/// runtime may also use fewer threads when the machine is busy (omp_set_dynamic): a parallel
-/// region waits for its slowest thread, and a thread that shares its core with another
-/// process made sweeps several times slower than one thread (measured on fandisk). The
-/// result does not depend on the thread count, so this changes only the speed.
+/// The number of threads to use: `requested`, or every core when it is 0. Every parallel
+/// region passes it in a num_threads clause, so no process-wide OpenMP setting is changed.
 inline int resolve_threads(int requested) {
 #ifdef _OPENMP
-  if (requested > 0) return requested;
-  omp_set_dynamic(1);
-  return omp_get_max_threads();
+  return requested > 0 ? requested : omp_get_max_threads();
 #else
   (void)requested;
   return 1;
 #endif
 }
 
-/// Sets the thread count of parallel regions without a num_threads clause (the edge sweeps)
-/// for its lifetime: `requested` threads, or the runtime's default for 0; restores it after.
-class ScopedThreads {
+/// For the lifetime of a solver call with `requested` = 0 (all cores): lets the OpenMP
+/// runtime use fewer threads than asked when the machine is busy (omp_set_dynamic), and
+/// restores the caller's setting afterwards. A parallel region waits for its slowest thread,
+/// and a thread sharing its core with another process made fandisk sweeps 2-50x slower than
+/// one thread. Results do not depend on the thread count, so this changes only the speed.
+class AdaptiveThreads {
  public:
-  explicit ScopedThreads(int requested) {
+  explicit AdaptiveThreads(int requested) {
 #ifdef _OPENMP
-    saved_ = omp_get_max_threads();
-    if (requested > 0) omp_set_num_threads(requested);
+    saved_ = omp_get_dynamic();
+    if (requested == 0) omp_set_dynamic(1);
 #else
     (void)requested;
 #endif
   }
-  ~ScopedThreads() {
+  ~AdaptiveThreads() {
 #ifdef _OPENMP
-    omp_set_num_threads(saved_);
+    omp_set_dynamic(saved_);
 #endif
   }
-  ScopedThreads(const ScopedThreads&) = delete;
-  ScopedThreads& operator=(const ScopedThreads&) = delete;
+  AdaptiveThreads(const AdaptiveThreads&) = delete;
+  AdaptiveThreads& operator=(const AdaptiveThreads&) = delete;
 
  private:
-  int saved_ = 1;
+  int saved_ = 0;
 };
 
 }  // namespace mrfmesh::sample

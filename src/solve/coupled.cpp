@@ -59,6 +59,7 @@ CoupledResult smooth_coupled(const Mesh& mesh, const CoupledOptions& options) {
 }
 
 CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const CoupledOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.vertex.threads);
   validate_coupled_options(o, mesh.num_vertices(), topo.num_edges);
   CoupledResult r;
   SmoothOptions vo = o.vertex;
@@ -66,8 +67,9 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
   r.alpha = vo.alpha;
 
   solve::VertexProcess vp(mesh, topo, vo);
-  const sample::ScopedThreads edge_threads(vo.threads);  // the edge sweeps use the vertex process's count
-  EdgeProcess ep(topo, o.edge);
+  EdgeOptions eo = o.edge;
+  eo.threads = vo.threads;  // the edge sweeps use the vertex process's count
+  EdgeProcess ep(topo, eo);
   const bool deterministic =
       o.edge.formulation.solver == EdgeSolver::Threshold || o.edge.formulation.solver == EdgeSolver::Cutoff;
   const int n = vo.iterations;

@@ -36,6 +36,7 @@ const char* model_name(DenoiseModel model) {
 }
 
 DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.threads);
   if (!(std::isfinite(o.max_discrepancy) && o.max_discrepancy > 0))
     throw UsageError("the discrepancy bound must be a finite number > 0");
   if (o.threads < 0) throw UsageError("threads must be >= 0 (0 = all cores)");

@@ -195,6 +195,7 @@ static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, cons
 // array (mesh/reorder.h), so the bank runs on the mesh in breadth-first order and the result
 // is put back in the caller's order. The noise is measured on the caller's mesh.
 LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.threads);
   const std::vector<int> order = reorder::breadth_first_order(t);
   const std::vector<int> rank = reorder::inverse(order);
   const Mesh m = reorder::permuted(mesh, order);

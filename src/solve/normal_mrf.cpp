@@ -50,6 +50,7 @@ using vertex_fit::fit_vertices;
 using vertex_fit::untangle_folds;
 
 NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.threads);
   validate(o, mesh.num_vertices());
   const int threads = sample::resolve_threads(o.threads);
   const double l = solve::unit_length(t, mesh.V);

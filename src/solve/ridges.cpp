@@ -11,6 +11,7 @@
 #include "sample/edge_sweep.h"
 #include "solve/checks.h"
 #include "sample/annealing.h"
+#include "sample/threads.h"
 
 namespace mrfmesh {
 namespace {
@@ -92,15 +93,16 @@ void validate_edge_options(const EdgeOptions& o) {
   require(finite(o.k) && o.k > 0 && o.k <= 1, "the cooling constant k must be in (0, 1]");
   require(o.iterations >= 0, "iterations must be >= 0");
   require(finite(o.step) && o.step > 0, "step must be a finite number > 0");
+  require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
 }
 
 struct EdgeProcess::State {
   State(const Topology& t, const EdgeOptions& o)
       : topo(t),
         options(o),
-        field(t, sample::EdgeModel::from(o)),
+        field(t, sample::EdgeModel::from(o), sample::resolve_threads(o.threads)),
         colors(sample::color_edges(field.neighbors())),
-        sampler(field, colors, o.seed, o.step),
+        sampler(field, colors, o.seed, o.step, sample::resolve_threads(o.threads)),
         next(t.num_edges) {}
 
   void recount() {
@@ -230,6 +232,7 @@ RidgeResult detect_ridges(const Mesh& mesh, const EdgeOptions& options) {
 }
 
 RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.threads);
   EdgeProcess process(topo, o);
   RidgeResult r;
   r.trace.push_back(process.init(mesh.V));

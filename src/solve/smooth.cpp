@@ -94,6 +94,7 @@ int VertexProcess::sweep(std::uint64_t i, double T) {
 }  // namespace solve
 
 SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
+  const sample::AdaptiveThreads adaptive(o.threads);
   solve::VertexProcess vp(mesh, topo, o);
   SmoothResult r;
   r.t0 = vp.initial_temperature();
