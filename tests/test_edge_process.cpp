@@ -7,16 +7,17 @@
 #include <set>
 
 #include "model/edge_potentials.h"
-#include "mrfmesh/geometry.h"
 #include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/ridge_metrics.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/shapes.h"
 #include "sample/edge_coloring.h"
 #include "sample/edge_sweep.h"
-#include "sample/random.h"
 #include "sample/metropolis.h"
+#include "sample/random.h"
+#include "solve/edge_model.h"
 
 using namespace mrfmesh;
 
@@ -128,7 +129,7 @@ TEST(EdgePotentials, CutoffFunctions) {
 TEST(EdgeGeometry, SupportAnglesOnTheCube) {
   const Shape cube = make_cube(4);
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
-  sample::EdgeField field(t, sample::EdgeModel::from(EdgeOptions{}), 1);
+  sample::EdgeField field(t, solve::edge_model(EdgeOptions{}), 1);
   field.set_geometry(cube.mesh.V);
   const Csr& nb = field.neighbors();
   const auto& theta = field.theta();
@@ -245,7 +246,7 @@ TEST(EdgeEnergy, LocalChangeEqualsFullEnergyDifference) {
     if (!stochastic(name)) continue;
     EdgeOptions o = with(name, 70, 0);
     o.beta = 0.7;
-    sample::EdgeField field(t, sample::EdgeModel::from(o), 1);
+    sample::EdgeField field(t, solve::edge_model(o), 1);
     field.set_geometry(m.V);
     const bool binary = o.formulation.labels == LabelKind::Binary;
     for (int e = 0; e < t.num_edges; ++e) {

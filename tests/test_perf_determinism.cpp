@@ -12,7 +12,7 @@
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/topology.h"
 #include "sample/fast_math.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 
 using namespace mrfmesh;
 

@@ -15,43 +15,10 @@
 
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh {
-
-/// How labels are computed.
-enum class EdgeSolver {
-  Threshold,   ///< deterministic, binary: eps = 0 iff phi_e > phi_0 (8.3; 6.4.2's implicit labeling)
-  Cutoff,      ///< deterministic, continuous: eps = h(phi_e) (8.3)
-  Support,     ///< deterministic with support: eps = g[bracket of eq. 8.1], iterated (8.6)
-  Stochastic,  ///< MRF on the edges: Gibbs for binary labels, Metropolis for continuous ones (8.5)
-};
-
-enum class LabelKind { Binary, Continuous };
-
-/// Single-edge (sharpness) potential (8.3).
-enum class Sharpness {
-  Linear,     ///< (phi_0 - phi_e)(1 - eps)
-  Quadratic,  ///< (eps - h(phi_e))^2
-};
-
-/// Two-edge (support) potential over edges sharing a vertex (8.4.1).
-enum class Support {
-  None,
-  Linear,      ///< (theta - theta_0)(1 - eps1)(1 - eps2)
-  Difference,  ///< (eps1 - eps2)^2 max(0, theta_0 - theta)
-};
-
-/// One edge-labeling formulation of chapter 8. For the deterministic solvers, `sharpness`
-/// and `support` name the energy that is reported in the trace (Threshold: linear, none;
-/// Cutoff: quadratic, none; Support: linear, linear, the energy whose bracket 8.6 uses).
-struct EdgeFormulation {
-  EdgeSolver solver = EdgeSolver::Stochastic;
-  LabelKind labels = LabelKind::Continuous;
-  Sharpness sharpness = Sharpness::Linear;
-  Support support = Support::Linear;
-  bool operator==(const EdgeFormulation&) const = default;
-};
 
 /// \brief The formulation called `name`; throws UsageError for an unknown name.
 ///
@@ -103,23 +70,6 @@ double default_theta0(Support support);
 
 /// Throws UsageError naming the first option outside its domain.
 void validate_edge_options(const EdgeOptions& options);
-
-/// Energies of a labeling: U_E = sharpness + support, `support` already weighted by beta (8.5).
-struct EdgeEnergy {
-  double sharpness = 0;
-  double support = 0;
-  double total() const { return sharpness + support; }
-};
-
-/// One row of the trace (Figs. 9.1, 9.2): the state after sweep `sweep` (0 = initial labeling).
-struct EdgeSweepStats {
-  int sweep = 0;
-  double temperature = 0;
-  EdgeEnergy energy;
-  int changed = 0;   ///< labels whose value changed (accepted moves; Jacobi: |change| > 1e-9)
-  int flipped = 0;   ///< labels that crossed 0.5, i.e. edges that became or stopped being detected
-  int detected = 0;  ///< edges with label < 0.5
-};
 
 /// \brief The edge process on one topology: labels, geometry (phi_e, h(phi_e), theta of every
 /// neighbour pair) and one sweep at a time. Keeps a reference to `topology`, which must

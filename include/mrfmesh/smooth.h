@@ -9,43 +9,10 @@
 #include <vector>
 
 #include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh {
-
-/// Smoothness prior f(e) of an interior edge (thesis 6.3, 6.4).
-enum class Prior {
-  Curvature,    ///< |phi_e| |e|, integral absolute mean curvature (6.3); shrinks
-  Angle,        ///< |phi_e| (6.4, f1); scale-free
-  Quadratic,    ///< |n123 - n243|^2 (6.4.1, f2); over-smooths, rounds ridges
-  Sqrt,         ///< |n123 - n243| (6.4.1, f3); feature preserving
-  Thresholded,  ///< min(|phi_e|, phi_0) |e| (6.4.2, f4, erratum 1); stops smoothing above phi_0
-};
-
-struct PriorParams {
-  Prior prior = Prior::Curvature;
-  double phi0 = 60.0 * std::numbers::pi / 180.0;  ///< radians; used by Thresholded only
-};
-
-/// How a candidate position v' = v + s is drawn (thesis 6.7.1).
-enum class Proposal {
-  Isotropic,  ///< s ~ N(0, sigma_n^2 I)
-  Normal,     ///< s ~ N(0, R diag(sigma_n^2, sigma_t^2, sigma_t^2) R^T), first axis on the vertex normal
-  Face,       ///< s = sum_f s_f phi_f n_f / sum_f phi_f, s_f ~ N(0, sigma_n^2) (Fig. 6.8)
-};
-
-/// Order of the updates within a sweep (thesis 6.7.1, docs/thesis-notes.md, erratum 7).
-enum class SweepOrder {
-  Colored,      ///< exact: vertices with disjoint energy stencils move together, colour by colour
-  Synchronous,  ///< the thesis's: every proposal scored against the previous sweep's positions
-};
-
-/// Energies of one state, on the mesh scaled to l = 1 (thesis 6.6).
-struct EnergyTerms {
-  double likelihood = 0;  ///< U_L = alpha sum |v0 - v|^2
-  double smoothness = 0;  ///< U_V = sum eps_e f(e)
-  double total() const { return likelihood + smoothness; }
-};
 
 /// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
 struct SweepRecord {

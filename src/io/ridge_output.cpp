@@ -7,9 +7,11 @@
 #include "mrfmesh/trace.h"
 
 #include "io/atomic_file.h"
-#include "mrfmesh/errors.h"
-#include "mrfmesh/ridges.h"
 #include "model/edge_potentials.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh {
 

@@ -7,7 +7,7 @@
 
 #include "mesh/local_fit.h"
 #include "mrfmesh/geometry.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 
 namespace mrfmesh {
 namespace {
@@ -37,9 +37,9 @@ double chi_ratio_quantile(int nu) {
 }  // namespace
 
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
-  const sample::AdaptiveThreads adaptive(threads);
+  const util::AdaptiveThreads adaptive(threads);
   const Positions& V = mesh.V;
-  threads = sample::resolve_threads(threads);
+  threads = util::resolve_threads(threads);
   NoiseEstimate out;
   const double l = mean_edge_length(t, V);
   if (!(l > 0) || !std::isfinite(l)) return out;

@@ -8,7 +8,9 @@
 #include <numbers>
 
 #include "mrfmesh/geometry.h"
-#include "mrfmesh/ridges.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh::model {
 

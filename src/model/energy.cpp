@@ -1,7 +1,9 @@
 // Full posterior energy U_POST = U_L + U_V (thesis 6.6), evaluated from scratch.
 #include "model/likelihood.h"
 #include "model/smoothness.h"
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh {
 

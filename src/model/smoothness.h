@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "mrfmesh/geometry.h"
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh::model {
 

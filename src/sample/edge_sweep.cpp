@@ -7,7 +7,7 @@
 
 #include "sample/fast_math.h"
 #include "sample/metropolis.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 
 namespace mrfmesh::sample {
 

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "model/edge_potentials.h"
-#include "mrfmesh/ridges.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 #include "sample/random.h"
 
 namespace mrfmesh::sample {
@@ -20,11 +22,6 @@ struct EdgeModel {
   /// Whether anything reads h(phi_e): the quadratic sharpness and the Cutoff labels (8.3).
   /// Otherwise set_geometry leaves h at 1 and saves a pow per edge.
   bool uses_h = true;
-
-  static EdgeModel from(const EdgeOptions& o) {
-    const bool h = o.formulation.sharpness == Sharpness::Quadratic || o.formulation.solver == EdgeSolver::Cutoff;
-    return {o.formulation.sharpness, o.formulation.support, o.phi0, o.support_threshold(), o.beta, o.s, h};
-  }
 };
 
 /// Labels and geometry of the edge process on one topology.

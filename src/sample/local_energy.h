@@ -7,7 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh::sample {
 

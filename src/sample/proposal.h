@@ -4,7 +4,9 @@
 #include <array>
 #include <cstdint>
 
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 #include "sample/local_energy.h"
 #include "sample/random.h"
 

@@ -17,7 +17,9 @@
 #include <span>
 #include <vector>
 
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
+#include "mrfmesh/topology.h"
 
 namespace mrfmesh::sample {
 

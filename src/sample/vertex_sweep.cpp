@@ -5,7 +5,7 @@
 
 #include "sample/coloring.h"
 #include "sample/metropolis.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 
 namespace mrfmesh::sample {
 namespace {
@@ -62,13 +62,13 @@ int VertexSampler::colored_sweep(std::uint64_t sweep, double T) {
   const Csr& classes = batched ? batch_colors : colors;
 #pragma omp parallel num_threads(threads) reduction(+ : accepted) if (parallel)
   {
-    Scratch& s = scratch[thread_index()];
+    Scratch& s = scratch[util::thread_index()];
     for (int c : color_order) {
       const auto members = classes.row(c);
       const int n = static_cast<int>(members.size());
       if (batched) {
-        const auto [lo, hi] = share(n, thread_index(), team_size());
-        accepted += batches[thread_index()].moves(*this, members.subspan(lo, hi - lo), sweep, T);
+        const auto [lo, hi] = share(n, util::thread_index(), util::team_size());
+        accepted += batches[util::thread_index()].moves(*this, members.subspan(lo, hi - lo), sweep, T);
 #pragma omp barrier
       } else {
 #pragma omp for schedule(static)
@@ -86,7 +86,7 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& n
 #pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > 256)
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
-    Scratch& s = scratch[thread_index()];
+    Scratch& s = scratch[util::thread_index()];
     const ProposalNumbers r = proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(v));
     const Vec3 p = propose(proposal, energy, V, v, r.z, proposal_rng, sweep);
     if (metropolis_accept(energy.delta(v, p, V, s), T, r.u)) {
@@ -105,7 +105,7 @@ double VertexSampler::max_dummy_increase(std::uint64_t sweep) {
 #pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (n > 256)
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
-    Scratch& s = scratch[thread_index()];
+    Scratch& s = scratch[util::thread_index()];
     const ProposalNumbers r = proposal_rng.proposal_numbers(sweep, static_cast<std::uint64_t>(v));
     const Vec3 p = propose(proposal, energy, V, v, r.z, proposal_rng, sweep);
     worst = std::max(worst, energy.delta(v, p, V, s));

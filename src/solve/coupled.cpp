@@ -11,7 +11,7 @@
 #include "io/atomic_file.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 #include "solve/vertex_process.h"
 #include "solve/checks.h"
 #include "sample/annealing.h"
@@ -59,7 +59,7 @@ CoupledResult smooth_coupled(const Mesh& mesh, const CoupledOptions& options) {
 }
 
 CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const CoupledOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.vertex.threads);
+  const util::AdaptiveThreads adaptive(o.vertex.threads);
   validate_coupled_options(o, mesh.num_vertices(), topo.num_edges);
   CoupledResult r;
   SmoothOptions vo = o.vertex;

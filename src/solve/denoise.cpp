@@ -10,7 +10,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 #include "solve/checks.h"
 
 namespace mrfmesh {
@@ -36,13 +36,13 @@ const char* model_name(DenoiseModel model) {
 }
 
 DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.threads);
+  const util::AdaptiveThreads adaptive(o.threads);
   if (!(std::isfinite(o.max_discrepancy) && o.max_discrepancy > 0))
     throw UsageError("the discrepancy bound must be a finite number > 0");
   if (o.threads < 0) throw UsageError("threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     if (v < 0 || v >= mesh.num_vertices()) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
-  const int threads = sample::resolve_threads(o.threads);
+  const int threads = util::resolve_threads(o.threads);
   solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
 
   DenoiseResult r;

@@ -11,7 +11,7 @@
 #include "mesh/reorder.h"
 #include "mrfmesh/noise_estimate.h"
 #include "model/discrepancy.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 #include "solve/checks.h"
 
 namespace mrfmesh {
@@ -100,7 +100,7 @@ static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, cons
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     require(v >= 0 && v < mesh.num_vertices(), "pinned vertex " + std::to_string(v) + " does not exist");
-  const int threads = sample::resolve_threads(o.threads);
+  const int threads = util::resolve_threads(o.threads);
   const double l = solve::unit_length(t, mesh.V);
 
   LowPassResult r;
@@ -195,7 +195,7 @@ static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, cons
 // array (mesh/reorder.h), so the bank runs on the mesh in breadth-first order and the result
 // is put back in the caller's order. The noise is measured on the caller's mesh.
 LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.threads);
+  const util::AdaptiveThreads adaptive(o.threads);
   const std::vector<int> order = reorder::breadth_first_order(t);
   const std::vector<int> rank = reorder::inverse(order);
   const Mesh m = reorder::permuted(mesh, order);

@@ -12,7 +12,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
 #include "model/edge_potentials.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 #include "solve/normal_field.h"
 #include "solve/vertex_fit.h"
 #include "solve/checks.h"
@@ -50,9 +50,9 @@ using vertex_fit::fit_vertices;
 using vertex_fit::untangle_folds;
 
 NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.threads);
+  const util::AdaptiveThreads adaptive(o.threads);
   validate(o, mesh.num_vertices());
-  const int threads = sample::resolve_threads(o.threads);
+  const int threads = util::resolve_threads(o.threads);
   const double l = solve::unit_length(t, mesh.V);
   std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
   for (int v : o.pinned) movable[v] = 0;

@@ -7,11 +7,12 @@
 #include <string>
 
 #include "mrfmesh/errors.h"
+#include "sample/annealing.h"
 #include "sample/edge_coloring.h"
 #include "sample/edge_sweep.h"
+#include "util/threads.h"
 #include "solve/checks.h"
-#include "sample/annealing.h"
-#include "sample/threads.h"
+#include "solve/edge_model.h"
 
 namespace mrfmesh {
 namespace {
@@ -100,9 +101,9 @@ struct EdgeProcess::State {
   State(const Topology& t, const EdgeOptions& o)
       : topo(t),
         options(o),
-        field(t, sample::EdgeModel::from(o), sample::resolve_threads(o.threads)),
+        field(t, solve::edge_model(o), util::resolve_threads(o.threads)),
         colors(sample::color_edges(field.neighbors())),
-        sampler(field, colors, o.seed, o.step, sample::resolve_threads(o.threads)),
+        sampler(field, colors, o.seed, o.step, util::resolve_threads(o.threads)),
         next(t.num_edges) {}
 
   void recount() {
@@ -232,7 +233,7 @@ RidgeResult detect_ridges(const Mesh& mesh, const EdgeOptions& options) {
 }
 
 RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.threads);
+  const util::AdaptiveThreads adaptive(o.threads);
   EdgeProcess process(topo, o);
   RidgeResult r;
   r.trace.push_back(process.init(mesh.V));

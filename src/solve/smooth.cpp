@@ -6,7 +6,7 @@
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/smooth.h"
 #include "sample/coloring.h"
-#include "sample/threads.h"
+#include "util/threads.h"
 #include "sample/vertex_sweep.h"
 #include "solve/vertex_process.h"
 #include "solve/checks.h"
@@ -72,7 +72,7 @@ VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const Smoot
                RandomStream(o.seed, Purpose::SweepOrder),
                colors_,
                movable_,
-               sample::resolve_threads(o.threads),
+               util::resolve_threads(o.threads),
                {}} {
   energy_.reset(W_);
   for (int v : o.pinned) movable_[v] = 0;
@@ -94,7 +94,7 @@ int VertexProcess::sweep(std::uint64_t i, double T) {
 }  // namespace solve
 
 SmoothResult smooth(const Mesh& mesh, const Topology& topo, const SmoothOptions& o) {
-  const sample::AdaptiveThreads adaptive(o.threads);
+  const util::AdaptiveThreads adaptive(o.threads);
   solve::VertexProcess vp(mesh, topo, o);
   SmoothResult r;
   r.t0 = vp.initial_temperature();

@@ -1,10 +1,10 @@
 #pragma once
-// Thread count and index, with or without OpenMP.
+// Thread count and index, with or without OpenMP: a leaf utility below every layer.
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-namespace mrfmesh::sample {
+namespace mrfmesh::util {
 
 /// Index of the calling thread inside a parallel region (0 outside one).
 inline int thread_index() {
@@ -62,4 +62,4 @@ class AdaptiveThreads {
   int saved_ = 0;
 };
 
-}  // namespace mrfmesh::sample
+}  // namespace mrfmesh::util

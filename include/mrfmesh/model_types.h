@@ -1,0 +1,96 @@
+#pragma once
+// The model's vocabulary, shared by every layer: the smoothness priors and proposals of the
+// vertex process (thesis ch. 6), the edge-labeling formulations of the edge process (ch. 8),
+// and the energies and trace rows both report. The model, sample and io layers include this
+// header, not the solver-level option headers (smooth.h, ridges.h), which build on it.
+
+#include <numbers>
+
+namespace mrfmesh {
+
+/// Smoothness prior f(e) of an interior edge (thesis 6.3, 6.4).
+enum class Prior {
+  Curvature,    ///< |phi_e| |e|, integral absolute mean curvature (6.3); shrinks
+  Angle,        ///< |phi_e| (6.4, f1); scale-free
+  Quadratic,    ///< |n123 - n243|^2 (6.4.1, f2); over-smooths, rounds ridges
+  Sqrt,         ///< |n123 - n243| (6.4.1, f3); feature preserving
+  Thresholded,  ///< min(|phi_e|, phi_0) |e| (6.4.2, f4, erratum 1); stops smoothing above phi_0
+};
+
+struct PriorParams {
+  Prior prior = Prior::Curvature;
+  double phi0 = 60.0 * std::numbers::pi / 180.0;  ///< radians; used by Thresholded only
+};
+
+/// How a candidate position v' = v + s is drawn (thesis 6.7.1).
+enum class Proposal {
+  Isotropic,  ///< s ~ N(0, sigma_n^2 I)
+  Normal,     ///< s ~ N(0, R diag(sigma_n^2, sigma_t^2, sigma_t^2) R^T), first axis on the vertex normal
+  Face,       ///< s = sum_f s_f phi_f n_f / sum_f phi_f, s_f ~ N(0, sigma_n^2) (Fig. 6.8)
+};
+
+/// Order of the updates within a sweep (thesis 6.7.1, docs/thesis-notes.md, erratum 7).
+enum class SweepOrder {
+  Colored,      ///< exact: vertices with disjoint energy stencils move together, colour by colour
+  Synchronous,  ///< the thesis's: every proposal scored against the previous sweep's positions
+};
+
+/// Energies of one state, on the mesh scaled to l = 1 (thesis 6.6).
+struct EnergyTerms {
+  double likelihood = 0;  ///< U_L = alpha sum |v0 - v|^2
+  double smoothness = 0;  ///< U_V = sum eps_e f(e)
+  double total() const { return likelihood + smoothness; }
+};
+
+/// How labels are computed.
+enum class EdgeSolver {
+  Threshold,   ///< deterministic, binary: eps = 0 iff phi_e > phi_0 (8.3; 6.4.2's implicit labeling)
+  Cutoff,      ///< deterministic, continuous: eps = h(phi_e) (8.3)
+  Support,     ///< deterministic with support: eps = g[bracket of eq. 8.1], iterated (8.6)
+  Stochastic,  ///< MRF on the edges: Gibbs for binary labels, Metropolis for continuous ones (8.5)
+};
+
+enum class LabelKind { Binary, Continuous };
+
+/// Single-edge (sharpness) potential (8.3).
+enum class Sharpness {
+  Linear,     ///< (phi_0 - phi_e)(1 - eps)
+  Quadratic,  ///< (eps - h(phi_e))^2
+};
+
+/// Two-edge (support) potential over edges sharing a vertex (8.4.1).
+enum class Support {
+  None,
+  Linear,      ///< (theta - theta_0)(1 - eps1)(1 - eps2)
+  Difference,  ///< (eps1 - eps2)^2 max(0, theta_0 - theta)
+};
+
+/// One edge-labeling formulation of chapter 8. For the deterministic solvers, `sharpness`
+/// and `support` name the energy that is reported in the trace (Threshold: linear, none;
+/// Cutoff: quadratic, none; Support: linear, linear, the energy whose bracket 8.6 uses).
+struct EdgeFormulation {
+  EdgeSolver solver = EdgeSolver::Stochastic;
+  LabelKind labels = LabelKind::Continuous;
+  Sharpness sharpness = Sharpness::Linear;
+  Support support = Support::Linear;
+  bool operator==(const EdgeFormulation&) const = default;
+};
+
+/// Energies of a labeling: U_E = sharpness + support, `support` already weighted by beta (8.5).
+struct EdgeEnergy {
+  double sharpness = 0;
+  double support = 0;
+  double total() const { return sharpness + support; }
+};
+
+/// One row of the trace (Figs. 9.1, 9.2): the state after sweep `sweep` (0 = initial labeling).
+struct EdgeSweepStats {
+  int sweep = 0;
+  double temperature = 0;
+  EdgeEnergy energy;
+  int changed = 0;   ///< labels whose value changed (accepted moves; Jacobi: |change| > 1e-9)
+  int flipped = 0;   ///< labels that crossed 0.5, i.e. edges that became or stopped being detected
+  int detected = 0;  ///< edges with label < 0.5
+};
+
+}  // namespace mrfmesh
