@@ -10,6 +10,11 @@
 #include "util/threads.h"
 
 namespace mrfmesh {
+
+// Patch fits handed to a thread at a time: fits differ in cost (ring sizes, boundary), so the
+// schedule is dynamic, in chunks large enough that taking one costs little.
+constexpr int kFitsPerChunk = 256;
+
 namespace {
 
 constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (features only raise them)
@@ -50,7 +55,7 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
 #pragma omp parallel num_threads(threads)
   {
     std::vector<int> ring;
-#pragma omp for schedule(dynamic, 256)
+#pragma omp for schedule(dynamic, kFitsPerChunk)
     for (int i = 0; i < samples; ++i) {
       const local_fit::PatchFit fit = local_fit::fit_two_ring(t, V, mesh.F, i * stride, 1.0 / l, false, ring);
       rms[i] = fit.ok ? fit.rms : -1;

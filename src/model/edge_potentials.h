@@ -92,6 +92,11 @@ inline AngleArgs support_angle_args(const Vec3& p, const Vec3& v, const Vec3& q)
 /// Label of the Threshold solver: 0 (ridge) when phi_e > phi_0 (thesis 8.3, first paragraph).
 inline double threshold_label(double phi, double phi0) { return phi > phi0 ? 0.0 : 1.0; }
 
+/// A label that moved by no more than this has not changed (sweep counts, convergence and
+/// flicker tests): continuous labels are doubles, and a Jacobi step that reaches its fixed
+/// point still moves them by rounding.
+inline constexpr double kLabelTolerance = 1e-9;
+
 /// Whether a label counts as a detected ridge edge (thesis 9: label < 0.5).
 inline bool is_detected(double eps) { return eps < 0.5; }
 

@@ -11,6 +11,13 @@
 
 namespace mrfmesh::sample {
 
+// Below these sizes a parallel region costs more than it saves (thread start and one
+// barrier per loop or colour class against a few microseconds of work): set_geometry runs
+// serially on meshes of at most this many edges, a coloured sweep when its classes hold at
+// most this many edges on average.
+constexpr int kParallelMinEdges = 2048;
+constexpr std::size_t kParallelMinClassSize = 512;
+
 using model::is_detected;
 
 namespace {
@@ -73,7 +80,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
   // same for any number of threads; all other writes are disjoint (a vertex or edge flag, an
   // edge's phi/h, a pair's theta in both rows).
   int n_edges = 0, n_pairs = 0;
-#pragma omp parallel if (topo_.num_edges > 2048) num_threads(threads_)
+#pragma omp parallel if (topo_.num_edges > kParallelMinEdges) num_threads(threads_)
   {
 #pragma omp for schedule(static)
     for (int v = 0; v < nv; ++v) moved_[v] = !incremental || last_V_.row(v) != V.row(v);
@@ -278,7 +285,7 @@ SweepCounts EdgeSampler::colored_sweep(std::uint64_t sweep, Propose&& propose) {
   int changed = 0, flipped = 0, detected_change = 0;
   // One parallel region per sweep, a work-shared loop per class (its closing barrier keeps
   // the classes in order); serial when the classes are small on average.
-  const bool parallel = colors_.indices.size() > 512 * static_cast<std::size_t>(colors_.rows());
+  const bool parallel = colors_.indices.size() > kParallelMinClassSize * static_cast<std::size_t>(colors_.rows());
 #pragma omp parallel reduction(+ : changed, flipped, detected_change) if (parallel) num_threads(threads_)
   for (int color : order_) {
     const auto members = colors_.row(color);
@@ -341,7 +348,7 @@ SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<dou
   const int n = field.topology().num_edges;
   for (int e = 0; e < n; ++e) next[e] = model::support_g(field.label_gap(e), gamma);  // thesis 8.6
   for (int e = 0; e < n; ++e) {
-    if (std::fabs(next[e] - field.eps[e]) > 1e-9) ++c.changed;
+    if (std::fabs(next[e] - field.eps[e]) > model::kLabelTolerance) ++c.changed;
     if (is_detected(next[e]) != is_detected(field.eps[e])) {
       ++c.flipped;
       c.detected_change += is_detected(next[e]) ? 1 : -1;

@@ -145,7 +145,7 @@ class EdgeSampler {
 
 /// Deterministic labeling with support (thesis 8.6): one synchronous (Jacobi) step
 /// eps_e <- g(U(0) - U(1)) for every edge against the previous labels. `next` is work space
-/// of one label per edge. Counts labels that moved by more than 1e-9.
+/// of one label per edge. Counts labels that moved by more than model::kLabelTolerance.
 SweepCounts support_jacobi_sweep(EdgeField& field, double gamma, std::vector<double>& next);
 
 }  // namespace mrfmesh::sample

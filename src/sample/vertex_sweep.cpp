@@ -8,6 +8,11 @@
 #include "util/threads.h"
 
 namespace mrfmesh::sample {
+
+// A synchronous sweep or dummy sweep over at most this many vertices runs serially: the
+// parallel region would cost more than the work.
+constexpr int kParallelMinVertices = 256;
+
 namespace {
 
 // Thread t's share [lo, hi) of n items split evenly over `team` threads (as schedule(static)).
@@ -83,7 +88,7 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& n
   next = V;
   int accepted = 0;
   const int n = static_cast<int>(V.rows());
-#pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > 256)
+#pragma omp parallel for schedule(static) reduction(+ : accepted) num_threads(threads) if (n > kParallelMinVertices)
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
     Scratch& s = scratch[util::thread_index()];
@@ -102,7 +107,7 @@ int VertexSampler::synchronous_sweep(std::uint64_t sweep, double T, Positions& n
 double VertexSampler::max_dummy_increase(std::uint64_t sweep) {
   double worst = 0;
   const int n = static_cast<int>(V.rows());
-#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (n > 256)
+#pragma omp parallel for schedule(static) reduction(max : worst) num_threads(threads) if (n > kParallelMinVertices)
   for (int v = 0; v < n; ++v) {
     if (!movable[v]) continue;
     Scratch& s = scratch[util::thread_index()];

@@ -15,6 +15,7 @@
 #include "solve/vertex_process.h"
 #include "solve/checks.h"
 #include "sample/annealing.h"
+#include "model/edge_potentials.h"
 
 namespace mrfmesh {
 namespace {
@@ -125,7 +126,7 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
         // Threshold and Cutoff labels are a function of the geometry: relabel it.
         const std::vector<double> before = ep.labels();
         ee = ep.init(vp.scaled()).energy;
-        for (std::size_t e = 0; e < before.size(); ++e) changed += std::abs(before[e] - ep.labels()[e]) > 1e-9;
+        for (std::size_t e = 0; e < before.size(); ++e) changed += std::abs(before[e] - ep.labels()[e]) > model::kLabelTolerance;
       } else {
         const EdgeSweepStats st = ep.sweep(vp.scaled(), i, edge_schedule.temperature());
         changed = st.changed;

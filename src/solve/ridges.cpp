@@ -13,6 +13,7 @@
 #include "util/threads.h"
 #include "solve/checks.h"
 #include "solve/edge_model.h"
+#include "model/edge_potentials.h"
 
 namespace mrfmesh {
 namespace {
@@ -262,7 +263,7 @@ RidgeResult detect_ridges(const Mesh& mesh, const Topology& topo, const EdgeOpti
       r.trace.push_back(st);
       if (solver == EdgeSolver::Support && i >= 2) {
         const double d1 = distance(process.labels(), one_ago);
-        r.flickering = d1 > 1e-9 && distance(process.labels(), two_ago) < 0.5 * d1;
+        r.flickering = d1 > model::kLabelTolerance && distance(process.labels(), two_ago) < 0.5 * d1;
       }
       // A Jacobi step that changes nothing is a fixed point; so is a T = 0 sweep without a
       // change (Gibbs: exactly; Metropolis: none of this sweep's proposals improved).
