@@ -44,11 +44,11 @@ TEST(PerfDeterminism, FastMathWithinStatedErrors) {
     EXPECT_NEAR(c, std::cos(2 * std::numbers::pi * a), 2e-9) << a;
     EXPECT_NEAR(s, std::sin(2 * std::numbers::pi * a), 2e-9) << a;
     const double y = u(g) * std::pow(10.0, 3 * sym(g)), z = sym(g) * std::pow(10.0, 3 * sym(g));
-    EXPECT_NEAR(sample::fast::atan2_nonneg(y, z), std::atan2(y, z), 2e-5) << y << " " << z;
+    EXPECT_NEAR(sample::fast::atan2_nonneg_approx(y, z), std::atan2(y, z), 2e-5) << y << " " << z;
   }
-  EXPECT_EQ(sample::fast::atan2_nonneg(0, 0), 0.0);
-  EXPECT_NEAR(sample::fast::atan2_nonneg(1, 0), std::numbers::pi / 2, 2e-5);
-  EXPECT_NEAR(sample::fast::atan2_nonneg(0, -1), std::numbers::pi, 2e-5);
+  EXPECT_EQ(sample::fast::atan2_nonneg_approx(0, 0), 0.0);
+  EXPECT_NEAR(sample::fast::atan2_nonneg_approx(1, 0), std::numbers::pi / 2, 2e-5);
+  EXPECT_NEAR(sample::fast::atan2_nonneg_approx(0, -1), std::numbers::pi, 2e-5);
 }
 
 // The coupled model with parallel vertex and edge sweeps (continuous Metropolis and binary

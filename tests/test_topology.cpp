@@ -6,6 +6,7 @@
 #include <numeric>
 #include <random>
 
+#include "mesh/fast_angle.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/shapes.h"

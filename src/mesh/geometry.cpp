@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "mesh/fast_angle.h"
+
 namespace mrfmesh {
 
 Positions face_normals(const Positions& V, const Triangles& F) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "mesh/fast_angle.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/model_types.h"

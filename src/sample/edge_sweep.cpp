@@ -1,5 +1,6 @@
 #include "sample/edge_sweep.h"
 
+#include "mesh/fast_angle.h"
 #include "sample/coloring.h"
 
 #include <algorithm>

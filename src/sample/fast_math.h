@@ -50,7 +50,7 @@ inline void sincos_2pi(double u, double& c, double& s) {
 /// atan2(s, c) for s >= 0, in [0, pi]; absolute error below 2e-5 (Abramowitz and Stegun
 /// 4.4.48 on the ratio min/max in [0, 1], then reflected into the right octant). For the
 /// corner-angle weights of the proposal's vertex normal.
-inline double atan2_nonneg(double s, double c) {
+inline double atan2_nonneg_approx(double s, double c) {
   const double ac = std::fabs(c);
   const double hi = s > ac ? s : ac, lo = s > ac ? ac : s;  // not fmax: a libm call
   const double x = hi > 0 ? lo / hi : 0.0;

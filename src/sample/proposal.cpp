@@ -18,7 +18,7 @@ Vec3 orthogonal(const Vec3& n) {
 // atan2 of fast_math.h (2e-5 rad): the angle is only a weight of the proposal direction.
 double corner_at(const LocalEnergy& energy, const Positions& V, const RingFace& r, const Vec3& p) {
   const Vec3 a = Vec3(V.row(r.a)) - p, b = Vec3(V.row(r.b)) - p;
-  return fast::atan2_nonneg(energy.face_area2(r.f), a.dot(b));
+  return fast::atan2_nonneg_approx(energy.face_area2(r.f), a.dot(b));
 }
 
 }  // namespace
