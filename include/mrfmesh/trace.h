@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mrfmesh/coupled.h"
+#include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/smooth.h"
 
@@ -22,6 +23,9 @@ struct TraceColumn {
 const std::vector<TraceColumn<SweepRecord>>& vertex_trace_columns();
 /// sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,changed_edges,detected,t_v,t_e.
 const std::vector<TraceColumn<CoupledSweepRecord>>& coupled_trace_columns();
+/// round,phi0,normal_energy,ridge_edges,mean_displacement,normal_move (the normal field,
+/// the default's piecewise-flat model; normal_move: RMS move along the normals, l).
+const std::vector<TraceColumn<NormalMrfRound>>& normal_field_trace_columns();
 /// sweep,temperature,sharpness,support,total,changed,flipped,detected (edge process).
 const std::vector<TraceColumn<EdgeSweepStats>>& ridge_trace_columns();
 

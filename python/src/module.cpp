@@ -145,13 +145,7 @@ py::tuple smooth_normal_field(const std::string& method, const Varr& Va, const F
       r.trace = std::move(dr.normal_field.trace);
     }
   }
-  using R = NormalMrfRound;
-  py::dict trace = trace_dict<R>(r.trace, {{"round", [](const R& x) { return double(x.round); }},
-                                           {"phi0", [](const R& x) { return x.phi0; }},
-                                           {"normal_energy", [](const R& x) { return x.normal_energy; }},
-                                           {"ridge_edges", [](const R& x) { return double(x.ridge_edges); }},
-                                           {"mean_displacement", [](const R& x) { return x.mean_displacement; }},
-                                           {"normal_move", [](const R& x) { return x.normal_move; }}});
+  py::dict trace = trace_dict(r.trace, normal_field_trace_columns());
   py::tuple l = labels_tuple(*topo, r.labels);
   return py::make_tuple(from_positions(r.V), l[0], l[1], trace);
 }

@@ -1,4 +1,4 @@
-// Outputs of `mrfmesh ridges`: the detected edges as OBJ polylines and the per-sweep trace.
+// Output of `mrfmesh ridges`: the detected edges as OBJ polylines (the trace: trace_csv.cpp).
 #include <charconv>
 #include <string>
 
@@ -36,10 +36,6 @@ void write_ridges_obj(const std::string& path, const Positions& V, const EdgeLab
     for (size_t i = 0; i < labels.edges.size(); ++i)
       if (model::is_detected(labels.labels[i])) out << "l " << labels.edges[i][0] + 1 << ' ' << labels.edges[i][1] + 1 << '\n';
   });
-}
-
-void write_ridge_trace_csv(const std::string& path, const std::vector<EdgeSweepStats>& trace) {
-  write_trace_csv(path, trace, ridge_trace_columns());
 }
 
 }  // namespace mrfmesh

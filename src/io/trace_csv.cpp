@@ -36,6 +36,19 @@ const std::vector<TraceColumn<CoupledSweepRecord>>& coupled_trace_columns() {
   return columns;
 }
 
+const std::vector<TraceColumn<NormalMrfRound>>& normal_field_trace_columns() {
+  using R = NormalMrfRound;
+  static const std::vector<TraceColumn<R>> columns = {
+      {"round", [](const R& x) { return double(x.round); }},
+      {"phi0", [](const R& x) { return x.phi0; }},
+      {"normal_energy", [](const R& x) { return x.normal_energy; }},
+      {"ridge_edges", [](const R& x) { return double(x.ridge_edges); }},
+      {"mean_displacement", [](const R& x) { return x.mean_displacement; }},
+      {"normal_move", [](const R& x) { return x.normal_move; }},
+  };
+  return columns;
+}
+
 const std::vector<TraceColumn<EdgeSweepStats>>& ridge_trace_columns() {
   using R = EdgeSweepStats;
   static const std::vector<TraceColumn<R>> columns = {
@@ -67,11 +80,21 @@ template void write_trace_csv(const std::string&, const std::vector<SweepRecord>
                               const std::vector<TraceColumn<SweepRecord>>&);
 template void write_trace_csv(const std::string&, const std::vector<CoupledSweepRecord>&,
                               const std::vector<TraceColumn<CoupledSweepRecord>>&);
+template void write_trace_csv(const std::string&, const std::vector<NormalMrfRound>&,
+                              const std::vector<TraceColumn<NormalMrfRound>>&);
 template void write_trace_csv(const std::string&, const std::vector<EdgeSweepStats>&,
                               const std::vector<TraceColumn<EdgeSweepStats>>&);
 
 void write_trace_csv(const std::string& path, const std::vector<SweepRecord>& trace) {
   write_trace_csv(path, trace, vertex_trace_columns());
+}
+
+void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace) {
+  write_trace_csv(path, trace, coupled_trace_columns());
+}
+
+void write_ridge_trace_csv(const std::string& path, const std::vector<EdgeSweepStats>& trace) {
+  write_trace_csv(path, trace, ridge_trace_columns());
 }
 
 }  // namespace mrfmesh

@@ -1,7 +1,6 @@
 // Driver of the coupled model (thesis ch. 10): alternates the vertex process (solve/
 // vertex_process.h, shared with smooth()) and the edge process (EdgeProcess).
 #include "mrfmesh/coupled.h"
-#include "mrfmesh/trace.h"
 
 #include <cmath>
 #include <string>
@@ -150,10 +149,6 @@ CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topo, const Coupl
   r.V = vp.positions();
   r.labels = vp.weights();
   return r;
-}
-
-void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace) {
-  write_trace_csv(path, trace, coupled_trace_columns());
 }
 
 }  // namespace mrfmesh
