@@ -1,5 +1,6 @@
 #pragma once
-// Validation shared by the solvers: one message for each kind of bad request or bad mesh.
+// Shared by the solvers: one message for each kind of bad request or bad mesh, and the
+// frame of unit mean edge length.
 
 #include <cmath>
 #include <string>
@@ -21,5 +22,10 @@ inline double unit_length(const Topology& t, const Positions& V) {
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
   return l;
 }
+
+/// V translated to its centroid and scaled by 1 / l, the frame the vertex process works in
+/// (docs/thesis-notes.md, conventions): alpha, steps and temperatures mean the same on every
+/// mesh, and coordinates far from the origin keep their precision.
+inline Positions unit_frame(const Positions& V, double l) { return (V.rowwise() - V.colwise().mean()) / l; }
 
 }  // namespace mrfmesh::solve

@@ -37,7 +37,7 @@ SmoothOptions CoupledOptions::default_vertex() {
 
 double auto_alpha(const Mesh& mesh, const Topology& topo, const PriorParams& prior) {
   const double l = solve::unit_length(topo, mesh.V);
-  const Positions W0 = (mesh.V.rowwise() - mesh.V.colwise().mean()) / l;
+  const Positions W0 = solve::unit_frame(mesh.V, l);
   const EnergyTerms e = vertex_energy(topo, mesh.F, W0, W0, prior, 0.0, {});
   int interior = 0;
   for (int i = 0; i < topo.num_edges; ++i) interior += topo.is_boundary_edge(i) ? 0 : 1;

@@ -52,15 +52,13 @@ double VertexProcess::checked_length(const Mesh& mesh, const Topology& topo, con
   return l;
 }
 
-// Work on the mesh translated to its centroid and scaled to l = 1 (docs/thesis-notes.md, conventions):
-// alpha, steps and temperatures then mean the same on every mesh, and coordinates far
-// from the origin keep their precision.
+// Work on the mesh in the frame of unit mean edge length (solve::unit_frame).
 VertexProcess::VertexProcess(const Mesh& mesh, const Topology& topo, const SmoothOptions& o)
     : mesh_(mesh),
       topo_(topo),
       o_(o),
       l_(checked_length(mesh, topo, o)),
-      W0_((mesh.V.rowwise() - mesh.V.colwise().mean()) / l_),
+      W0_(solve::unit_frame(mesh.V, l_)),
       W_(W0_),
       energy_(topo, mesh.F, W0_, o.prior, o.alpha, o.edge_weights),
       colors_(o.sweep == SweepOrder::Colored ? sample::color_vertices(topo, mesh.F) : Csr{}),
