@@ -9,7 +9,10 @@
 // not part of the preset. Every preset also sets T_V = 0 (t0) and k = 1 unless given.
 
 #include <map>
+#include <set>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 namespace mrfmesh {
@@ -31,5 +34,15 @@ const std::map<std::string, SmoothPreset>& smooth_presets();
 
 /// The names of smooth_presets(), sorted.
 std::vector<std::string> smooth_preset_names();
+
+/// A value a preset sets: a number, a flag or a name.
+using PresetValue = std::variant<double, int, bool, std::string>;
+
+/// \brief What preset `name` sets, as (option, value) pairs, for every option not in `given`:
+/// the one place of the rules for both front ends. Options are named as the Python keywords
+/// (the CLI's --sigma-n is sigma_n), angles in degrees. Beyond the table: alpha brings
+/// auto_alpha = true where the preset uses the 7.5 rule; t0 = 0 unless t0 or p0 is given;
+/// k = 1 unless given. Throws UsageError for an unknown preset.
+std::vector<std::pair<std::string, PresetValue>> preset_settings(const std::string& name, const std::set<std::string>& given);
 
 }  // namespace mrfmesh

@@ -131,21 +131,10 @@ def edge_method_names():
 
 
 def _apply_preset(name, o, given):
-    table = _mrfmesh.presets()
-    _choice("preset", name, sorted(table))
-    p = table[name]
-    for key in ("prior", "sigma_n", "sigma_t", "iterations", "phi0", "edges", "edge_phi0", "theta0", "beta",
-                "edge_temperature", "edge_k"):
-        if key not in given:
-            o[key] = p[key]
-    if "alpha" not in given:
-        o["alpha"] = p["alpha"]
-        if p["auto_alpha"]:
-            o["auto_alpha"] = True
-    if "t0" not in given and "p0" not in given:
-        o["t0"] = 0.0  # T_V = 0 in every caption
-    if "k" not in given:
-        o["k"] = 1.0
+    # The rules are the library's (mrfmesh/presets.h), shared with `mrfmesh smooth --preset`.
+    _choice("preset", name, sorted(_mrfmesh.presets()))
+    for key, value in _mrfmesh.preset_settings(name, sorted(given)):
+        o[key] = value
 
 
 def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=False, **options):
@@ -269,8 +258,13 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     return out[0] if len(out) == 1 else out
 
 
-def ridges(V, F, *, method="linear", phi0=60.0, theta0=None, beta=0.5, s=4.0, gamma=_math.pi, temperature=0.05,
-           k=1.0, iterations=10, step=0.25, seed=1, threads=0, return_trace=False):
+_RIDGES = _mrfmesh.ridges_defaults()  # from EdgeOptions (one source with `mrfmesh ridges`)
+
+
+def ridges(V, F, *, method="linear", phi0=_RIDGES["phi0"], theta0=None, beta=_RIDGES["beta"], s=_RIDGES["s"],
+           gamma=_RIDGES["gamma"], temperature=_RIDGES["temperature"], k=_RIDGES["k"],
+           iterations=_RIDGES["iterations"], step=_RIDGES["step"], seed=_RIDGES["seed"], threads=_RIDGES["threads"],
+           return_trace=False):
     """Detects ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9); ``mrfmesh ridges``.
 
     Returns ``(edges, labels)``: every edge (m x 2 int32, v0 < v1, sorted) and its label in

@@ -426,12 +426,41 @@ py::dict smooth_defaults() {
   return out;
 }
 
+// What a preset sets for the options not in `given` (mrfmesh/presets.h): a list of
+// (keyword, value) pairs, the rules shared with the command line.
+py::list preset_settings_list(const std::string& name, const std::vector<std::string>& given) {
+  py::list out;
+  for (const auto& [option, value] : mrfmesh::preset_settings(name, {given.begin(), given.end()}))
+    out.append(py::make_tuple(option, std::visit([](const auto& x) { return py::cast(x); }, value)));
+  return out;
+}
+
+// The defaults of `mrfmesh ridges` from EdgeOptions (angles in degrees; theta0 None: the
+// formulation's default), so that the Python signature cannot drift from the C++ one.
+py::dict ridges_defaults() {
+  constexpr double deg = 180 / std::numbers::pi;
+  const EdgeOptions e;
+  py::dict d;
+  d["phi0"] = e.phi0 * deg;
+  d["beta"] = e.beta;
+  d["s"] = e.s;
+  d["gamma"] = e.gamma;
+  d["temperature"] = e.temperature;
+  d["k"] = e.k;
+  d["iterations"] = e.iterations;
+  d["step"] = e.step;
+  d["seed"] = e.seed;
+  d["threads"] = e.threads;
+  return d;
+}
+
 PYBIND11_MODULE(_mrfmesh, m) {
   m.doc() = "C++ core of the mrfmesh package; use the functions of `mrfmesh` instead.";
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
 
   m.def("smooth_defaults", &smooth_defaults);
+  m.def("ridges_defaults", &ridges_defaults);
   m.def("estimate_noise", [](const Varr& Va, const Farr& Fa, int threads) {
     const Mesh mesh = to_mesh(Va, Fa);
     NoiseEstimate e;
@@ -483,5 +512,6 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
   m.def("read_labels", &read_labels, py::arg("path"));
   m.def("presets", &presets);
+  m.def("preset_settings", &preset_settings_list, py::arg("name"), py::arg("given"));
   m.def("edge_method_names", &edge_method_names);
 }

@@ -9,7 +9,10 @@
 //                           --edges METHOD the coupled model of ch. 10 (vertex process with the
 //                           piecewise smoothness prior, alternated with the edge process of ch. 8)
 // --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (mrfmesh/presets.h).
+#include <algorithm>
 #include <chrono>
+#include <functional>
+#include <set>
 #include <iostream>
 #include <map>
 #include <numbers>
@@ -48,33 +51,37 @@ struct Opts {
   int vertex_only_sweeps = 0, edges_off_sweeps = 0;
 };
 
-// Parameters of the thesis's figures: the table is in the library (mrfmesh/presets.h), shared
-// with the Python module.
-using Preset = SmoothPreset;
-const std::map<std::string, Preset>& presets() { return smooth_presets(); }
-std::vector<std::string> preset_names() { return smooth_preset_names(); }
-
-// Applies a preset to every option the user did not give.
+// Applies a preset to every option the user did not give: the rules are the library's
+// (preset_settings, mrfmesh/presets.h, shared with the Python module); this only maps the
+// option names onto the fields here.
 void apply_preset(Opts& o, const CLI::App& cmd) {
-  const Preset& p = presets().at(o.preset);
-  auto unset = [&](const char* name) { return cmd.get_option(name)->count() == 0; };
-  if (unset("--prior")) o.prior = p.prior;
-  if (unset("--alpha")) {
-    o.s.alpha = p.alpha;
-    if (p.auto_alpha) o.auto_alpha = true;
+  std::set<std::string> given;
+  for (const CLI::Option* opt : cmd.get_options()) {
+    if (opt->count() == 0) continue;
+    std::string name = opt->get_name();
+    name.erase(0, name.find_first_not_of('-'));
+    std::replace(name.begin(), name.end(), '-', '_');
+    given.insert(name);
   }
-  if (unset("--sigma-n")) o.s.sigma_n = p.sigma_n;
-  if (unset("--sigma-t")) o.s.sigma_t = p.sigma_t;
-  if (unset("--iterations")) o.s.iterations = p.iterations;
-  if (unset("--t0") && unset("--p0")) o.s.t0 = 0.0;  // T_V = 0 in every caption
-  if (unset("--k")) o.s.k = 1.0;
-  if (unset("--phi0")) o.phi0_deg = p.phi0_deg;
-  if (unset("--edges")) o.edges = p.edges;
-  if (unset("--edge-phi0")) o.edge_phi0_deg = p.edge_phi0_deg;
-  if (unset("--theta0")) o.theta0_deg = p.theta0_deg;
-  if (unset("--beta")) o.e.beta = p.beta;
-  if (unset("--edge-temperature")) o.e.temperature = p.edge_temperature;
-  if (unset("--edge-k")) o.e.k = p.edge_k;
+  const auto number = [](const PresetValue& v) { return std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v); };
+  const std::map<std::string, std::function<void(const PresetValue&)>> field{
+      {"prior", [&](const PresetValue& v) { o.prior = std::get<std::string>(v); }},
+      {"alpha", [&](const PresetValue& v) { o.s.alpha = number(v); }},
+      {"auto_alpha", [&](const PresetValue& v) { o.auto_alpha = std::get<bool>(v); }},
+      {"sigma_n", [&](const PresetValue& v) { o.s.sigma_n = number(v); }},
+      {"sigma_t", [&](const PresetValue& v) { o.s.sigma_t = number(v); }},
+      {"iterations", [&](const PresetValue& v) { o.s.iterations = std::get<int>(v); }},
+      {"t0", [&](const PresetValue& v) { o.s.t0 = number(v); }},
+      {"k", [&](const PresetValue& v) { o.s.k = number(v); }},
+      {"phi0", [&](const PresetValue& v) { o.phi0_deg = number(v); }},
+      {"edges", [&](const PresetValue& v) { o.edges = std::get<std::string>(v); }},
+      {"edge_phi0", [&](const PresetValue& v) { o.edge_phi0_deg = number(v); }},
+      {"theta0", [&](const PresetValue& v) { o.theta0_deg = number(v); }},
+      {"beta", [&](const PresetValue& v) { o.e.beta = number(v); }},
+      {"edge_temperature", [&](const PresetValue& v) { o.e.temperature = number(v); }},
+      {"edge_k", [&](const PresetValue& v) { o.e.k = number(v); }},
+  };
+  for (const auto& [name, value] : preset_settings(o.preset, given)) field.at(name)(value);
 }
 
 // Options that only mean something for one method: using one with the other is an error,
@@ -237,7 +244,7 @@ void add_smooth(CLI::App& root, Globals& g) {
                   "Parameters of a thesis figure (implies --method metropolis; explicit options override): "
                   "thesis-11.5 (cube), 11.6, 11.7 (fandisk), 11.8 (edgy, phi_0 85), 11.9 (thresholded prior, no "
                   "edge process, phi0 65)")
-      ->check(CLI::IsMember(preset_names()));
+      ->check(CLI::IsMember(smooth_preset_names()));
   // common
   cmd->add_option("--pin", o->pin, "Vertices (0-based indices) that must not move")->delimiter(',');
   cmd->add_flag("--pin-boundary", o->pin_boundary, "Keep boundary vertices in place (default: they are smoothed "

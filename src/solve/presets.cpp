@@ -1,5 +1,7 @@
 #include "mrfmesh/presets.h"
 
+#include "mrfmesh/errors.h"
+
 namespace mrfmesh {
 
 const std::map<std::string, SmoothPreset>& smooth_presets() {
@@ -18,6 +20,38 @@ std::vector<std::string> smooth_preset_names() {
   std::vector<std::string> names;
   for (const auto& [name, preset] : smooth_presets()) names.push_back(name);
   return names;
+}
+
+std::vector<std::pair<std::string, PresetValue>> preset_settings(const std::string& name, const std::set<std::string>& given) {
+  const auto found = smooth_presets().find(name);
+  if (found == smooth_presets().end()) {
+    std::string names;
+    for (const std::string& n : smooth_preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw UsageError("unknown preset " + name + " (presets: " + names + ")");
+  }
+  const SmoothPreset& p = found->second;
+  std::vector<std::pair<std::string, PresetValue>> out;
+  const auto set = [&](const char* option, PresetValue value) {
+    if (!given.count(option)) out.emplace_back(option, std::move(value));
+  };
+  set("prior", p.prior);
+  if (!given.count("alpha")) {
+    out.emplace_back("alpha", p.alpha);
+    if (p.auto_alpha) out.emplace_back("auto_alpha", true);
+  }
+  set("sigma_n", p.sigma_n);
+  set("sigma_t", p.sigma_t);
+  set("iterations", p.iterations);
+  if (!given.count("t0") && !given.count("p0")) out.emplace_back("t0", 0.0);  // T_V = 0 in every caption
+  set("k", 1.0);
+  set("phi0", p.phi0_deg);
+  set("edges", p.edges);
+  set("edge_phi0", p.edge_phi0_deg);
+  set("theta0", p.theta0_deg);
+  set("beta", p.beta);
+  set("edge_temperature", p.edge_temperature);
+  set("edge_k", p.edge_k);
+  return out;
 }
 
 }  // namespace mrfmesh
