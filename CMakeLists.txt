@@ -53,6 +53,7 @@ add_library(mrfmesh_lib
   src/solve/vertex_fit.cpp
   src/solve/low_pass.cpp
   src/solve/denoise.cpp
+  src/solve/request.cpp
   src/sample/edge_coloring.cpp
   src/sample/edge_sweep.cpp
   src/solve/ridges.cpp

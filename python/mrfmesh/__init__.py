@@ -98,12 +98,18 @@ def _integer(name, value, lo=None):
 
 
 # `mrfmesh smooth` options: name -> default, by the method they belong to.
-_DEFAULTS = _mrfmesh.smooth_defaults()  # numbers from the C++ option structs (one source)
-_NORMAL_FIELD = dict(_DEFAULTS["normal_field"])
-_METROPOLIS = {"prior": "curvature", **_DEFAULTS["metropolis"], "proposal": "normal", "sweep": "colored",
-               "early_stop": True, "auto_alpha": False, "edges": "none"}
-_EDGE = dict(_DEFAULTS["edge"])
-_COMMON = {"phi0": None, "pin": None, "pin_boundary": False, "threads": 0}
+_REQUEST = _mrfmesh.SmoothRequest()  # every default, from the library's request (mrfmesh/request.h)
+
+
+def _defaults(*keys):
+    return {key: getattr(_REQUEST, key) for key in keys}
+
+
+_NORMAL_FIELD = _defaults("rounds", "lambda_")
+_METROPOLIS = {**_defaults("prior", "alpha", "iterations", "k", "t0", "p0", "sigma_n", "sigma_t", "proposal", "sweep",
+                           "stop_fraction", "seed", "auto_alpha", "edges"), "early_stop": True}
+_EDGE = _defaults("edge_phi0", "theta0", "beta", "edge_temperature", "edge_k", "vertex_only_sweeps", "edges_off_sweeps")
+_COMMON = {"phi0": None, "pin": None, **_defaults("pin_boundary", "threads")}
 _PRIORS = ("curvature", "angle", "quadratic", "sqrt", "thresholded")
 
 
@@ -201,13 +207,17 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     phi0 = o["phi0"]
     if phi0 is not None:
         phi0 = _number("phi0", phi0, hi=179.0, positive=True)
+    q = _mrfmesh.SmoothRequest()  # the library's request (mrfmesh/request.h): its defaults, its rules
+    q.method = method
+    q.phi0 = phi0
+    q.pin = pin
+    q.pin_boundary = bool(o["pin_boundary"])
+    q.threads = threads
     if method != "metropolis":
-        rounds = _integer("rounds", o["rounds"], 1)
-        lam = _number("lambda_", o["lambda_"], lo=0.0)
+        q.rounds = _integer("rounds", o["rounds"], 1)
+        q.lambda_ = _number("lambda_", o["lambda_"], lo=0.0)
         if method == "low-pass" and return_labels:
             raise UsageError("return_labels needs an edge process: use method='auto' or 'normal-field'")
-        W, edges, labels, trace = _mrfmesh.smooth_normal_field(method, V, F, rounds, lam, None if phi0 is None else phi0 * _DEG,
-                                                               pin, bool(o["pin_boundary"]), threads)
     else:
         edges_method = _choice("edges", o["edges"], ["none"] + edge_method_names())
         if edges_method == "none":
@@ -220,36 +230,31 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
             raise UsageError("alpha and auto_alpha=True exclude each other")
         if "t0" in given and "p0" in given and o["t0"] is not None:
             raise UsageError("t0 and p0 exclude each other")
-        a = _mrfmesh.MetropolisArgs()
-        a.prior = _choice("prior", o["prior"], _PRIORS)
-        a.proposal = _choice("proposal", o["proposal"], ("normal", "iso", "face"))
-        a.sweep = _choice("sweep", o["sweep"], ("colored", "synchronous"))
-        a.edges = edges_method
-        a.phi0 = (60.0 if phi0 is None else phi0) * _DEG
-        a.alpha = _number("alpha", o["alpha"], lo=0.0)
-        a.auto_alpha = bool(o["auto_alpha"])
-        a.iterations = _integer("iterations", o["iterations"], 1)
-        a.k = _number("k", o["k"], hi=1.0, positive=True)
-        a.t0 = None if o["t0"] is None else _number("t0", o["t0"], lo=0.0)
-        a.p0 = _number("p0", o["p0"], hi=1.0, positive=True)
-        a.sigma_n = _number("sigma_n", o["sigma_n"], positive=True)
-        a.sigma_t = _number("sigma_t", o["sigma_t"], lo=0.0)
-        a.stop_fraction = 0.0 if not o["early_stop"] else _number("stop_fraction", o["stop_fraction"], lo=0.0, hi=1.0)
+        q.prior = _choice("prior", o["prior"], _PRIORS)
+        q.proposal = _choice("proposal", o["proposal"], ("normal", "iso", "face"))
+        q.sweep = _choice("sweep", o["sweep"], ("colored", "synchronous"))
+        q.edges = edges_method
+        q.alpha = _number("alpha", o["alpha"], lo=0.0)
+        q.auto_alpha = bool(o["auto_alpha"])
+        q.iterations = _integer("iterations", o["iterations"], 1)
+        q.k = _number("k", o["k"], hi=1.0, positive=True)
+        q.t0 = None if o["t0"] is None else _number("t0", o["t0"], lo=0.0)
+        q.p0 = _number("p0", o["p0"], hi=1.0, positive=True)
+        q.sigma_n = _number("sigma_n", o["sigma_n"], positive=True)
+        q.sigma_t = _number("sigma_t", o["sigma_t"], lo=0.0)
+        q.stop_fraction = 0.0 if not o["early_stop"] else _number("stop_fraction", o["stop_fraction"], lo=0.0, hi=1.0)
         seed = _integer("seed", o["seed"], 0)
         if seed >= 2**64:
             raise UsageError(f"seed = {seed} is out of range: must be < 2**64")
-        a.seed = seed
-        a.threads = threads
-        a.pin = pin
-        a.pin_boundary = bool(o["pin_boundary"])
-        a.edge_phi0 = _number("edge_phi0", o["edge_phi0"], hi=180.0, positive=True) * _DEG
-        a.theta0 = _number("theta0", o["theta0"], lo=0.0, hi=180.0) * _DEG
-        a.beta = _number("beta", o["beta"], lo=0.0)
-        a.edge_temperature = _number("edge_temperature", o["edge_temperature"], lo=0.0)
-        a.edge_k = _number("edge_k", o["edge_k"], hi=1.0, positive=True)
-        a.vertex_only_sweeps = _integer("vertex_only_sweeps", o["vertex_only_sweeps"], 0)
-        a.edges_off_sweeps = _integer("edges_off_sweeps", o["edges_off_sweeps"], 0)
-        W, edges, labels, trace, _info = _mrfmesh.smooth_metropolis(V, F, a)
+        q.seed = seed
+        q.edge_phi0 = _number("edge_phi0", o["edge_phi0"], hi=180.0, positive=True)
+        q.theta0 = _number("theta0", o["theta0"], lo=0.0, hi=180.0)
+        q.beta = _number("beta", o["beta"], lo=0.0)
+        q.edge_temperature = _number("edge_temperature", o["edge_temperature"], lo=0.0)
+        q.edge_k = _number("edge_k", o["edge_k"], hi=1.0, positive=True)
+        q.vertex_only_sweeps = _integer("vertex_only_sweeps", o["vertex_only_sweeps"], 0)
+        q.edges_off_sweeps = _integer("edges_off_sweeps", o["edges_off_sweeps"], 0)
+    W, edges, labels, trace, _info = _mrfmesh.smooth(V, F, q)
     out = (W,)
     if return_labels:
         out += (edges, labels)

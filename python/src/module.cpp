@@ -25,6 +25,7 @@
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/presets.h"
+#include "mrfmesh/request.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/trace.h"
 #include "mrfmesh/shapes.h"
@@ -92,147 +93,38 @@ py::dict trace_dict(const std::vector<Row>& rows, const std::vector<TraceColumn<
   return d;
 }
 
-std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh, const Topology& t) {
-  std::vector<int> pinned = pin;
-  for (int v : pinned)
-    if (v < 0 || v >= mesh.num_vertices())
-      throw UsageError("pin: vertex " + std::to_string(v) + " does not exist (the mesh has " +
-                       std::to_string(mesh.num_vertices()) + " vertices)");
-  if (pin_boundary)
-    for (int v = 0; v < t.num_vertices; ++v)
-      if (t.vertex_boundary[v]) pinned.push_back(v);
-  return pinned;
-}
-
 py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) {
   if (labels.empty()) return py::make_tuple(py::none(), py::none());
   const EdgeLabels el = to_edge_labels(topo, labels);
   return py::make_tuple(from_edges(el.edges), column(el.labels));
 }
 
-// method "auto" (the default, denoise.h), "normal-field" or "low-pass", as `mrfmesh smooth
-// --method`. Returns (V, edges, labels, trace): edges/labels None when there is no edge
-// process; the trace is the normal field's (empty when it did not run).
-py::tuple smooth_normal_field(const std::string& method, const Varr& Va, const Farr& Fa, int rounds, double lambda,
-                              std::optional<double> phi0, const std::vector<int>& pin, bool pin_boundary, int threads) {
+// `mrfmesh smooth` on arrays: the request (mrfmesh/request.h) as Python filled it. Returns
+// (V, edges, labels, trace, info): edges/labels None without an edge process; the trace of the
+// method that ran (auto, normal-field, low-pass: the normal field's, empty when it did not
+// run); info {t0, alpha, stopped_early} for metropolis.
+py::tuple smooth_request(const Varr& Va, const Farr& Fa, const SmoothRequest& q) {
   const Mesh mesh = to_mesh(Va, Fa);
-  NormalMrfResult r;
   std::optional<Topology> topo;
+  SmoothOutcome r;
   {
     py::gil_scoped_release release;
     topo = build_topology(mesh.F, mesh.num_vertices());
-    NormalMrfOptions n;
-    n.rounds = rounds;
-    n.lambda = lambda;
-    n.phi0 = phi0;
-    n.pinned = pinned_vertices(pin, pin_boundary, mesh, *topo);
-    n.threads = threads;
-    if (method == "normal-field") {
-      r = smooth_normal_mrf(mesh, *topo, n);
-    } else if (method == "low-pass") {
-      LowPassOptions lp;
-      lp.pinned = n.pinned;
-      lp.threads = threads;
-      r.V = low_pass(mesh, *topo, lp).V;
-    } else {
-      DenoiseOptions d;
-      d.normal_field = n;
-      d.pinned = n.pinned;
-      d.threads = threads;
-      DenoiseResult dr = denoise(mesh, *topo, d);
-      r.V = std::move(dr.V);
-      r.labels = std::move(dr.labels);
-      r.trace = std::move(dr.normal_field.trace);
-    }
-  }
-  py::dict trace = trace_dict(r.trace, normal_field_trace_columns());
-  py::tuple l = labels_tuple(*topo, r.labels);
-  return py::make_tuple(from_positions(r.V), l[0], l[1], trace);
-}
-
-struct MetropolisArgs {
-  std::string prior, proposal, sweep, edges;
-  double phi0 = 0, alpha = 0;
-  bool auto_alpha = false;
-  int iterations = 0;
-  double k = 0;
-  std::optional<double> t0;
-  double p0 = 0, sigma_n = 0, sigma_t = 0, stop_fraction = 0;
-  std::uint64_t seed = 1;
-  int threads = 0;
-  std::vector<int> pin;
-  bool pin_boundary = false;
-  double edge_phi0 = 0, theta0 = 0, beta = 0, edge_temperature = 0, edge_k = 0;
-  int vertex_only_sweeps = 0, edges_off_sweeps = 0;
-};
-
-// The metropolis branch of cmd_smooth.cpp, step by step. Returns (V, edges, labels, trace, info).
-py::tuple smooth_metropolis(const Varr& Va, const Farr& Fa, const MetropolisArgs& a) {
-  static const std::map<std::string, Prior> priors{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
-                                                   {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
-                                                   {"thresholded", Prior::Thresholded}};
-  static const std::map<std::string, Proposal> proposals{
-      {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
-  if (!priors.count(a.prior)) throw UsageError("unknown prior '" + a.prior + "'");
-  if (!proposals.count(a.proposal)) throw UsageError("unknown proposal '" + a.proposal + "'");
-  if (a.sweep != "colored" && a.sweep != "synchronous") throw UsageError("unknown sweep '" + a.sweep + "'");
-  const Mesh mesh = to_mesh(Va, Fa);
-  const bool coupled = a.edges != "none";
-  std::optional<Topology> topo;
-  CoupledResult cr;
-  SmoothResult sr;
-  {
-    py::gil_scoped_release release;
-    topo = build_topology(mesh.F, mesh.num_vertices());
-    SmoothOptions s;
-    s.alpha = a.alpha;
-    s.iterations = a.iterations;
-    s.k = a.k;
-    s.p0 = a.p0;
-    s.sigma_n = a.sigma_n;
-    s.sigma_t = a.sigma_t;
-    s.stop_fraction = a.stop_fraction;
-    s.seed = a.seed;
-    s.threads = a.threads;
-    s.prior = {priors.at(a.prior), a.phi0};
-    s.proposal = proposals.at(a.proposal);
-    s.sweep = a.sweep == "synchronous" ? SweepOrder::Synchronous : SweepOrder::Colored;
-    s.t0 = a.t0;
-    s.pinned = pinned_vertices(a.pin, a.pin_boundary, mesh, *topo);
-    if (coupled) {
-      CoupledOptions c;
-      c.vertex = s;
-      c.edge.beta = a.beta;
-      c.edge.temperature = a.edge_temperature;
-      c.edge.k = a.edge_k;
-      c.edge.formulation = parse_edge_method(a.edges);
-      c.edge.phi0 = a.edge_phi0;
-      c.edge.theta0 = a.theta0;
-      c.edge.seed = s.seed;
-      c.vertex_only_sweeps = a.vertex_only_sweeps;
-      c.edges_off_sweeps = a.edges_off_sweeps;
-      c.auto_alpha = a.auto_alpha;
-      cr = smooth_coupled(mesh, *topo, c);
-    } else {
-      if (a.auto_alpha) s.alpha = auto_alpha(mesh, *topo, s.prior);
-      sr = smooth(mesh, *topo, s);
-      cr.alpha = s.alpha;
-    }
+    r = run_smooth(mesh, *topo, q);
   }
   py::dict info;
-  if (coupled) {
-    py::dict trace = trace_dict(cr.trace, coupled_trace_columns());
-    info["t0"] = cr.t0;
-    info["alpha"] = cr.alpha;
-    info["stopped_early"] = cr.stopped_early;
-    py::tuple l = labels_tuple(*topo, cr.labels);
-    return py::make_tuple(from_positions(cr.V), l[0], l[1], trace, info);
+  py::dict trace;
+  if (q.method != "metropolis") {
+    trace = trace_dict(r.normal_field_trace, normal_field_trace_columns());
+  } else {
+    trace = q.edges != "none" ? trace_dict(r.coupled_trace, coupled_trace_columns())
+                              : trace_dict(r.vertex_trace, vertex_trace_columns());
+    info["t0"] = r.t0;
+    info["alpha"] = r.alpha;
+    info["stopped_early"] = r.stopped_early;
   }
-  py::dict trace = trace_dict(sr.trace, vertex_trace_columns());
-  info["t0"] = sr.t0;
-  info["alpha"] = cr.alpha;
-  info["stopped_early"] = sr.stopped_early;
-  return py::make_tuple(from_positions(sr.V), py::none(), py::none(), trace, info);
+  py::tuple l = labels_tuple(*topo, r.labels);
+  return py::make_tuple(from_positions(r.V), l[0], l[1], trace, info);
 }
 
 // `mrfmesh ridges`: returns (edges, labels, trace, converged, flickering).
@@ -392,40 +284,6 @@ py::dict presets() {
 
 }  // namespace
 
-// The numeric defaults of `mrfmesh smooth`, read from the option structs so that the Python
-// functions and the command line cannot drift apart: {"normal_field": {...}, "metropolis":
-// {...}, "edge": {...}}, angles in degrees, keys as the Python keyword arguments.
-py::dict smooth_defaults() {
-  constexpr double deg = 180 / std::numbers::pi;
-  const NormalMrfOptions n;
-  const SmoothOptions s;
-  const EdgeOptions e;
-  const CoupledOptions c;
-  py::dict normal, metropolis, edge, out;
-  normal["rounds"] = n.rounds;
-  normal["lambda_"] = n.lambda;
-  metropolis["alpha"] = s.alpha;
-  metropolis["iterations"] = s.iterations;
-  metropolis["k"] = s.k;
-  metropolis["t0"] = s.t0 ? py::cast(*s.t0) : py::none();
-  metropolis["p0"] = s.p0;
-  metropolis["sigma_n"] = s.sigma_n;
-  metropolis["sigma_t"] = s.sigma_t;
-  metropolis["stop_fraction"] = s.stop_fraction;
-  metropolis["seed"] = s.seed;
-  edge["edge_phi0"] = e.phi0 * deg;
-  edge["theta0"] = e.support_threshold() * deg;
-  edge["beta"] = e.beta;
-  edge["edge_temperature"] = e.temperature;
-  edge["edge_k"] = e.k;
-  edge["vertex_only_sweeps"] = c.vertex_only_sweeps;
-  edge["edges_off_sweeps"] = c.edges_off_sweeps;
-  out["normal_field"] = normal;
-  out["metropolis"] = metropolis;
-  out["edge"] = edge;
-  return out;
-}
-
 // What a preset sets for the options not in `given` (mrfmesh/presets.h): a list of
 // (keyword, value) pairs, the rules shared with the command line.
 py::list preset_settings_list(const std::string& name, const std::vector<std::string>& given) {
@@ -459,7 +317,6 @@ PYBIND11_MODULE(_mrfmesh, m) {
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
   py::register_exception<UsageError>(m, "UsageError", PyExc_ValueError);
 
-  m.def("smooth_defaults", &smooth_defaults);
   m.def("ridges_defaults", &ridges_defaults);
   m.def("estimate_noise", [](const Varr& Va, const Farr& Fa, int threads) {
     const Mesh mesh = to_mesh(Va, Fa);
@@ -470,36 +327,41 @@ PYBIND11_MODULE(_mrfmesh, m) {
     }
     return py::make_tuple(e.sigma, e.fits, e.dof);
   }, py::arg("V"), py::arg("F"), py::arg("threads") = 0);
-  m.def("smooth_normal_field", &smooth_normal_field, py::arg("method"), py::arg("V"), py::arg("F"), py::arg("rounds"),
-        py::arg("lambda_"), py::arg("phi0"), py::arg("pin"), py::arg("pin_boundary"), py::arg("threads"));
-  py::class_<MetropolisArgs>(m, "MetropolisArgs")
-      .def(py::init<>())
-      .def_readwrite("prior", &MetropolisArgs::prior)
-      .def_readwrite("proposal", &MetropolisArgs::proposal)
-      .def_readwrite("sweep", &MetropolisArgs::sweep)
-      .def_readwrite("edges", &MetropolisArgs::edges)
-      .def_readwrite("phi0", &MetropolisArgs::phi0)
-      .def_readwrite("alpha", &MetropolisArgs::alpha)
-      .def_readwrite("auto_alpha", &MetropolisArgs::auto_alpha)
-      .def_readwrite("iterations", &MetropolisArgs::iterations)
-      .def_readwrite("k", &MetropolisArgs::k)
-      .def_readwrite("t0", &MetropolisArgs::t0)
-      .def_readwrite("p0", &MetropolisArgs::p0)
-      .def_readwrite("sigma_n", &MetropolisArgs::sigma_n)
-      .def_readwrite("sigma_t", &MetropolisArgs::sigma_t)
-      .def_readwrite("stop_fraction", &MetropolisArgs::stop_fraction)
-      .def_readwrite("seed", &MetropolisArgs::seed)
-      .def_readwrite("threads", &MetropolisArgs::threads)
-      .def_readwrite("pin", &MetropolisArgs::pin)
-      .def_readwrite("pin_boundary", &MetropolisArgs::pin_boundary)
-      .def_readwrite("edge_phi0", &MetropolisArgs::edge_phi0)
-      .def_readwrite("theta0", &MetropolisArgs::theta0)
-      .def_readwrite("beta", &MetropolisArgs::beta)
-      .def_readwrite("edge_temperature", &MetropolisArgs::edge_temperature)
-      .def_readwrite("edge_k", &MetropolisArgs::edge_k)
-      .def_readwrite("vertex_only_sweeps", &MetropolisArgs::vertex_only_sweeps)
-      .def_readwrite("edges_off_sweeps", &MetropolisArgs::edges_off_sweeps);
-  m.def("smooth_metropolis", &smooth_metropolis, py::arg("V"), py::arg("F"), py::arg("args"));
+  // The request, with the Python keyword names (angles in degrees) mapped onto its fields.
+  py::class_<SmoothRequest> request(m, "SmoothRequest");
+  request.def(py::init<>());
+#define MRFMESH_FIELD(name, member) \
+  request.def_property(name, [](const SmoothRequest& q) { return q.member; }, [](SmoothRequest& q, decltype(q.member) v) { q.member = v; })
+  MRFMESH_FIELD("method", method);
+  MRFMESH_FIELD("phi0", phi0_deg);
+  MRFMESH_FIELD("rounds", normal_field.rounds);
+  MRFMESH_FIELD("lambda_", normal_field.lambda);
+  MRFMESH_FIELD("prior", prior);
+  MRFMESH_FIELD("proposal", proposal);
+  MRFMESH_FIELD("sweep", sweep);
+  MRFMESH_FIELD("auto_alpha", auto_alpha);
+  MRFMESH_FIELD("edges", edges);
+  MRFMESH_FIELD("alpha", vertex.alpha);
+  MRFMESH_FIELD("iterations", vertex.iterations);
+  MRFMESH_FIELD("k", vertex.k);
+  MRFMESH_FIELD("t0", vertex.t0);
+  MRFMESH_FIELD("p0", vertex.p0);
+  MRFMESH_FIELD("sigma_n", vertex.sigma_n);
+  MRFMESH_FIELD("sigma_t", vertex.sigma_t);
+  MRFMESH_FIELD("stop_fraction", vertex.stop_fraction);
+  MRFMESH_FIELD("seed", vertex.seed);
+  MRFMESH_FIELD("edge_phi0", edge_phi0_deg);
+  MRFMESH_FIELD("theta0", theta0_deg);
+  MRFMESH_FIELD("beta", edge.beta);
+  MRFMESH_FIELD("edge_temperature", edge.temperature);
+  MRFMESH_FIELD("edge_k", edge.k);
+  MRFMESH_FIELD("vertex_only_sweeps", vertex_only_sweeps);
+  MRFMESH_FIELD("edges_off_sweeps", edges_off_sweeps);
+  MRFMESH_FIELD("pin", pin);
+  MRFMESH_FIELD("pin_boundary", pin_boundary);
+  MRFMESH_FIELD("threads", threads);
+#undef MRFMESH_FIELD
+  m.def("smooth", &smooth_request, py::arg("V"), py::arg("F"), py::arg("request"));
   m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
         py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
         py::arg("step"), py::arg("seed"), py::arg("threads"));

@@ -1,0 +1,176 @@
+// One smooth request for every front end (request.h).
+#include "mrfmesh/request.h"
+
+#include <algorithm>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "mrfmesh/denoise.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
+#include "mrfmesh/low_pass.h"
+
+namespace mrfmesh {
+namespace {
+
+template <class T>
+T lookup(const std::map<std::string, T>& table, const std::string& name, const char* what) {
+  const auto found = table.find(name);
+  if (found == table.end()) throw UsageError(fmt::format("unknown {} '{}'", what, name));
+  return found->second;
+}
+
+const std::map<std::string, Prior>& priors() {
+  static const std::map<std::string, Prior> t{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
+                                              {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
+                                              {"thresholded", Prior::Thresholded}};
+  return t;
+}
+
+const std::map<std::string, Proposal>& proposals() {
+  static const std::map<std::string, Proposal> t{
+      {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
+  return t;
+}
+
+const std::map<std::string, SweepOrder>& sweeps() {
+  static const std::map<std::string, SweepOrder> t{{"colored", SweepOrder::Colored},
+                                                   {"synchronous", SweepOrder::Synchronous}};
+  return t;
+}
+
+// The metropolis branch: the vertex process, or with edges the coupled model.
+void run_metropolis(const Mesh& mesh, const Topology& topo, const SmoothRequest& q, const std::vector<int>& pinned,
+                    SmoothOutcome& out) {
+  SmoothOptions s = q.vertex;
+  s.prior = {lookup(priors(), q.prior, "prior"), q.phi0_deg.value_or(60.0) * kDeg};
+  s.proposal = lookup(proposals(), q.proposal, "proposal");
+  s.sweep = lookup(sweeps(), q.sweep, "sweep");
+  s.pinned = pinned;
+  s.threads = q.threads;
+  if (q.edges != "none") {
+    CoupledOptions c;
+    c.vertex = s;
+    c.edge = q.edge;
+    c.edge.formulation = parse_edge_method(q.edges);
+    c.edge.phi0 = q.edge_phi0_deg * kDeg;
+    c.edge.theta0 = q.theta0_deg * kDeg;
+    c.edge.seed = s.seed;
+    c.vertex_only_sweeps = q.vertex_only_sweeps;
+    c.edges_off_sweeps = q.edges_off_sweeps;
+    c.auto_alpha = q.auto_alpha;
+    CoupledResult r = smooth_coupled(mesh, topo, c);
+    const CoupledSweepRecord& last = r.trace.back();
+    out.summary = fmt::format(
+        "coupled model, edges {}: {} sweeps (T_V0 = {:.4g}, alpha = {:.4g}{}), energy {:.6g} -> {:.6g}, "
+        "{} ridge edges, last sweep updated {} vertices and {} labels",
+        q.edges, last.sweep, r.t0, r.alpha, r.stopped_early ? ", stopped early" : "", r.trace.front().total(),
+        last.total(), last.detected, last.updated_vertices, last.changed_edges);
+    out.V = std::move(r.V);
+    out.labels = std::move(r.labels);
+    out.coupled_trace = std::move(r.trace);
+    out.t0 = r.t0;
+    out.alpha = r.alpha;
+    out.stopped_early = r.stopped_early;
+    return;
+  }
+  if (q.auto_alpha) s.alpha = auto_alpha(mesh, topo, s.prior);
+  SmoothResult r = smooth(mesh, topo, s);
+  const SweepRecord& last = r.trace.back();
+  out.summary = fmt::format("{} sweeps (T0 = {:.4g}{}), energy {:.6g} -> {:.6g}, last sweep accepted {} ({:.1f}%)",
+                            last.sweep, r.t0, r.stopped_early ? ", stopped early" : "", r.trace.front().energy.total(),
+                            last.energy.total(), last.accepted, 100 * last.accepted_fraction);
+  out.V = std::move(r.V);
+  out.vertex_trace = std::move(r.trace);
+  out.t0 = r.t0;
+  out.alpha = s.alpha;
+  out.stopped_early = r.stopped_early;
+}
+
+}  // namespace
+
+const std::vector<std::string>& smooth_method_names() {
+  static const std::vector<std::string> names{"auto", "normal-field", "low-pass", "metropolis"};
+  return names;
+}
+
+const std::vector<std::string>& prior_names() {
+  static const std::vector<std::string> names{"curvature", "angle", "quadratic", "sqrt", "thresholded"};
+  return names;
+}
+
+const std::vector<std::string>& proposal_names() {
+  static const std::vector<std::string> names{"normal", "iso", "face"};
+  return names;
+}
+
+const std::vector<std::string>& sweep_names() {
+  static const std::vector<std::string> names{"colored", "synchronous"};
+  return names;
+}
+
+std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh, const Topology& t) {
+  std::vector<int> pinned = pin;
+  for (int v : pinned)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw UsageError(fmt::format("pinned vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
+  if (pin_boundary)
+    for (int v = 0; v < t.num_vertices; ++v)
+      if (t.vertex_boundary[v]) pinned.push_back(v);
+  return pinned;
+}
+
+SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothRequest& q) {
+  const auto& methods = smooth_method_names();
+  if (std::find(methods.begin(), methods.end(), q.method) == methods.end())
+    throw UsageError(fmt::format("unknown method '{}'", q.method));
+  const std::vector<int> pinned = pinned_vertices(q.pin, q.pin_boundary, mesh, topo);
+  SmoothOutcome out;
+  if (q.method == "metropolis") {
+    run_metropolis(mesh, topo, q, pinned, out);
+    return out;
+  }
+  if (q.method == "low-pass") {
+    LowPassOptions lp;
+    lp.pinned = pinned;
+    lp.threads = q.threads;
+    LowPassResult r = low_pass(mesh, topo, lp);
+    out.summary = fmt::format("noise {:.3g} l; low-pass, {} iterations ({}, pass band {})", r.sigma, r.iterations,
+                              weights_name(r.weights), r.pass_band);
+    out.V = std::move(r.V);
+    return out;
+  }
+  NormalMrfOptions n = q.normal_field;
+  if (q.phi0_deg) n.phi0 = *q.phi0_deg * kDeg;
+  if (q.method == "normal-field") {
+    n.pinned = pinned;
+    n.threads = q.threads;
+    NormalMrfResult r = smooth_normal_mrf(mesh, topo, n);
+    out.summary = fmt::format("{} rounds, feature threshold {:.1f} deg, {} ridge edges", r.trace.size(),
+                              r.trace.back().phi0 / kDeg, r.trace.back().ridge_edges);
+    out.V = std::move(r.V);
+    out.labels = std::move(r.labels);
+    out.normal_field_trace = std::move(r.trace);
+    return out;
+  }
+  DenoiseOptions d;
+  d.normal_field = n;
+  d.pinned = pinned;
+  d.threads = q.threads;
+  DenoiseResult r = denoise(mesh, topo, d);
+  out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
+                                  : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
+  if (!r.normal_field.trace.empty())
+    out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
+                               r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
+  if (r.model == DenoiseModel::LowPass)
+    out.summary += fmt::format(", {} low-pass iterations ({}, pass band {})", r.low_pass.iterations,
+                               weights_name(r.low_pass.weights), r.low_pass.pass_band);
+  out.V = std::move(r.V);
+  out.labels = std::move(r.labels);
+  out.normal_field_trace = std::move(r.normal_field.trace);
+  return out;
+}
+
+}  // namespace mrfmesh
