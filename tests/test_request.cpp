@@ -85,3 +85,24 @@ TEST(Request, RefusesBadRequestsByName) {
   p.pin = {mesh.num_vertices()};
   EXPECT_NE(message(p).find("does not exist"), std::string::npos);
 }
+
+// The one table of which option belongs to which method (both front ends word the message).
+TEST(Request, MisplacedOptions) {
+  EXPECT_FALSE(misplaced_option("auto", "none", {"rounds", "lambda_", "threads", "pin"}));
+  const auto a = misplaced_option("auto", "none", {"rounds", "alpha"});
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->option, "alpha");
+  EXPECT_EQ(a->belongs_to, "metropolis");
+  const auto b = misplaced_option("low-pass", "none", {"lambda_"});
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->belongs_to, "auto or normal-field");
+  const auto c = misplaced_option("metropolis", "none", {"alpha", "beta"});
+  ASSERT_TRUE(c);
+  EXPECT_EQ(c->option, "beta");
+  EXPECT_TRUE(c->belongs_to.empty());  // needs an edge process
+  EXPECT_FALSE(misplaced_option("metropolis", "linear", {"alpha", "beta", "edge_k"}));
+  // Another method's option is reported before a missing edge process.
+  const auto d = misplaced_option("metropolis", "none", {"beta", "rounds"});
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->option, "rounds");
+}

@@ -193,15 +193,16 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
             raise UsageError(f"preset {preset} runs the thesis's model: use it with method='metropolis'")
         method = "metropolis"
     method = _choice("method", "auto" if method is None else method, ("auto", "normal-field", "low-pass", "metropolis"))
-    foreign = {**_METROPOLIS, **_EDGE} if method in ("auto", "normal-field") else (
-        {**_NORMAL_FIELD, **_METROPOLIS, **_EDGE} if method == "low-pass" else _NORMAL_FIELD)
-    for key in options:
-        if key in foreign:
-            other = "metropolis" if key in _METROPOLIS or key in _EDGE else "auto or normal-field"
-            raise UsageError(f"{key} applies to method={other!r}, not to method={method!r}")
     o = {**known, **options}
     if preset is not None:
         _apply_preset(preset, o, given)
+    # Which option belongs to which method: the library's table (misplaced_option, request.h).
+    bad = _mrfmesh.misplaced_option(method, str(o["edges"]), list(options))
+    if bad is not None:
+        key, owner = bad
+        if not owner:
+            raise UsageError(f"{key} needs an edge process: give edges=METHOD")
+        raise UsageError(f"{key} applies to method={owner!r}, not to method={method!r}")
     pin = [] if o["pin"] is None else [int(v) for v in _np.asarray(o["pin"]).ravel()]
     threads = _integer("threads", o["threads"], 0)
     phi0 = o["phi0"]
@@ -221,9 +222,6 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     else:
         edges_method = _choice("edges", o["edges"], ["none"] + edge_method_names())
         if edges_method == "none":
-            for key in _EDGE:
-                if key in given:
-                    raise UsageError(f"{key} needs an edge process: give edges=METHOD")
             if return_labels:
                 raise UsageError("return_labels needs an edge process: give edges=METHOD or use method='normal-field'")
         if "alpha" in given and o["auto_alpha"]:

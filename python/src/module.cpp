@@ -362,6 +362,14 @@ PYBIND11_MODULE(_mrfmesh, m) {
   MRFMESH_FIELD("threads", threads);
 #undef MRFMESH_FIELD
   m.def("smooth", &smooth_request, py::arg("V"), py::arg("F"), py::arg("request"));
+  m.def(
+      "misplaced_option",
+      [](const std::string& method, const std::string& edges, const std::vector<std::string>& given) -> py::object {
+        const auto bad = misplaced_option(method, edges, given);
+        if (!bad) return py::none();
+        return py::make_tuple(bad->option, bad->belongs_to);
+      },
+      py::arg("method"), py::arg("edges"), py::arg("given"));
   m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
         py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
         py::arg("step"), py::arg("seed"), py::arg("threads"));

@@ -43,18 +43,28 @@ struct Opts {
   bool no_early_stop = false;
 };
 
-// Applies a preset to every option the user did not give: the rules are the library's
-// (preset_settings, mrfmesh/presets.h, shared with the Python module); this only maps the
-// option names onto the fields here.
-void apply_preset(Opts& o, const CLI::App& cmd) {
-  std::set<std::string> given;
+// The options the user gave, by their request names (mrfmesh/request.h: --sigma-n is
+// sigma_n, --lambda lambda_, --no-early-stop early_stop), each with its spelling here.
+std::vector<std::pair<std::string, std::string>> given_options(const CLI::App& cmd) {
+  std::vector<std::pair<std::string, std::string>> given;
   for (const CLI::Option* opt : cmd.get_options()) {
     if (opt->count() == 0) continue;
     std::string name = opt->get_name();
     name.erase(0, name.find_first_not_of('-'));
     std::replace(name.begin(), name.end(), '-', '_');
-    given.insert(name);
+    if (name == "lambda") name = "lambda_";
+    if (name == "no_early_stop") name = "early_stop";
+    given.emplace_back(name, opt->get_name());
   }
+  return given;
+}
+
+// Applies a preset to every option the user did not give: the rules are the library's
+// (preset_settings, mrfmesh/presets.h, shared with the Python module); this only maps the
+// option names onto the fields here.
+void apply_preset(Opts& o, const CLI::App& cmd) {
+  std::set<std::string> given;
+  for (const auto& [name, spelled] : given_options(cmd)) given.insert(name);
   const auto number = [](const PresetValue& v) { return std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v); };
   const std::map<std::string, std::function<void(const PresetValue&)>> field{
       {"prior", [&](const PresetValue& v) { o.q.prior = std::get<std::string>(v); }},
@@ -76,28 +86,23 @@ void apply_preset(Opts& o, const CLI::App& cmd) {
   for (const auto& [name, value] : preset_settings(o.preset, given)) field.at(name)(value);
 }
 
-// Options that only mean something for one method: using one with the other is an error,
-// not silently ignored.
-struct MethodOptions {
-  std::vector<CLI::Option*> metropolis, normal_field;
-  std::vector<CLI::Option*> edge;  ///< metropolis with --edges other than none only
-};
-
-void check_method_options(const Opts& o, const MethodOptions& m) {
-  const auto check = [&o](const std::vector<CLI::Option*>& foreign, const char* owner) {
-    for (const CLI::Option* opt : foreign)
-      if (opt->count())
-        throw UsageError(fmt::format("{} applies to --method {}, not to --method {}", opt->get_name(), owner, o.q.method));
-  };
-  if (o.q.method != "metropolis") check(m.metropolis, "metropolis");
-  if (o.q.method == "metropolis" || o.q.method == "low-pass") check(m.normal_field, "auto or normal-field");
+// An option of another method is an error, not silently ignored (the table is the
+// library's: misplaced_option).
+void check_method_options(const SmoothRequest& q, const CLI::App& cmd) {
+  const auto given = given_options(cmd);
+  std::vector<std::string> names;
+  for (const auto& [name, spelled] : given) names.push_back(name);
+  const auto bad = misplaced_option(q.method, q.edges, names);
+  if (!bad) return;
+  const std::string spelled = std::find_if(given.begin(), given.end(), [&](const auto& g) { return g.first == bad->option; })->second;
+  if (bad->belongs_to.empty()) throw UsageError(fmt::format("{} needs an edge process: give --edges METHOD", spelled));
+  throw UsageError(fmt::format("{} applies to --method {}, not to --method {}", spelled, bad->belongs_to, q.method));
 }
 
 }  // namespace
 
 void add_smooth(CLI::App& root, Globals& g) {
   auto o = std::make_shared<Opts>();
-  MethodOptions m;
   auto* cmd = root.add_subcommand(
       "smooth",
       "Denoise a mesh while keeping its sharp features. Default (auto, no parameters needed): the noise is "
@@ -118,27 +123,27 @@ void add_smooth(CLI::App& root, Globals& g) {
       ->check(finite_positive())
       ->check(CLI::Range(0.0, 179.0));
   // normal-field
-  m.normal_field.push_back(cmd->add_option("--rounds", o->q.normal_field.rounds, "normal-field: rounds of normal smoothing and "
+  cmd->add_option("--rounds", o->q.normal_field.rounds, "normal-field: rounds of normal smoothing and "
                                                                     "vertex fitting")
                                ->check(integer_at_least(1))
-                               ->capture_default_str());
-  m.normal_field.push_back(cmd->add_option("--lambda", o->q.normal_field.lambda, "normal-field: data weight on the face normals")
+                               ->capture_default_str();
+  cmd->add_option("--lambda", o->q.normal_field.lambda, "normal-field: data weight on the face normals")
                                ->check(finite_at_least(0))
-                               ->capture_default_str());
+                               ->capture_default_str();
   // metropolis
-  m.metropolis.push_back(cmd->add_option("--prior", o->q.prior, "metropolis: smoothness prior f(e): curvature (6.3), "
+  cmd->add_option("--prior", o->q.prior, "metropolis: smoothness prior f(e): curvature (6.3), "
                                                               "angle (6.4), quadratic, sqrt (6.4.1), thresholded (6.4.2)")
                              ->check(CLI::IsMember({"curvature", "angle", "quadratic", "sqrt", "thresholded"}))
-                             ->capture_default_str());
-  m.metropolis.push_back(
-      cmd->add_option("--alpha", o->q.vertex.alpha, "metropolis: data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--iterations", o->q.vertex.iterations, "metropolis: number of sweeps at most")
+                             ->capture_default_str();
+  
+      cmd->add_option("--alpha", o->q.vertex.alpha, "metropolis: data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str();
+  cmd->add_option("--iterations", o->q.vertex.iterations, "metropolis: number of sweeps at most")
                              ->check(integer_at_least(1))
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--k", o->q.vertex.k, "metropolis: annealing constant, T_i = k T_(i-1) (6.7.2)")
+                             ->capture_default_str();
+  cmd->add_option("--k", o->q.vertex.k, "metropolis: annealing constant, T_i = k T_(i-1) (6.7.2)")
                              ->check(finite_positive())
                              ->check(CLI::Range(0.0, 1.0))
-                             ->capture_default_str());
+                             ->capture_default_str();
   auto* t0 = cmd->add_option("--t0", o->t0, "metropolis: initial temperature (0 = greedy); default: estimated with --p0")
                  ->check(finite_at_least(0));
   auto* p0 = cmd->add_option("--p0", o->q.vertex.p0, "metropolis: estimate T0 so that the worst move of a dummy sweep is "
@@ -147,41 +152,40 @@ void add_smooth(CLI::App& root, Globals& g) {
                  ->check(CLI::Range(0.0, 1.0))
                  ->capture_default_str();
   t0->excludes(p0);
-  m.metropolis.insert(m.metropolis.end(), {t0, p0});
-  m.metropolis.push_back(cmd->add_option("--sigma-n", o->q.vertex.sigma_n, "metropolis: proposal step along the vertex "
+  cmd->add_option("--sigma-n", o->q.vertex.sigma_n, "metropolis: proposal step along the vertex "
                                                                     "normal, in mean edge lengths")
                              ->check(finite_positive())
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--sigma-t", o->q.vertex.sigma_t, "metropolis: proposal step in the tangent plane, "
+                             ->capture_default_str();
+  cmd->add_option("--sigma-t", o->q.vertex.sigma_t, "metropolis: proposal step in the tangent plane, "
                                                                     "in mean edge lengths")
                              ->check(finite_at_least(0))
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--proposal", o->q.proposal,
+                             ->capture_default_str();
+  cmd->add_option("--proposal", o->q.proposal,
                                          "metropolis: normal: Gaussian elongated along the vertex normal (6.7.1); "
                                          "iso: isotropic with sigma-n; face: per-face variant of Fig. 6.8")
                              ->check(CLI::IsMember({"normal", "iso", "face"}))
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--sweep", o->q.sweep,
+                             ->capture_default_str();
+  cmd->add_option("--sweep", o->q.sweep,
                                          "metropolis: colored: exact, vertices with disjoint stencils move together; "
                                          "synchronous: the thesis's, scored against the previous sweep")
                              ->check(CLI::IsMember({"colored", "synchronous"}))
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--stop-fraction", o->q.vertex.stop_fraction,
+                             ->capture_default_str();
+  cmd->add_option("--stop-fraction", o->q.vertex.stop_fraction,
                                          "metropolis: stop when a sweep accepts fewer than this fraction of vertices")
                              ->check(finite_at_least(0))
                              ->check(CLI::Range(0.0, 1.0))
-                             ->capture_default_str());
-  m.metropolis.push_back(cmd->add_flag("--no-early-stop", o->no_early_stop, "metropolis: run exactly --iterations sweeps"));
-  m.metropolis.push_back(
-      cmd->add_option("--seed", o->q.vertex.seed, "metropolis: random seed; the same seed gives the same output")->capture_default_str());
-  m.metropolis.push_back(cmd->add_option("--trace", o->trace, "metropolis: per-sweep energies and accepted moves as CSV "
-                                                              "(with --edges: also edge energies, changed labels, T_V, T_E)"));
-  m.metropolis.push_back(cmd->add_flag("--auto-alpha", o->q.auto_alpha,
+                             ->capture_default_str();
+  cmd->add_flag("--no-early-stop", o->no_early_stop, "metropolis: run exactly --iterations sweeps");
+  
+      cmd->add_option("--seed", o->q.vertex.seed, "metropolis: random seed; the same seed gives the same output")->capture_default_str();
+  cmd->add_option("--trace", o->trace, "metropolis: per-sweep energies and accepted moves as CSV "
+                                                              "(with --edges: also edge energies, changed labels, T_V, T_E)");
+  cmd->add_flag("--auto-alpha", o->q.auto_alpha,
                                        "metropolis: data weight = mean initial edge potential f(e) of the input "
                                        "(thesis 7.5)")
-                             ->excludes("--alpha"));
+                             ->excludes("--alpha");
   // the coupled model
-  m.metropolis.push_back(cmd->add_option("--edges", o->q.edges,
+  cmd->add_option("--edges", o->q.edges,
                                          "metropolis: couple the vertex process with this edge process (thesis ch. "
                                          "10), same names as `ridges --method` (e.g. linear, the thesis's choice); "
                                          "none: the pure vertex process")
@@ -190,37 +194,36 @@ void add_smooth(CLI::App& root, Globals& g) {
                                for (const auto& n : edge_method_names()) v.push_back(n);
                                return v;
                              }()))
-                             ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--edge-phi0", o->q.edge_phi0_deg, "--edges: sharpness threshold phi_0, degrees")
+                             ->capture_default_str();
+  cmd->add_option("--edge-phi0", o->q.edge_phi0_deg, "--edges: sharpness threshold phi_0, degrees")
                        ->check(finite_positive())
                        ->check(CLI::Range(0.0, 180.0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--theta0", o->q.theta0_deg, "--edges: support threshold theta_0, degrees")
+                       ->capture_default_str();
+  cmd->add_option("--theta0", o->q.theta0_deg, "--edges: support threshold theta_0, degrees")
                        ->check(finite_at_least(0))
                        ->check(CLI::Range(0.0, 180.0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--beta", o->q.edge.beta, "--edges: support weight beta (8.5)")
+                       ->capture_default_str();
+  cmd->add_option("--beta", o->q.edge.beta, "--edges: support weight beta (8.5)")
                        ->check(finite_at_least(0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--edge-temperature", o->q.edge.temperature,
+                       ->capture_default_str();
+  cmd->add_option("--edge-temperature", o->q.edge.temperature,
                                    "--edges: edge temperature T_E of the first edge sweep (0 = greedy)")
                        ->check(finite_at_least(0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--edge-k", o->q.edge.k, "--edges: edge cooling, T_E,j = k T_E,(j-1)")
+                       ->capture_default_str();
+  cmd->add_option("--edge-k", o->q.edge.k, "--edges: edge cooling, T_E,j = k T_E,(j-1)")
                        ->check(finite_positive())
                        ->check(CLI::Range(0.0, 1.0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--vertex-only-sweeps", o->q.vertex_only_sweeps,
+                       ->capture_default_str();
+  cmd->add_option("--vertex-only-sweeps", o->q.vertex_only_sweeps,
                                    "--edges: sweeps of the vertex process alone before the edge process starts "
                                    "(11.2: for very noisy input)")
                        ->check(integer_at_least(0))
-                       ->capture_default_str());
-  m.edge.push_back(cmd->add_option("--edges-off-sweeps", o->q.edges_off_sweeps,
+                       ->capture_default_str();
+  cmd->add_option("--edges-off-sweeps", o->q.edges_off_sweeps,
                                    "--edges: final sweeps with the edge process off (labels frozen at their last "
                                    "values, 11.2)")
                        ->check(integer_at_least(0))
-                       ->capture_default_str());
-  m.metropolis.insert(m.metropolis.end(), m.edge.begin(), m.edge.end());
+                       ->capture_default_str();
   cmd->add_option("--preset", o->preset,
                   "Parameters of a thesis figure (implies --method metropolis; explicit options override): "
                   "thesis-11.5 (cube), 11.6, 11.7 (fandisk), 11.8 (edgy, phi_0 85), 11.9 (thresholded prior, no "
@@ -239,18 +242,15 @@ void add_smooth(CLI::App& root, Globals& g) {
       ->capture_default_str();
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);
-  cmd->callback([o, m, t0, cmd, &g] {
+  cmd->callback([o, t0, cmd, &g] {
     if (!o->preset.empty()) {
       if (cmd->get_option("--method")->count() && o->q.method != "metropolis")
         throw UsageError(fmt::format("--preset {} runs the thesis's model: use it with --method metropolis", o->preset));
       o->q.method = "metropolis";
       apply_preset(*o, *cmd);
     }
-    check_method_options(*o, m);
     SmoothRequest q = o->q;
-    if (q.method == "metropolis" && q.edges == "none")
-      for (const CLI::Option* opt : m.edge)
-        if (opt->count()) throw UsageError(fmt::format("{} needs an edge process: give --edges METHOD", opt->get_name()));
+    check_method_options(q, *cmd);
     const bool want_labels = !o->labels.empty() || !o->ridges.empty();
     if (want_labels && q.method == "metropolis" && q.edges == "none")
       throw UsageError("--labels and --ridges need an edge process: give --edges METHOD or use --method auto or normal-field");
