@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/smooth.h"
 #include "mrfmesh/topology.h"
@@ -41,21 +42,6 @@ struct CoupledOptions {
   static SmoothOptions default_vertex();
 };
 
-/// One row of the trace (Figs. 11.6, 11.7): the state after sweep `sweep` (0 = input with the
-/// initial labeling). Energies on the mesh scaled to l = 1; total = likelihood + smoothness
-/// + sharpness + support (the red curve; the two processes have separate temperatures).
-struct CoupledSweepRecord {
-  int sweep = 0;
-  double likelihood = 0, smoothness = 0, sharpness = 0, support = 0;
-  double total() const { return likelihood + smoothness + sharpness + support; }
-  int updated_vertices = 0;  ///< accepted vertex moves
-  int changed_edges = 0;     ///< edge labels that changed (EdgeSweepStats::changed)
-  int detected = 0;          ///< edges with label < 0.5 after the sweep
-  double t_v = 0;            ///< vertex temperature of this sweep
-  double t_e = 0;            ///< edge temperature of this sweep; 0 in sweeps without an edge sweep
-  bool edge_sweep = false;   ///< an edge sweep ran after the vertex sweep
-};
-
 struct CoupledResult {
   Positions V;                     ///< smoothed positions, input vertex order
   std::vector<double> labels;      ///< final eps per topology edge (0 = ridge)
@@ -81,8 +67,5 @@ void validate_coupled_options(const CoupledOptions& options, int num_vertices, i
 CoupledResult smooth_coupled(const Mesh& mesh, const CoupledOptions& options);
 CoupledResult smooth_coupled(const Mesh& mesh, const Topology& topology, const CoupledOptions& options);
 
-/// Trace as CSV: sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,
-/// changed_edges,detected,t_v,t_e. Atomic (io::write_file_atomically); InputError on failure.
-void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace);
 
 }  // namespace mrfmesh

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/mesh.h"
 #include "mrfmesh/shapes.h"
 
 namespace mrfmesh {
@@ -17,6 +18,10 @@ struct EdgeLabels {
 
 /// Writes labels atomically. Throws InputError when the file cannot be written.
 void write_edge_labels(const std::string& path, const EdgeLabels& labels);
+
+/// \brief Writes the mesh's vertices as `v` lines and every detected edge (label < 0.5) as an
+/// `l a b` line (1-based), so that MeshLab or Blender show the ridges. Atomic; InputError on failure.
+void write_ridges_obj(const std::string& path, const Positions& V, const EdgeLabels& labels);
 
 /// Reads a labels file. Throws InputError naming the file and line on malformed content.
 EdgeLabels read_edge_labels(const std::string& path);

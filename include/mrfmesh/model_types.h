@@ -1,7 +1,8 @@
 #pragma once
 // The model's vocabulary, shared by every layer: the smoothness priors and proposals of the
 // vertex process (thesis ch. 6), the edge-labeling formulations of the edge process (ch. 8),
-// and the energies and trace rows both report. The model, sample and io layers include this
+// and the energies and trace rows the solvers report (vertex process, edge process, coupled
+// model, normal field). The model, sample and io layers include this
 // header, not the solver-level option headers (smooth.h, ridges.h), which build on it.
 
 #include <numbers>
@@ -91,6 +92,40 @@ struct EdgeSweepStats {
   int changed = 0;   ///< labels whose value changed (accepted moves; Jacobi: |change| > 1e-9)
   int flipped = 0;   ///< labels that crossed 0.5, i.e. edges that became or stopped being detected
   int detected = 0;  ///< edges with label < 0.5
+};
+
+/// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
+struct SweepRecord {
+  int sweep = 0;
+  double temperature = 0;
+  EnergyTerms energy;
+  int accepted = 0;
+  double accepted_fraction = 0;
+};
+
+/// One row of the normal field's trace (normal_mrf.h): the state after round `round`.
+struct NormalMrfRound {
+  int round = 0;
+  double phi0 = 0;               ///< radians, the threshold of the last label update
+  double normal_energy = 0;      ///< U_N after the round's normal smoothing (and bias correction)
+  int ridge_edges = 0;           ///< edges with label < 0.5
+  double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
+  double normal_move = 0;        ///< RMS move from the input along the normals after the round, mean edge lengths
+};
+
+/// One row of the trace (Figs. 11.6, 11.7): the state after sweep `sweep` (0 = input with the
+/// initial labeling). Energies on the mesh scaled to l = 1; total = likelihood + smoothness
+/// + sharpness + support (the red curve; the two processes have separate temperatures).
+struct CoupledSweepRecord {
+  int sweep = 0;
+  double likelihood = 0, smoothness = 0, sharpness = 0, support = 0;
+  double total() const { return likelihood + smoothness + sharpness + support; }
+  int updated_vertices = 0;  ///< accepted vertex moves
+  int changed_edges = 0;     ///< edge labels that changed (EdgeSweepStats::changed)
+  int detected = 0;          ///< edges with label < 0.5 after the sweep
+  double t_v = 0;            ///< vertex temperature of this sweep
+  double t_e = 0;            ///< edge temperature of this sweep; 0 in sweeps without an edge sweep
+  bool edge_sweep = false;   ///< an edge sweep ran after the vertex sweep
 };
 
 }  // namespace mrfmesh

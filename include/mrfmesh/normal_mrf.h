@@ -21,6 +21,7 @@
 
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/mesh.h"
+#include "mrfmesh/model_types.h"
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh {
@@ -84,15 +85,6 @@ struct NormalMrfOptions {
   double stop_above_move = std::numeric_limits<double>::infinity();
   std::vector<int> pinned;      ///< vertices that never move
   int threads = 0;              ///< 0 = all cores; the result does not depend on it
-};
-
-struct NormalMrfRound {
-  int round = 0;
-  double phi0 = 0;               ///< radians, the threshold of the last label update
-  double normal_energy = 0;      ///< U_N after the round's normal smoothing (and bias correction)
-  int ridge_edges = 0;           ///< edges with label < 0.5
-  double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
-  double normal_move = 0;        ///< RMS move from the input along the normals after the round, mean edge lengths
 };
 
 struct NormalMrfResult {

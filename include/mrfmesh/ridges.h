@@ -134,11 +134,5 @@ RidgeResult detect_ridges(const Mesh& mesh, const Topology& topology, const Edge
 /// sorted by (lo, hi)).
 EdgeLabels to_edge_labels(const Topology& topology, const std::vector<double>& labels);
 
-/// \brief Writes the mesh's vertices as `v` lines and every detected edge (label < 0.5) as an
-/// `l a b` line (1-based), so that MeshLab or Blender show the ridges. Atomic; InputError on failure.
-void write_ridges_obj(const std::string& path, const Positions& V, const EdgeLabels& labels);
-
-/// Trace as CSV: sweep,temperature,sharpness,support,total,changed,flipped,detected. Atomic.
-void write_ridge_trace_csv(const std::string& path, const std::vector<EdgeSweepStats>& trace);
 
 }  // namespace mrfmesh

@@ -14,15 +14,6 @@
 
 namespace mrfmesh {
 
-/// One row of the trace (Figs. 7.2-7.11): the state after sweep `sweep` (0 = input).
-struct SweepRecord {
-  int sweep = 0;
-  double temperature = 0;
-  EnergyTerms energy;
-  int accepted = 0;
-  double accepted_fraction = 0;
-};
-
 /// Parameters of `smooth`. Lengths are in mean edge lengths l of the input and alpha is
 /// defined on the mesh scaled to l = 1, so the values transfer between meshes of any size.
 /// Defaults: the "typical smoothing" of thesis 7.1 / Fig. 7.2.

@@ -6,10 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mrfmesh/coupled.h"
-#include "mrfmesh/normal_mrf.h"
-#include "mrfmesh/ridges.h"
-#include "mrfmesh/smooth.h"
+#include "mrfmesh/model_types.h"
 
 namespace mrfmesh {
 
@@ -33,6 +30,13 @@ const std::vector<TraceColumn<EdgeSweepStats>>& ridge_trace_columns();
 /// as integers). Atomic; throws InputError on failure.
 template <class Row>
 void write_trace_csv(const std::string& path, const std::vector<Row>& rows, const std::vector<TraceColumn<Row>>& columns);
+
+/// Trace as CSV: sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,
+/// changed_edges,detected,t_v,t_e. Atomic (io::write_file_atomically); InputError on failure.
+void write_coupled_trace_csv(const std::string& path, const std::vector<CoupledSweepRecord>& trace);
+
+/// Trace as CSV: sweep,temperature,sharpness,support,total,changed,flipped,detected. Atomic.
+void write_ridge_trace_csv(const std::string& path, const std::vector<EdgeSweepStats>& trace);
 
 /// The vertex-process trace as CSV (vertex_trace_columns). Row 0 is the input state.
 void write_trace_csv(const std::string& path, const std::vector<SweepRecord>& trace);

@@ -13,6 +13,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/ridge_metrics.h"
 #include "mrfmesh/ridges.h"
+#include "mrfmesh/trace.h"
 
 namespace mrfmesh::cli {
 namespace {

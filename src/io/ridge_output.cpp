@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "mrfmesh/trace.h"
+#include "mrfmesh/edge_labels.h"
 
 #include "io/atomic_file.h"
 #include "model/edge_potentials.h"
