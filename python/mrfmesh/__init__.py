@@ -110,7 +110,7 @@ _METROPOLIS = {**_defaults("prior", "alpha", "iterations", "k", "t0", "p0", "sig
                            "stop_fraction", "seed", "auto_alpha", "edges"), "early_stop": True}
 _EDGE = _defaults("edge_phi0", "theta0", "beta", "edge_temperature", "edge_k", "vertex_only_sweeps", "edges_off_sweeps")
 _COMMON = {"phi0": None, "pin": None, **_defaults("pin_boundary", "threads")}
-_PRIORS = ("curvature", "angle", "quadratic", "sqrt", "thresholded")
+_NAMES = _mrfmesh.smooth_names()  # method, prior, proposal, sweep: the library's lists
 
 
 def presets():
@@ -192,7 +192,7 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
         if method is not None and method != "metropolis":
             raise UsageError(f"preset {preset} runs the thesis's model: use it with method='metropolis'")
         method = "metropolis"
-    method = _choice("method", "auto" if method is None else method, ("auto", "normal-field", "low-pass", "metropolis"))
+    method = _choice("method", "auto" if method is None else method, _NAMES["method"])
     o = {**known, **options}
     if preset is not None:
         _apply_preset(preset, o, given)
@@ -228,9 +228,9 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
             raise UsageError("alpha and auto_alpha=True exclude each other")
         if "t0" in given and "p0" in given and o["t0"] is not None:
             raise UsageError("t0 and p0 exclude each other")
-        q.prior = _choice("prior", o["prior"], _PRIORS)
-        q.proposal = _choice("proposal", o["proposal"], ("normal", "iso", "face"))
-        q.sweep = _choice("sweep", o["sweep"], ("colored", "synchronous"))
+        q.prior = _choice("prior", o["prior"], _NAMES["prior"])
+        q.proposal = _choice("proposal", o["proposal"], _NAMES["proposal"])
+        q.sweep = _choice("sweep", o["sweep"], _NAMES["sweep"])
         q.edges = edges_method
         q.alpha = _number("alpha", o["alpha"], lo=0.0)
         q.auto_alpha = bool(o["auto_alpha"])

@@ -362,6 +362,14 @@ PYBIND11_MODULE(_mrfmesh, m) {
   MRFMESH_FIELD("threads", threads);
 #undef MRFMESH_FIELD
   m.def("smooth", &smooth_request, py::arg("V"), py::arg("F"), py::arg("request"));
+  m.def("smooth_names", [] {  // the names run_smooth accepts (request.h)
+    py::dict d;
+    d["method"] = smooth_method_names();
+    d["prior"] = prior_names();
+    d["proposal"] = proposal_names();
+    d["sweep"] = sweep_names();
+    return d;
+  });
   m.def(
       "misplaced_option",
       [](const std::string& method, const std::string& edges, const std::vector<std::string>& given) -> py::object {

@@ -115,7 +115,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   cmd->add_option("--method", o->q.method,
                   "auto (default: normal-field or low-pass, chosen by the discrepancy), normal-field, low-pass or "
                   "metropolis")
-      ->check(CLI::IsMember({"auto", "normal-field", "low-pass", "metropolis"}))
+      ->check(CLI::IsMember(smooth_method_names()))
       ->capture_default_str();
   cmd->add_option("--phi0", o->phi0_deg,
                   "Feature angle in degrees: normal-field: a fixed ridge threshold instead of the automatic one; "
@@ -133,7 +133,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   // metropolis
   cmd->add_option("--prior", o->q.prior, "metropolis: smoothness prior f(e): curvature (6.3), "
                                                               "angle (6.4), quadratic, sqrt (6.4.1), thresholded (6.4.2)")
-                             ->check(CLI::IsMember({"curvature", "angle", "quadratic", "sqrt", "thresholded"}))
+                             ->check(CLI::IsMember(prior_names()))
                              ->capture_default_str();
   
       cmd->add_option("--alpha", o->q.vertex.alpha, "metropolis: data weight alpha (6.5)")->check(finite_at_least(0))->capture_default_str();
@@ -163,12 +163,12 @@ void add_smooth(CLI::App& root, Globals& g) {
   cmd->add_option("--proposal", o->q.proposal,
                                          "metropolis: normal: Gaussian elongated along the vertex normal (6.7.1); "
                                          "iso: isotropic with sigma-n; face: per-face variant of Fig. 6.8")
-                             ->check(CLI::IsMember({"normal", "iso", "face"}))
+                             ->check(CLI::IsMember(proposal_names()))
                              ->capture_default_str();
   cmd->add_option("--sweep", o->q.sweep,
                                          "metropolis: colored: exact, vertices with disjoint stencils move together; "
                                          "synchronous: the thesis's, scored against the previous sweep")
-                             ->check(CLI::IsMember({"colored", "synchronous"}))
+                             ->check(CLI::IsMember(sweep_names()))
                              ->capture_default_str();
   cmd->add_option("--stop-fraction", o->q.vertex.stop_fraction,
                                          "metropolis: stop when a sweep accepts fewer than this fraction of vertices")

@@ -35,8 +35,7 @@ std::vector<int> inverse(const std::vector<int>& order) {
   return rank;
 }
 
-Mesh permuted(const Mesh& mesh, const std::vector<int>& order) {
-  const std::vector<int> rank = inverse(order);
+Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank) {
   Mesh out;
   out.V.resize(mesh.V.rows(), 3);
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) out.V.row(i) = mesh.V.row(order[i]);

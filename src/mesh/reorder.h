@@ -17,10 +17,11 @@ namespace mrfmesh::reorder {
 /// vertices keep their place in the sequence. Deterministic.
 std::vector<int> breadth_first_order(const Topology& t);
 
-/// The mesh with vertex order[i] as vertex i (faces renumbered, their order kept).
-Mesh permuted(const Mesh& mesh, const std::vector<int>& order);
-
 /// rank[old] = new, the inverse of order.
 std::vector<int> inverse(const std::vector<int>& order);
+
+/// The mesh with vertex order[i] as vertex i (faces renumbered by rank = inverse(order),
+/// their order kept).
+Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank);
 
 }  // namespace mrfmesh::reorder

@@ -89,8 +89,9 @@ const char* weights_name(UmbrellaWeights weights) {
   return weights == UmbrellaWeights::Uniform ? "uniform" : "inverse-distance";
 }
 
-// The filter bank on a mesh whose vertices are in a cache-friendly order (low_pass below).
-static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
+namespace {
+
+void validate(const LowPassOptions& o, int num_vertices) {
   require(std::isfinite(o.sigma) && o.sigma >= 0, "the low-pass noise sigma must be >= 0 (0 = estimated)");
   require(std::isfinite(o.lambda) && o.lambda > 0 && o.lambda < 1, "the low-pass lambda must be in (0, 1)");
   require(!o.pass_bands.empty() && !o.weightings.empty(), "give at least one pass band and one weighting");
@@ -99,14 +100,18 @@ static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, cons
   require(o.max_iterations >= 0 && o.patience >= 1, "iteration counts must be >= 0 (patience >= 1)");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
-    require(v >= 0 && v < mesh.num_vertices(), "pinned vertex " + std::to_string(v) + " does not exist");
+    require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
+}
+
+// The filter bank on a mesh whose vertices are in a cache-friendly order (low_pass below):
+// options validated, sigma > 0, pins in this mesh's numbering.
+LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
   const int threads = util::resolve_threads(o.threads);
   const double l = solve::unit_length(t, mesh.V);
 
   LowPassResult r;
   r.V = mesh.V;  // bit for bit the input when no iterate is taken
-  r.sigma = o.sigma > 0 ? o.sigma : estimate_noise(mesh, t, threads).sigma;
-  if (!(r.sigma > 0)) return r;
+  r.sigma = o.sigma;
   const double s2 = r.sigma * r.sigma;
 
   std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
@@ -191,25 +196,27 @@ static LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, cons
   return r;
 }
 
+}  // namespace
+
 // The steps gather every neighbour's row; in file order those are scattered over the whole
 // array (mesh/reorder.h), so the bank runs on the mesh in breadth-first order and the result
 // is put back in the caller's order. The noise is measured on the caller's mesh.
 LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
   const util::AdaptiveThreads adaptive(o.threads);
+  validate(o, mesh.num_vertices());
+  solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
+  LowPassOptions po = o;
+  if (po.sigma == 0) po.sigma = estimate_noise(mesh, t, o.threads).sigma;  // on the caller's mesh
+  if (!(po.sigma > 0)) {  // nothing measurable: unchanged
+    LowPassResult r;
+    r.V = mesh.V;
+    return r;
+  }
   const std::vector<int> order = reorder::breadth_first_order(t);
   const std::vector<int> rank = reorder::inverse(order);
-  const Mesh m = reorder::permuted(mesh, order);
+  const Mesh m = reorder::permuted(mesh, order, rank);
   const Topology mt = build_topology(m.F, m.num_vertices());
-  LowPassOptions po = o;
-  for (int& v : po.pinned) v = v >= 0 && v < mesh.num_vertices() ? rank[v] : v;  // bad ones fail validation
-  if (o.sigma == 0) {  // measured here, on the caller's mesh; nothing measurable: unchanged
-    po.sigma = estimate_noise(mesh, t, o.threads).sigma;
-    if (!(po.sigma > 0)) {
-      LowPassResult r;
-      r.V = mesh.V;
-      return r;
-    }
-  }
+  for (int& v : po.pinned) v = rank[v];
   LowPassResult r = low_pass_in_order(m, mt, po);
   if (r.iterations == 0) {
     r.V = mesh.V;  // bit for bit the input

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <map>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -14,29 +15,38 @@
 namespace mrfmesh {
 namespace {
 
+// Each name table once, in the order the help texts list it; names() derives the lists the
+// front ends check against.
 template <class T>
-T lookup(const std::map<std::string, T>& table, const std::string& name, const char* what) {
-  const auto found = table.find(name);
-  if (found == table.end()) throw UsageError(fmt::format("unknown {} '{}'", what, name));
-  return found->second;
+using Named = std::vector<std::pair<std::string, T>>;
+
+template <class T>
+T lookup(const Named<T>& table, const std::string& name, const char* what) {
+  for (const auto& [n, value] : table)
+    if (n == name) return value;
+  throw UsageError(fmt::format("unknown {} '{}'", what, name));
 }
 
-const std::map<std::string, Prior>& priors() {
-  static const std::map<std::string, Prior> t{{"curvature", Prior::Curvature}, {"angle", Prior::Angle},
-                                              {"quadratic", Prior::Quadratic}, {"sqrt", Prior::Sqrt},
-                                              {"thresholded", Prior::Thresholded}};
+template <class T>
+std::vector<std::string> names(const Named<T>& table) {
+  std::vector<std::string> out;
+  for (const auto& [n, value] : table) out.push_back(n);
+  return out;
+}
+
+const Named<Prior>& priors() {
+  static const Named<Prior> t{{"curvature", Prior::Curvature}, {"angle", Prior::Angle}, {"quadratic", Prior::Quadratic},
+                              {"sqrt", Prior::Sqrt}, {"thresholded", Prior::Thresholded}};
   return t;
 }
 
-const std::map<std::string, Proposal>& proposals() {
-  static const std::map<std::string, Proposal> t{
-      {"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
+const Named<Proposal>& proposals() {
+  static const Named<Proposal> t{{"normal", Proposal::Normal}, {"iso", Proposal::Isotropic}, {"face", Proposal::Face}};
   return t;
 }
 
-const std::map<std::string, SweepOrder>& sweeps() {
-  static const std::map<std::string, SweepOrder> t{{"colored", SweepOrder::Colored},
-                                                   {"synchronous", SweepOrder::Synchronous}};
+const Named<SweepOrder>& sweeps() {
+  static const Named<SweepOrder> t{{"colored", SweepOrder::Colored}, {"synchronous", SweepOrder::Synchronous}};
   return t;
 }
 
@@ -96,18 +106,18 @@ const std::vector<std::string>& smooth_method_names() {
 }
 
 const std::vector<std::string>& prior_names() {
-  static const std::vector<std::string> names{"curvature", "angle", "quadratic", "sqrt", "thresholded"};
-  return names;
+  static const std::vector<std::string> n = names(priors());
+  return n;
 }
 
 const std::vector<std::string>& proposal_names() {
-  static const std::vector<std::string> names{"normal", "iso", "face"};
-  return names;
+  static const std::vector<std::string> n = names(proposals());
+  return n;
 }
 
 const std::vector<std::string>& sweep_names() {
-  static const std::vector<std::string> names{"colored", "synchronous"};
-  return names;
+  static const std::vector<std::string> n = names(sweeps());
+  return n;
 }
 
 std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh, const Topology& t) {
