@@ -54,6 +54,7 @@ add_library(mrfmesh_lib
   src/solve/low_pass.cpp
   src/solve/denoise.cpp
   src/solve/request.cpp
+  src/solve/request_options.cpp
   src/sample/edge_coloring.cpp
   src/sample/edge_sweep.cpp
   src/solve/ridges.cpp

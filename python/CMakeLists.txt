@@ -10,7 +10,7 @@ set(MRFMESH_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "the Python o
 
 set(MRFMESH_PY_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/mrfmesh)
 pybind11_add_module(_mrfmesh src/module.cpp)
-target_link_libraries(_mrfmesh PRIVATE mrfmesh_lib)
+target_link_libraries(_mrfmesh PRIVATE mrfmesh_lib fmt::fmt)
 set_target_properties(_mrfmesh PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${MRFMESH_PY_PACKAGE_DIR})
 
 file(GLOB MRFMESH_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mrfmesh/*.py)

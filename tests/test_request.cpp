@@ -2,12 +2,15 @@
 // exactly what the solvers give when called directly, and refuse bad requests by name.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/request.h"
+#include "mrfmesh/request_options.h"
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/smooth.h"
 
@@ -86,23 +89,97 @@ TEST(Request, RefusesBadRequestsByName) {
   EXPECT_NE(message(p).find("does not exist"), std::string::npos);
 }
 
-// The one table of which option belongs to which method (both front ends word the message).
-TEST(Request, MisplacedOptions) {
-  EXPECT_FALSE(misplaced_option("auto", "none", {"rounds", "lambda_", "threads", "pin"}));
-  const auto a = misplaced_option("auto", "none", {"rounds", "alpha"});
-  ASSERT_TRUE(a);
-  EXPECT_EQ(a->option, "alpha");
-  EXPECT_EQ(a->belongs_to, "metropolis");
-  const auto b = misplaced_option("low-pass", "none", {"lambda_"});
-  ASSERT_TRUE(b);
-  EXPECT_EQ(b->belongs_to, "auto or normal-field");
-  const auto c = misplaced_option("metropolis", "none", {"alpha", "beta"});
-  ASSERT_TRUE(c);
-  EXPECT_EQ(c->option, "beta");
-  EXPECT_TRUE(c->belongs_to.empty());  // needs an edge process
-  EXPECT_FALSE(misplaced_option("metropolis", "linear", {"alpha", "beta", "edge_k"}));
+namespace {
+
+const RequestSyntax& test_syntax() {
+  static const RequestSyntax s{[](const SmoothOption& o) { return o.name; },
+                               [](const std::string& m) { return "method " + m; }, "give edges"};
+  return s;
+}
+
+// The message of the UsageError make_smooth_request throws, or "no error".
+std::string refusal(const std::string& method, const std::string& preset, const std::vector<GivenOption>& given) {
+  try {
+    make_smooth_request(method, preset, given, test_syntax());
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A valid value of the option that differs from its default.
+OptionValue other_value(const SmoothOption& o, const OptionValue& current) {
+  switch (o.kind) {
+    case OptionKind::Flag: return !std::get<bool>(current);
+    case OptionKind::Integer: return static_cast<long long>(o.lo) + 2;
+    case OptionKind::Seed: return std::uint64_t{987654321};
+    case OptionKind::Number:
+    case OptionKind::OptionalNumber: return o.hi < 1e300 ? o.lo + 0.37 * (o.hi - o.lo) : o.lo + 3.25;
+    case OptionKind::Name: return o.choices.back() != std::get<std::string>(current) ? o.choices.back() : o.choices.front();
+    case OptionKind::VertexList: return std::vector<int>{0, 2};
+  }
+  return {};
+}
+
+}  // namespace
+
+// Every row of the table reaches the request field it names, for its own method.
+TEST(Request, EveryOptionReachesTheRequest) {
+  const SmoothRequest defaults;
+  for (const SmoothOption& o : smooth_options()) {
+    const OptionValue v = other_value(o, o.get(defaults));
+    std::vector<GivenOption> given{{o.name, v}};
+    std::string method = "auto";
+    if (o.group == OptionGroup::NormalField) method = "normal-field";
+    if (o.group == OptionGroup::Metropolis || o.group == OptionGroup::Edges) method = "metropolis";
+    if (o.group == OptionGroup::Edges) given.push_back({"edges", std::string("linear")});
+    const SmoothRequest q = make_smooth_request(method, "", given, test_syntax());
+    EXPECT_EQ(option_value_text(o.get(q)), option_value_text(v)) << o.name;
+    EXPECT_NE(option_value_text(o.get(q)), option_value_text(o.get(defaults))) << o.name;
+    EXPECT_EQ(o.flag.rfind("--", 0), 0u) << o.name;
+  }
+}
+
+// Which option belongs to which method, domains and exclusions: one table for both front ends.
+TEST(Request, MakeRequestRefusesByName) {
+  EXPECT_EQ(refusal("", "", {{"rounds", 3LL}, {"lambda_", 0.2}, {"threads", 1LL}, {"pin", std::vector<int>{1}}}), "no error");
+  EXPECT_EQ(refusal("auto", "", {{"rounds", 3LL}, {"alpha", 0.3}}), "alpha applies to method metropolis, not to method auto");
+  EXPECT_EQ(refusal("low-pass", "", {{"lambda_", 0.2}}),
+            "lambda_ applies to method auto or normal-field, not to method low-pass");
+  EXPECT_EQ(refusal("metropolis", "", {{"alpha", 0.3}, {"beta", 0.2}}), "beta needs an edge process: give edges");
+  EXPECT_EQ(refusal("metropolis", "", {{"alpha", 0.3}, {"beta", 0.2}, {"edges", std::string("linear")}}), "no error");
   // Another method's option is reported before a missing edge process.
-  const auto d = misplaced_option("metropolis", "none", {"beta", "rounds"});
-  ASSERT_TRUE(d);
-  EXPECT_EQ(d->option, "rounds");
+  EXPECT_EQ(refusal("metropolis", "", {{"beta", 0.2}, {"rounds", 3LL}}),
+            "rounds applies to method auto or normal-field, not to method metropolis");
+  EXPECT_EQ(refusal("metropolis", "", {{"k", 2.0}}), "k = 2 is out of range: must be a finite number > 0 and <= 1");
+  EXPECT_NE(refusal("metropolis", "", {{"alpha", std::nan("")}}).find("out of range"), std::string::npos);
+  EXPECT_EQ(refusal("metropolis", "", {{"iterations", 0LL}}), "iterations = 0 is out of range: must be an integer >= 1");
+  EXPECT_EQ(refusal("metropolis", "", {{"iterations", 2.5}}), "iterations must be an integer");
+  EXPECT_EQ(refusal("metropolis", "", {{"prior", std::string("cubic")}}),
+            "prior must be one of curvature, angle, quadratic, sqrt, thresholded; got 'cubic'");
+  EXPECT_EQ(refusal("metropolis", "", {{"t0", 1.0}, {"p0", 0.3}}), "t0 and p0 exclude each other");
+  EXPECT_EQ(refusal("metropolis", "", {{"t0", OptionValue{}}, {"p0", 0.3}}), "no error");  // t0 left unset
+  EXPECT_EQ(refusal("metropolis", "", {{"auto_alpha", true}, {"alpha", 0.3}}), "auto_alpha and alpha exclude each other");
+  EXPECT_EQ(refusal("magic", "", {}), "unknown method 'magic' (methods: auto, normal-field, low-pass, metropolis)");
+  EXPECT_EQ(refusal("", "", {{"sigmaN", 0.1}}), "unknown option 'sigmaN'");
+  EXPECT_EQ(refusal("normal-field", "thesis-11.5", {}),
+            "preset thesis-11.5 runs the thesis's model: use it with method metropolis");
+  EXPECT_NE(refusal("", "thesis-12", {}).find("unknown preset"), std::string::npos);
+}
+
+// A preset fills what was not given; what was given wins; no early stop overrides stop_fraction.
+TEST(Request, PresetsAndFlagsCompose) {
+  const SmoothRequest p = make_smooth_request("", "thesis-11.8", {{"iterations", 5LL}}, test_syntax());
+  EXPECT_EQ(p.method, "metropolis");
+  EXPECT_EQ(p.vertex.iterations, 5);
+  EXPECT_EQ(p.prior, "quadratic");
+  EXPECT_TRUE(p.auto_alpha);
+  EXPECT_EQ(p.edge_phi0_deg, 85);
+  EXPECT_EQ(p.vertex.t0, 0.0);
+  const SmoothRequest a = make_smooth_request("", "thesis-11.8", {{"alpha", 0.2}}, test_syntax());
+  EXPECT_FALSE(a.auto_alpha);
+  EXPECT_EQ(a.vertex.alpha, 0.2);
+  const SmoothRequest e =
+      make_smooth_request("metropolis", "", {{"early_stop", false}, {"stop_fraction", 0.2}}, test_syntax());
+  EXPECT_EQ(e.vertex.stop_fraction, 0);
 }

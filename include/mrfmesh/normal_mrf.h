@@ -45,7 +45,7 @@ struct NormalMrfOptions {
   bool line_support = true;
   /// Radians: an edge continues another at a shared vertex when the two make at least this
   /// angle there (pi = exactly straight).
-  double line_straightness = 160.0 * 3.14159265358979323846 / 180.0;
+  double line_straightness = 160.0 * kDeg;
   /// A face whose three edges are all labelled ridges keeps only its own, noisy, normal; it
   /// is joined to the neighbour nearest in normal instead (adaptive labels only).
   bool connect_isolated_faces = true;

@@ -3,8 +3,8 @@
 // receives it: the method and the names of priors, proposals and edge methods as strings,
 // angles in degrees, lengths in mean edge lengths, pins as given. run_smooth validates it,
 // translates it into the option structs of the solvers, runs the chosen method and returns
-// positions, labels, trace and a one-line summary. The front ends only translate their own
-// syntax into a SmoothRequest; every default lives in the structs below.
+// positions, labels, trace and a one-line summary. Every default lives in the structs below;
+// the front ends fill a request through the option table of request_options.h.
 
 #include <optional>
 #include <string>
@@ -67,21 +67,6 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topology, const Smoot
 /// every boundary vertex.
 std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh,
                                  const Topology& topology);
-
-/// An option given for a method that does not use it (misplaced_option).
-struct MisplacedOption {
-  std::string option;      ///< its name as given to misplaced_option
-  std::string belongs_to;  ///< "metropolis" or "auto or normal-field"; empty when it only lacks an edge process
-};
-
-/// \brief The first option in `given` that the request's `method` (and `edges`) does not
-/// use, or nothing: the one table of which option belongs to which method, for both front
-/// ends, which word the message in their own syntax. Options are named as the Python keywords
-/// (the CLI's --sigma-n is sigma_n, --lambda is lambda_, --no-early-stop is early_stop);
-/// `trace` is the CLI's metropolis trace file. Names it does not know belong to every method.
-/// Options of another method are reported before edge options given without an edge process.
-std::optional<MisplacedOption> misplaced_option(const std::string& method, const std::string& edges,
-                                                const std::vector<std::string>& given);
 
 /// The names run_smooth accepts for `method`, `prior`, `proposal` and `sweep`.
 const std::vector<std::string>& smooth_method_names();

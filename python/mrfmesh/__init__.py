@@ -97,20 +97,9 @@ def _integer(name, value, lo=None):
     return int(value)
 
 
-# `mrfmesh smooth` options: name -> default, by the method they belong to.
-_REQUEST = _mrfmesh.SmoothRequest()  # every default, from the library's request (mrfmesh/request.h)
-
-
-def _defaults(*keys):
-    return {key: getattr(_REQUEST, key) for key in keys}
-
-
-_NORMAL_FIELD = _defaults("rounds", "lambda_")
-_METROPOLIS = {**_defaults("prior", "alpha", "iterations", "k", "t0", "p0", "sigma_n", "sigma_t", "proposal", "sweep",
-                           "stop_fraction", "seed", "auto_alpha", "edges"), "early_stop": True}
-_EDGE = _defaults("edge_phi0", "theta0", "beta", "edge_temperature", "edge_k", "vertex_only_sweeps", "edges_off_sweeps")
-_COMMON = {"phi0": None, "pin": None, **_defaults("pin_boundary", "threads")}
-_NAMES = _mrfmesh.smooth_names()  # method, prior, proposal, sweep: the library's lists
+# `mrfmesh smooth` options: the library's table (request_options.h), one row per keyword.
+_OPTIONS = _mrfmesh.smooth_options()
+_OPTION_NAMES = {row["name"] for row in _OPTIONS}
 
 
 def presets():
@@ -136,13 +125,6 @@ def edge_method_names():
     return list(_mrfmesh.edge_method_names())
 
 
-def _apply_preset(name, o, given):
-    # The rules are the library's (mrfmesh/presets.h), shared with `mrfmesh smooth --preset`.
-    _choice("preset", name, sorted(_mrfmesh.presets()))
-    for key, value in _mrfmesh.preset_settings(name, sorted(given)):
-        o[key] = value
-
-
 def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=False, **options):
     """Denoises a mesh while keeping its sharp features; ``mrfmesh smooth``.
 
@@ -154,104 +136,34 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
 
     method: "auto" (default, no parameters needed): the noise is measured; the coupled MRF on
         face normals ("normal-field") is used where it explains the data within the noise, else
-        "low-pass" (Taubin's filter bank, filter and iterations chosen by SURE; no options). "auto" and
-        "normal-field" take the options ``rounds`` (10), ``lambda_`` (0.1, data weight on the normals), ``phi0``
-        (degrees: a fixed feature threshold instead of the automatic one).
+        "low-pass" (Taubin's filter bank, filter and iterations chosen by SURE; no options).
         Trace columns: round, phi0 (radians), normal_energy, ridge_edges, mean_displacement,
         normal_move (RMS move from the input along the normals, mean edge lengths).
-    method="metropolis": the thesis's vertex process (ch. 6), defaults of thesis 7.1:
-        ``prior`` "curvature"|"angle"|"quadratic"|"sqrt"|"thresholded", ``phi0`` (degrees, the
-        thresholded prior's threshold, 60), ``alpha`` (0.5) or ``auto_alpha=True`` (7.5),
-        ``iterations`` (100), ``k`` (0.9), ``t0`` (None: estimated with ``p0`` = 0.5),
-        ``sigma_n`` (0.1), ``sigma_t`` (0.05), ``proposal`` "normal"|"iso"|"face",
-        ``sweep`` "colored"|"synchronous", ``stop_fraction`` (0.01), ``early_stop`` (True;
-        False = the CLI's --no-early-stop), ``seed`` (1). Trace columns: sweep, temperature,
-        likelihood, smoothness, total, accepted, accepted_fraction.
-        ``edges=METHOD`` (see edge_method_names(); "none" default) couples it with the edge
-        process (thesis ch. 10): ``edge_phi0`` (60), ``theta0`` (90), ``beta`` (0.5),
-        ``edge_temperature`` (0.05), ``edge_k`` (1), ``vertex_only_sweeps`` (0),
-        ``edges_off_sweeps`` (0). Trace columns: sweep, likelihood, smoothness, sharpness,
-        support, total, updated_vertices, changed_edges, detected, t_v, t_e.
+    method="metropolis": the thesis's vertex process (ch. 6), defaults of thesis 7.1. Trace
+        columns: sweep, temperature, likelihood, smoothness, total, accepted, accepted_fraction.
+        With ``edges=METHOD`` (see edge_method_names()) the coupled model of thesis ch. 10;
+        trace columns: sweep, likelihood, smoothness, sharpness, support, total,
+        updated_vertices, changed_edges, detected, t_v, t_e.
     preset: "thesis-11.5" ... "thesis-11.9" (see presets()): the parameters of that thesis
         figure; implies method="metropolis"; options given explicitly override it.
-    Common: ``pin`` (vertex indices that never move), ``pin_boundary`` (False), ``threads``
-        (0 = all cores; the result does not depend on it).
+    The options, their defaults and domains are listed below (from the library's table, the
+    same as ``mrfmesh smooth --help``; ``early_stop=False`` is the CLI's --no-early-stop).
 
     An option of the other method, an unknown option or a value outside its domain raises
     UsageError; a mesh that cannot be used raises InputError.
     """
     V, F = _mesh(V, F)
-    known = {**_NORMAL_FIELD, **_METROPOLIS, **_EDGE, **_COMMON}
     if "lambda" in options:  # smooth(V, F, **{"lambda": 0.2})
         options["lambda_"] = options.pop("lambda")
     for key in options:
-        if key not in known:
+        if key not in _OPTION_NAMES:
             raise TypeError(f"smooth() got an unexpected keyword argument {key!r}")
-    given = set(options)
-    if preset is not None:
-        if method is not None and method != "metropolis":
-            raise UsageError(f"preset {preset} runs the thesis's model: use it with method='metropolis'")
-        method = "metropolis"
-    method = _choice("method", "auto" if method is None else method, _NAMES["method"])
-    o = {**known, **options}
-    if preset is not None:
-        _apply_preset(preset, o, given)
-    # Which option belongs to which method: the library's table (misplaced_option, request.h).
-    bad = _mrfmesh.misplaced_option(method, str(o["edges"]), list(options))
-    if bad is not None:
-        key, owner = bad
-        if not owner:
-            raise UsageError(f"{key} needs an edge process: give edges=METHOD")
-        raise UsageError(f"{key} applies to method={owner!r}, not to method={method!r}")
-    pin = [] if o["pin"] is None else [int(v) for v in _np.asarray(o["pin"]).ravel()]
-    threads = _integer("threads", o["threads"], 0)
-    phi0 = o["phi0"]
-    if phi0 is not None:
-        phi0 = _number("phi0", phi0, hi=179.0, positive=True)
-    q = _mrfmesh.SmoothRequest()  # the library's request (mrfmesh/request.h): its defaults, its rules
-    q.method = method
-    q.phi0 = phi0
-    q.pin = pin
-    q.pin_boundary = bool(o["pin_boundary"])
-    q.threads = threads
-    if method != "metropolis":
-        q.rounds = _integer("rounds", o["rounds"], 1)
-        q.lambda_ = _number("lambda_", o["lambda_"], lo=0.0)
-        if method == "low-pass" and return_labels:
+    # Names, domains, presets and which option belongs to which method: the library's rules.
+    q = _mrfmesh.make_request("" if method is None else method, "" if preset is None else preset, options)
+    if return_labels and not _mrfmesh.has_edge_process(q):
+        if q.method == "low-pass":
             raise UsageError("return_labels needs an edge process: use method='auto' or 'normal-field'")
-    else:
-        edges_method = _choice("edges", o["edges"], ["none"] + edge_method_names())
-        if edges_method == "none":
-            if return_labels:
-                raise UsageError("return_labels needs an edge process: give edges=METHOD or use method='normal-field'")
-        if "alpha" in given and o["auto_alpha"]:
-            raise UsageError("alpha and auto_alpha=True exclude each other")
-        if "t0" in given and "p0" in given and o["t0"] is not None:
-            raise UsageError("t0 and p0 exclude each other")
-        q.prior = _choice("prior", o["prior"], _NAMES["prior"])
-        q.proposal = _choice("proposal", o["proposal"], _NAMES["proposal"])
-        q.sweep = _choice("sweep", o["sweep"], _NAMES["sweep"])
-        q.edges = edges_method
-        q.alpha = _number("alpha", o["alpha"], lo=0.0)
-        q.auto_alpha = bool(o["auto_alpha"])
-        q.iterations = _integer("iterations", o["iterations"], 1)
-        q.k = _number("k", o["k"], hi=1.0, positive=True)
-        q.t0 = None if o["t0"] is None else _number("t0", o["t0"], lo=0.0)
-        q.p0 = _number("p0", o["p0"], hi=1.0, positive=True)
-        q.sigma_n = _number("sigma_n", o["sigma_n"], positive=True)
-        q.sigma_t = _number("sigma_t", o["sigma_t"], lo=0.0)
-        q.stop_fraction = 0.0 if not o["early_stop"] else _number("stop_fraction", o["stop_fraction"], lo=0.0, hi=1.0)
-        seed = _integer("seed", o["seed"], 0)
-        if seed >= 2**64:
-            raise UsageError(f"seed = {seed} is out of range: must be < 2**64")
-        q.seed = seed
-        q.edge_phi0 = _number("edge_phi0", o["edge_phi0"], hi=180.0, positive=True)
-        q.theta0 = _number("theta0", o["theta0"], lo=0.0, hi=180.0)
-        q.beta = _number("beta", o["beta"], lo=0.0)
-        q.edge_temperature = _number("edge_temperature", o["edge_temperature"], lo=0.0)
-        q.edge_k = _number("edge_k", o["edge_k"], hi=1.0, positive=True)
-        q.vertex_only_sweeps = _integer("vertex_only_sweeps", o["vertex_only_sweeps"], 0)
-        q.edges_off_sweeps = _integer("edges_off_sweeps", o["edges_off_sweeps"], 0)
+        raise UsageError("return_labels needs an edge process: give edges=METHOD or use method='normal-field'")
     W, edges, labels, trace, _info = _mrfmesh.smooth(V, F, q)
     out = (W,)
     if return_labels:
@@ -259,6 +171,21 @@ def smooth(V, F, *, method=None, preset=None, return_labels=False, return_trace=
     if return_trace:
         out += (trace,)
     return out[0] if len(out) == 1 else out
+
+
+def _options_doc():
+    import textwrap
+    lines = []
+    for row in _OPTIONS:
+        facts = [row["kind"], f"default {row['default']}"] + ([row["domain"]] if row["domain"] else [])
+        if row["choices"]:
+            facts.append("one of " + "|".join(row["choices"]))
+        text = f"``{row['name']}`` ({', '.join(facts)}): " + (f"{row['methods']}: " if row["methods"] else "") + row["help"]
+        lines += textwrap.wrap(text, 96, initial_indent="    ", subsequent_indent="        ")
+    return "\n" + "\n".join(lines) + "\n"
+
+
+smooth.__doc__ += _options_doc()
 
 
 _RIDGES = _mrfmesh.ridges_defaults()  # from EdgeOptions (one source with `mrfmesh ridges`)

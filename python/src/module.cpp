@@ -1,14 +1,17 @@
 // _mrfmesh: the C++ side of the Python package `mrfmesh` (python/mrfmesh/__init__.py).
 // Thin wrappers over the library: numpy arrays in (V float64 #V x 3 C-order, F int32 #F x 3
-// C-order, already checked and converted by __init__.py), numpy arrays out. Every option is
-// resolved in Python (names, presets, the CLI's rules), so each function here takes plain
-// values and does exactly what the matching branch of the `mrfmesh` command does.
+// C-order, already checked and converted by __init__.py), numpy arrays out. smooth()'s
+// options go through the library's option table (request_options.h), as the command line's
+// do; the other functions take plain values and do what the matching `mrfmesh` command does.
 // The GIL is released around every call into the library.
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <fmt/format.h>
+
+#include <climits>
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -26,6 +29,7 @@
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/presets.h"
 #include "mrfmesh/request.h"
+#include "mrfmesh/request_options.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/trace.h"
 #include "mrfmesh/shapes.h"
@@ -284,12 +288,92 @@ py::dict presets() {
 
 }  // namespace
 
-// What a preset sets for the options not in `given` (mrfmesh/presets.h): a list of
-// (keyword, value) pairs, the rules shared with the command line.
-py::list preset_settings_list(const std::string& name, const std::vector<std::string>& given) {
+// A Python value as the option's kind reads it (the library checks the domain): flags by
+// truth value, integers by __index__ (not bool), numbers by float(), None for an unset
+// optional number or an empty pin list, pins as anything numpy makes an integer array of.
+OptionValue python_value(const SmoothOption& o, const py::handle& v) {
+  const auto wrong = [&](const char* what) {
+    return UsageError(fmt::format("{} must be {}, got {}", o.name, what, py::repr(v).cast<std::string>()));
+  };
+  switch (o.kind) {
+    case OptionKind::Flag: return static_cast<bool>(py::bool_(py::reinterpret_borrow<py::object>(v)));
+    case OptionKind::Integer:
+    case OptionKind::Seed: {
+      if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__")) throw wrong("an integer");
+      const py::int_ i = v.attr("__index__")();
+      if (i < py::int_(0)) {
+        if (o.kind == OptionKind::Seed) throw wrong("an integer in [0, 2**64)");
+      } else if (i > py::int_(LLONG_MAX)) {
+        if (o.kind == OptionKind::Integer || i >= py::int_(1).attr("__lshift__")(64)) throw wrong("a smaller integer");
+        return i.cast<std::uint64_t>();
+      }
+      if (i < py::int_(LLONG_MIN)) throw wrong("a smaller integer");
+      return i.cast<long long>();
+    }
+    case OptionKind::OptionalNumber:
+      if (v.is_none()) return std::monostate{};
+      [[fallthrough]];
+    case OptionKind::Number:
+      try {
+        return py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>();
+      } catch (const py::error_already_set&) {
+        throw wrong("a number");
+      }
+    case OptionKind::Name:
+      return py::isinstance<py::str>(v) ? v.cast<std::string>() : py::repr(v).cast<std::string>();
+    case OptionKind::VertexList: {
+      std::vector<int> pins;
+      if (v.is_none()) return pins;
+      for (const py::handle x : py::module_::import("numpy").attr("asarray")(v).attr("ravel")()) {
+        const long long p = py::int_(py::reinterpret_borrow<py::object>(x)).cast<long long>();
+        if (p < INT_MIN || p > INT_MAX) throw UsageError(fmt::format("pinned vertex {} does not exist", p));
+        pins.push_back(static_cast<int>(p));
+      }
+      return pins;
+    }
+  }
+  return std::monostate{};
+}
+
+const RequestSyntax& python_syntax() {
+  static const RequestSyntax s{[](const SmoothOption& o) { return o.name; },
+                               [](std::string method) {  // "auto or normal-field" -> method='auto' or 'normal-field'
+                                 for (size_t p = method.find(" or "); p != std::string::npos; p = method.find(" or ", p + 6))
+                                   method.replace(p, 4, "' or '");
+                                 return "method='" + method + "'";
+                               }, "give edges=METHOD"};
+  return s;
+}
+
+// smooth()'s request from its keywords: method and preset ("" when None), options by name.
+SmoothRequest make_request(const std::string& method, const std::string& preset, const py::dict& options) {
+  std::vector<GivenOption> given;
+  for (const auto& [key, value] : options) {
+    const std::string name = key.cast<std::string>();
+    const SmoothOption* o = find_smooth_option(name);
+    if (!o) throw UsageError(fmt::format("unknown option '{}'", name));
+    given.push_back({name, python_value(*o, value)});
+  }
+  return make_smooth_request(method, preset, given, python_syntax());
+}
+
+// The option table (request_options.h) for the docstring and the keyword check.
+py::list smooth_option_rows() {
+  static const char* kinds[] = {"flag", "integer", "seed", "number", "optional number", "name", "vertex list"};
+  const SmoothRequest defaults;
   py::list out;
-  for (const auto& [option, value] : mrfmesh::preset_settings(name, {given.begin(), given.end()}))
-    out.append(py::make_tuple(option, std::visit([](const auto& x) { return py::cast(x); }, value)));
+  for (const SmoothOption& o : smooth_options()) {
+    py::dict d;
+    d["name"] = o.name;
+    d["flag"] = o.flag;
+    d["kind"] = kinds[static_cast<int>(o.kind)];
+    d["methods"] = option_group_methods(o.group);
+    d["help"] = o.help;
+    d["default"] = option_value_text(o.get(defaults));
+    d["domain"] = option_domain_text(o);
+    d["choices"] = o.choices;
+    out.append(d);
+  }
   return out;
 }
 
@@ -327,57 +411,12 @@ PYBIND11_MODULE(_mrfmesh, m) {
     }
     return py::make_tuple(e.sigma, e.fits, e.dof);
   }, py::arg("V"), py::arg("F"), py::arg("threads") = 0);
-  // The request, with the Python keyword names (angles in degrees) mapped onto its fields.
-  py::class_<SmoothRequest> request(m, "SmoothRequest");
-  request.def(py::init<>());
-#define MRFMESH_FIELD(name, member) \
-  request.def_property(name, [](const SmoothRequest& q) { return q.member; }, [](SmoothRequest& q, decltype(q.member) v) { q.member = v; })
-  MRFMESH_FIELD("method", method);
-  MRFMESH_FIELD("phi0", phi0_deg);
-  MRFMESH_FIELD("rounds", normal_field.rounds);
-  MRFMESH_FIELD("lambda_", normal_field.lambda);
-  MRFMESH_FIELD("prior", prior);
-  MRFMESH_FIELD("proposal", proposal);
-  MRFMESH_FIELD("sweep", sweep);
-  MRFMESH_FIELD("auto_alpha", auto_alpha);
-  MRFMESH_FIELD("edges", edges);
-  MRFMESH_FIELD("alpha", vertex.alpha);
-  MRFMESH_FIELD("iterations", vertex.iterations);
-  MRFMESH_FIELD("k", vertex.k);
-  MRFMESH_FIELD("t0", vertex.t0);
-  MRFMESH_FIELD("p0", vertex.p0);
-  MRFMESH_FIELD("sigma_n", vertex.sigma_n);
-  MRFMESH_FIELD("sigma_t", vertex.sigma_t);
-  MRFMESH_FIELD("stop_fraction", vertex.stop_fraction);
-  MRFMESH_FIELD("seed", vertex.seed);
-  MRFMESH_FIELD("edge_phi0", edge_phi0_deg);
-  MRFMESH_FIELD("theta0", theta0_deg);
-  MRFMESH_FIELD("beta", edge.beta);
-  MRFMESH_FIELD("edge_temperature", edge.temperature);
-  MRFMESH_FIELD("edge_k", edge.k);
-  MRFMESH_FIELD("vertex_only_sweeps", vertex_only_sweeps);
-  MRFMESH_FIELD("edges_off_sweeps", edges_off_sweeps);
-  MRFMESH_FIELD("pin", pin);
-  MRFMESH_FIELD("pin_boundary", pin_boundary);
-  MRFMESH_FIELD("threads", threads);
-#undef MRFMESH_FIELD
+  // The request: opaque to Python, built from keywords by the library's table.
+  py::class_<SmoothRequest>(m, "SmoothRequest").def_property_readonly("method", [](const SmoothRequest& q) { return q.method; });
+  m.def("make_request", &make_request, py::arg("method"), py::arg("preset"), py::arg("options"));
+  m.def("has_edge_process", &has_edge_process, py::arg("request"));
+  m.def("smooth_options", &smooth_option_rows);
   m.def("smooth", &smooth_request, py::arg("V"), py::arg("F"), py::arg("request"));
-  m.def("smooth_names", [] {  // the names run_smooth accepts (request.h)
-    py::dict d;
-    d["method"] = smooth_method_names();
-    d["prior"] = prior_names();
-    d["proposal"] = proposal_names();
-    d["sweep"] = sweep_names();
-    return d;
-  });
-  m.def(
-      "misplaced_option",
-      [](const std::string& method, const std::string& edges, const std::vector<std::string>& given) -> py::object {
-        const auto bad = misplaced_option(method, edges, given);
-        if (!bad) return py::none();
-        return py::make_tuple(bad->option, bad->belongs_to);
-      },
-      py::arg("method"), py::arg("edges"), py::arg("given"));
   m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
         py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
         py::arg("step"), py::arg("seed"), py::arg("threads"));
@@ -390,6 +429,5 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
   m.def("read_labels", &read_labels, py::arg("path"));
   m.def("presets", &presets);
-  m.def("preset_settings", &preset_settings_list, py::arg("name"), py::arg("given"));
   m.def("edge_method_names", &edge_method_names);
 }

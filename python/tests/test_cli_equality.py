@@ -41,6 +41,7 @@ def test_generate_and_noise_equal_cli(noisy_cube):
      {"method": "metropolis", "seed": 5, "edges": "linear", "iterations": 10}),
     (["--preset", "thesis-11.6", "--iterations", "8"], {"preset": "thesis-11.6", "iterations": 8}),
     (["--phi0", "40", "--rounds", "4"], {"phi0": 40, "rounds": 4}),
+    (["--method", "normal-field", "--vertex-iterations", "2"], {"method": "normal-field", "vertex_iterations": 2}),
 ])
 def test_smooth_equals_cli(noisy_cube, cli, tmp_path, args, kwargs):
     out = tmp_path / "smoothed.ply"
@@ -93,3 +94,14 @@ def test_compare_equals_cli_json(noisy_cube, cli):
     assert set(c) == set(j)
     for key in ("hausdorff", "mean", "rms", "rms_l", "normal_error_deg", "flipped_faces"):
         assert c[key] == pytest.approx(j[key], rel=1e-12)
+
+
+def test_every_library_option_reaches_both_front_ends(cli):
+    """One table (request_options.h): each row is a keyword of smooth(), documented there, and
+    an option of `mrfmesh smooth`."""
+    help_text = subprocess.run([cli, "smooth", "--help"], capture_output=True, text=True, check=True).stdout
+    rows = mrfmesh._mrfmesh.smooth_options()
+    assert len(rows) > 20
+    for row in rows:
+        assert f"``{row['name']}``" in mrfmesh.smooth.__doc__, row["name"]
+        assert f"  {row['flag']} " in help_text, row["flag"]

@@ -131,40 +131,6 @@ std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary,
   return pinned;
 }
 
-std::optional<MisplacedOption> misplaced_option(const std::string& method, const std::string& edges,
-                                                const std::vector<std::string>& given) {
-  enum class Group { NormalField, Metropolis, Edges };
-  static const std::map<std::string, Group> groups{
-      {"rounds", Group::NormalField},        {"lambda_", Group::NormalField},
-      {"prior", Group::Metropolis},          {"alpha", Group::Metropolis},
-      {"iterations", Group::Metropolis},     {"k", Group::Metropolis},
-      {"t0", Group::Metropolis},             {"p0", Group::Metropolis},
-      {"sigma_n", Group::Metropolis},        {"sigma_t", Group::Metropolis},
-      {"proposal", Group::Metropolis},       {"sweep", Group::Metropolis},
-      {"stop_fraction", Group::Metropolis},  {"early_stop", Group::Metropolis},
-      {"seed", Group::Metropolis},           {"trace", Group::Metropolis},
-      {"auto_alpha", Group::Metropolis},     {"edges", Group::Metropolis},
-      {"edge_phi0", Group::Edges},           {"theta0", Group::Edges},
-      {"beta", Group::Edges},                {"edge_temperature", Group::Edges},
-      {"edge_k", Group::Edges},              {"vertex_only_sweeps", Group::Edges},
-      {"edges_off_sweeps", Group::Edges},
-  };
-  const bool metropolis = method == "metropolis";
-  const bool normal_field = method == "auto" || method == "normal-field";
-  for (const std::string& name : given) {
-    const auto found = groups.find(name);
-    if (found == groups.end()) continue;
-    if (found->second == Group::NormalField && !normal_field) return MisplacedOption{name, "auto or normal-field"};
-    if (found->second != Group::NormalField && !metropolis) return MisplacedOption{name, "metropolis"};
-  }
-  if (metropolis && edges == "none")
-    for (const std::string& name : given) {
-      const auto found = groups.find(name);
-      if (found != groups.end() && found->second == Group::Edges) return MisplacedOption{name, ""};
-    }
-  return std::nullopt;
-}
-
 SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothRequest& q) {
   const auto& methods = smooth_method_names();
   if (std::find(methods.begin(), methods.end(), q.method) == methods.end())
