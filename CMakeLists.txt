@@ -52,6 +52,7 @@ add_library(mrfmesh_lib
   src/solve/normal_labels.cpp
   src/solve/vertex_fit.cpp
   src/solve/low_pass.cpp
+  src/util/threads.cpp
   src/solve/denoise.cpp
   src/solve/request.cpp
   src/solve/request_options.cpp

@@ -1,7 +1,10 @@
 // Cache-friendly vertex orders (reorder.h).
 #include "mesh/reorder.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <numeric>
 
 namespace mrfmesh::reorder {
 
@@ -39,9 +42,58 @@ Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector
   Mesh out;
   out.V.resize(mesh.V.rows(), 3);
   for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) out.V.row(i) = mesh.V.row(order[i]);
+  const auto lowest = [&](Eigen::Index f) { return std::min({rank[mesh.F(f, 0)], rank[mesh.F(f, 1)], rank[mesh.F(f, 2)]}); };
+  std::vector<Eigen::Index> faces(static_cast<size_t>(mesh.F.rows()));
+  std::iota(faces.begin(), faces.end(), Eigen::Index{0});
+  std::stable_sort(faces.begin(), faces.end(), [&](Eigen::Index a, Eigen::Index b) { return lowest(a) < lowest(b); });
   out.F.resize(mesh.F.rows(), 3);
   for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) out.F(f, k) = rank[mesh.F(f, k)];
+    for (int k = 0; k < 3; ++k) out.F(f, k) = rank[mesh.F(faces[f], k)];
+  return out;
+}
+
+double median_edge_span(const Topology& t, const std::vector<int>& rank) {
+  if (t.num_edges == 0) return 0;
+  std::vector<int> span(t.num_edges);
+  for (int e = 0; e < t.num_edges; ++e) {
+    const int a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
+    span[e] = rank.empty() ? std::abs(a - b) : std::abs(rank[a] - rank[b]);
+  }
+  std::nth_element(span.begin(), span.begin() + span.size() / 2, span.end());
+  return span[span.size() / 2];
+}
+
+Reordered::Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned)
+    : caller_mesh_(&mesh), caller_topology_(&t), pinned_(pinned) {
+  std::vector<int> order = breadth_first_order(t);
+  std::vector<int> rank = inverse(order);
+  if (2 * median_edge_span(t, rank) >= median_edge_span(t)) return;  // already local enough
+  order_ = std::move(order);
+  rank_ = std::move(rank);
+  mesh_ = permuted(mesh, order_, rank_);
+  topology_ = build_topology(mesh_.F, mesh_.num_vertices());
+  for (int& v : pinned_) v = rank_[v];
+}
+
+Positions Reordered::to_caller(const Positions& V) const {
+  if (kept_order()) return V;
+  Positions out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order_[i]) = V.row(i);
+  return out;
+}
+
+std::vector<double> Reordered::edges_to_caller(const std::vector<double>& values) const {
+  if (kept_order()) return values;
+  const Topology& t = *caller_topology_;
+  std::vector<double> out(values.size());
+  for (int e = 0; e < t.num_edges; ++e) {
+    const int a = rank_[t.edge_vertices[e][0]], b = rank_[t.edge_vertices[e][1]];
+    for (int g : topology_.vertex_edges.row(a))
+      if (topology_.edge_vertices[g][0] == b || topology_.edge_vertices[g][1] == b) {
+        out[e] = values[g];
+        break;
+      }
+  }
   return out;
 }
 

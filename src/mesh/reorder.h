@@ -20,8 +20,43 @@ std::vector<int> breadth_first_order(const Topology& t);
 /// rank[old] = new, the inverse of order.
 std::vector<int> inverse(const std::vector<int>& order);
 
-/// The mesh with vertex order[i] as vertex i (faces renumbered by rank = inverse(order),
-/// their order kept).
+/// The mesh with vertex order[i] as vertex i: faces renumbered by rank = inverse(order) and
+/// sorted (stably) by their lowest new vertex, so that the faces of a vertex are near each
+/// other in memory too.
 Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank);
+
+/// The median over the edges of |a - b|, the index distance of their two vertices in
+/// `rank` (rank[v] = v's position; empty: the identity).
+double median_edge_span(const Topology& t, const std::vector<int>& rank = {});
+
+/// The caller's mesh in breadth_first_order, with everything a solver needs to run on it and
+/// hand its results back in the caller's numbering. The order is kept (nothing is copied) when
+/// breadth-first order would not halve the median edge span: small files and generated grids
+/// are already local (fandisk 128 against ~100, the generated cube 99), bunny00 is not (8687
+/// against 319). Not copyable: it may refer to the caller's mesh and topology.
+class Reordered {
+ public:
+  Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned);
+  Reordered(const Reordered&) = delete;
+  Reordered& operator=(const Reordered&) = delete;
+
+  bool kept_order() const { return order_.empty(); }
+  const Mesh& mesh() const { return kept_order() ? *caller_mesh_ : mesh_; }
+  const Topology& topology() const { return kept_order() ? *caller_topology_ : topology_; }
+  const std::vector<int>& pinned() const { return pinned_; }  ///< the caller's pins, renumbered
+
+  /// #V by 3 rows in this order -> the caller's order.
+  Positions to_caller(const Positions& V) const;
+  /// Values per edge of topology() -> per edge of the caller's topology.
+  std::vector<double> edges_to_caller(const std::vector<double>& values) const;
+
+ private:
+  const Mesh* caller_mesh_;
+  const Topology* caller_topology_;
+  std::vector<int> order_, rank_;  // order_[new] = old; both empty when the order is kept
+  Mesh mesh_;
+  Topology topology_;
+  std::vector<int> pinned_;
+};
 
 }  // namespace mrfmesh::reorder

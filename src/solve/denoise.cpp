@@ -11,7 +11,9 @@
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
 #include "util/threads.h"
+#include "mesh/reorder.h"
 #include "solve/checks.h"
+#include "solve/low_pass_reordered.h"
 
 namespace mrfmesh {
 namespace {
@@ -54,19 +56,24 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   }
   const double bound = o.max_discrepancy * r.noise.sigma;
 
+  // Both models gather neighbours on every step: they run on the mesh in breadth-first order
+  // (mesh/reorder.h; bunny00 0.2: 1.05 s -> X s), and hand back in the caller's numbering.
+  const reorder::Reordered m(mesh, t, o.pinned);
   NormalMrfOptions nf = o.normal_field;
-  nf.pinned = o.pinned;
+  nf.pinned = m.pinned();
   nf.threads = threads;
   nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
   nf.stop_above_move = bound;  // rejected anyway once it crosses: the move grows with the rounds
-  r.normal_field = smooth_normal_mrf(mesh, t, nf);
+  r.normal_field = smooth_normal_mrf(m.mesh(), m.topology(), nf);
   const double move = r.normal_field.trace.back().normal_move;
   r.normal_field_move = move / r.noise.sigma;
   if (move <= bound) {
-    // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
     r.model = DenoiseModel::NormalField;
-    r.V = std::move(r.normal_field.V);
-    r.labels = std::move(r.normal_field.labels);
+    r.V = m.to_caller(r.normal_field.V);
+    r.labels = m.edges_to_caller(r.normal_field.labels);
+    // Released, not kept beside the result: on the 1M-vertex cube copies were 46 MB of the peak.
+    r.normal_field.V = Positions();
+    r.normal_field.labels = std::vector<double>();
     return r;
   }
   LowPassOptions lp = o.low_pass;
@@ -76,10 +83,11 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   // (5% of the vertices thrown 1 l), where the RMS move of a good result is far above sigma.
   lp.pinned = o.pinned;
   lp.threads = threads;
+  solve::validate_low_pass(lp, mesh.num_vertices());
   r.normal_field.V = Positions();  // rejected: its memory is not needed any more
   r.normal_field.labels = std::vector<double>();
   r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
-  r.low_pass = low_pass(mesh, t, lp);
+  r.low_pass = solve::low_pass_reordered(mesh, m, lp);
   r.V = std::move(r.low_pass.V);
   r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
   return r;

@@ -13,6 +13,7 @@
 #include "model/discrepancy.h"
 #include "util/threads.h"
 #include "solve/checks.h"
+#include "solve/low_pass_reordered.h"
 
 namespace mrfmesh {
 namespace {
@@ -196,7 +197,28 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   return r;
 }
 
+
 }  // namespace
+
+namespace solve {
+
+void validate_low_pass(const LowPassOptions& o, int num_vertices) { validate(o, num_vertices); }
+
+LowPassResult low_pass_reordered(const Mesh& mesh, const reorder::Reordered& m, const LowPassOptions& o) {
+  LowPassOptions po = o;
+  po.pinned = m.pinned();
+  LowPassResult r = low_pass_in_order(m.mesh(), m.topology(), po);
+  if (r.iterations == 0) {
+    r.V = mesh.V;  // bit for bit the input
+    return r;
+  }
+  Positions V = m.to_caller(r.V);
+  for (int v : o.pinned) V.row(v) = mesh.V.row(v);  // exactly: the scaling to l = 1 and back rounds
+  r.V = std::move(V);
+  return r;
+}
+
+}  // namespace solve
 
 // The steps gather every neighbour's row; in file order those are scattered over the whole
 // array (mesh/reorder.h), so the bank runs on the mesh in breadth-first order and the result
@@ -212,21 +234,8 @@ LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions
     r.V = mesh.V;
     return r;
   }
-  const std::vector<int> order = reorder::breadth_first_order(t);
-  const std::vector<int> rank = reorder::inverse(order);
-  const Mesh m = reorder::permuted(mesh, order, rank);
-  const Topology mt = build_topology(m.F, m.num_vertices());
-  for (int& v : po.pinned) v = rank[v];
-  LowPassResult r = low_pass_in_order(m, mt, po);
-  if (r.iterations == 0) {
-    r.V = mesh.V;  // bit for bit the input
-    return r;
-  }
-  Positions V(r.V.rows(), 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) V.row(order[i]) = r.V.row(i);
-  for (int v : o.pinned) V.row(v) = mesh.V.row(v);  // exactly: the scaling to l = 1 and back rounds
-  r.V = std::move(V);
-  return r;
+  const reorder::Reordered ordered(mesh, t, po.pinned);
+  return solve::low_pass_reordered(mesh, ordered, po);
 }
 
 }  // namespace mrfmesh
