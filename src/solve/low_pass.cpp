@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "mrfmesh/errors.h"
@@ -34,13 +35,20 @@ double rademacher(std::uint64_t i) {
   return (z >> 63) ? 1.0 : -1.0;
 }
 
-// The neighbour weights of one weighting, aligned with neighbours.indices.
+// The neighbour weights of one weighting, aligned with neighbours.indices, normalised to sum
+// 1 over each vertex's neighbours (once here rather than on every step).
 std::vector<double> umbrella_weights(const Csr& neighbours, const Positions& X0, UmbrellaWeights kind) {
   std::vector<double> w(neighbours.indices.size(), 1.0);
-  if (kind == UmbrellaWeights::Uniform) return w;
-  for (int v = 0; v < neighbours.rows(); ++v)
-    for (int j = neighbours.offsets[v]; j < neighbours.offsets[v + 1]; ++j)
-      w[j] = 1.0 / std::max((X0.row(v) - X0.row(neighbours.indices[j])).norm(), kShortestEdge);
+  for (int v = 0; v < neighbours.rows(); ++v) {
+    const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
+    double sum = 0;
+    for (int j = begin; j < end; ++j) {
+      if (kind == UmbrellaWeights::InverseDistance)
+        w[j] = 1.0 / std::max((X0.row(v) - X0.row(neighbours.indices[j])).norm(), kShortestEdge);
+      sum += w[j];
+    }
+    for (int j = begin; j < end; ++j) w[j] /= sum;
+  }
   return w;
 }
 
@@ -50,8 +58,8 @@ std::vector<double> umbrella_weights(const Csr& neighbours, const Positions& X0,
 using Pair = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
-// One step Y <- Y + c (L Y) of the umbrella Laplacian on both halves of Y. Jacobi: every
-// vertex reads the previous values only.
+// One step Y <- Y + c (L Y) of the umbrella Laplacian on both halves of Y, w normalised
+// (umbrella_weights). Jacobi: every vertex reads the previous values only.
 void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const std::vector<std::uint8_t>& movable,
                    double c, int threads, const Pair& Y, Pair& out) {
   out.resize(Y.rows(), 6);
@@ -64,25 +72,81 @@ void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const st
       continue;
     }
     Vec6 mean = Vec6::Zero();
-    double sum = 0;
-    for (int j = begin; j < end; ++j) {
-      mean += w[j] * Y.row(neighbours.indices[j]).transpose();
-      sum += w[j];
-    }
-    out.row(v) = Y.row(v) + c * (mean.transpose() / sum - Y.row(v));
+    for (int j = begin; j < end; ++j) mean += w[j] * Y.row(neighbours.indices[j]).transpose();
+    out.row(v) = Y.row(v) + c * (mean.transpose() - Y.row(v));
   }
 }
 
-// One filter of the bank: its iterate and the best iterate so far.
-struct Chain {
-  const std::vector<double>* weights = nullptr;
-  double mu = 0;
-  Pair Y;
-  LowPassResult best;
-  double best_risk = std::numeric_limits<double>::infinity();
-  int since_best = 0;
-  bool done = false;
+// Vertices summed by one task of the trace: fixed blocks, summed in block order, so the sum
+// is the same for any thread count.
+constexpr Eigen::Index kTraceBlock = 4096;
+
+// The Hutchinson estimate of tr s_k(W): the mean over the three probes z of z^T s_k(W) z,
+// with z in columns 3-5 of `start` and s_k(W) z in those of Y.
+double probe_trace(const Pair& start, const Pair& Y, int threads) {
+  const Eigen::Index n = Y.rows(), blocks = (n + kTraceBlock - 1) / kTraceBlock;
+  std::vector<double> partial(static_cast<size_t>(blocks), 0.0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (Eigen::Index b = 0; b < blocks; ++b) {
+    double sum = 0;
+    for (Eigen::Index v = b * kTraceBlock; v < std::min(n, (b + 1) * kTraceBlock); ++v)
+      sum += start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3));
+    partial[static_cast<size_t>(b)] = sum;
+  }
+  double trace = 0;
+  for (double p : partial) trace += p;
+  return trace / 3;
+}
+
+// What every chain of the bank reads.
+struct ChainInput {
+  const Csr& neighbours;
+  const std::vector<std::uint8_t>& movable;
+  const Pair& start;  // positions (l = 1) and probes
+  const Positions& X0;
+  const Topology& t;
+  const Triangles& F;
+  double s2;          // sigma^2
+  int free_vertices;
+  const LowPassOptions& o;
+  int threads;
 };
+
+// One filter of the bank (a weighting and a pass band) from the input until its risk has not
+// improved for `patience` iterations: its best iterate (iterations 0 when none beat infinity).
+LowPassResult run_chain(const ChainInput& in, const std::vector<double>& weights, double band) {
+  const double mu = 1.0 / (band - 1.0 / in.o.lambda);  // negative: the inflating step
+  LowPassResult best;
+  best.pass_band = band;
+  best.risk = std::numeric_limits<double>::infinity();
+  Pair Y = in.start, scratch;  // scratch: the step's output, swapped in
+  Positions face_normals;      // scratch of the normal move
+  int since_best = 0;
+  for (int it = 1; it <= in.o.max_iterations && since_best < in.o.patience; ++it) {
+    for (double c : {in.o.lambda, mu}) {
+      umbrella_step(in.neighbours, weights, in.movable, c, in.threads, Y, scratch);
+      Y.swap(scratch);
+    }
+    // R(k) / n: the move along the iterate's own normals (model/discrepancy.h; the input's
+    // noisy normals made SURE stop far too early on bunny 0.3: 17.95 deg against 3.22) and
+    // the probe's trace in vertex order (the same for any thread count). Pinned vertices
+    // neither move nor carry probe, so n counts the free ones.
+    const double move = model::normal_residual_rms(in.t, in.F, Y.leftCols<3>(), in.X0, in.threads, face_normals);
+    const double rss = move * move * static_cast<double>(in.X0.rows());
+    const double trace = probe_trace(in.start, Y, in.threads);
+    const double risk = (rss + 2 * in.s2 * trace) / in.free_vertices - in.s2;
+    if (risk < best.risk) {
+      since_best = 0;
+      best.V = Y.leftCols<3>();
+      best.iterations = it;
+      best.risk = risk;
+      best.normal_move = move;
+    } else {
+      ++since_best;
+    }
+  }
+  return best;
+}
 
 }  // namespace
 
@@ -140,58 +204,20 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   });
   std::vector<std::vector<double>> weights;
   for (UmbrellaWeights kind : o.weightings) weights.push_back(umbrella_weights(neighbours, X0, kind));
-  // The bank: one chain per weighting and pass band, stepped together; each stops on its own.
-  std::vector<Chain> chains;
+  // The bank: one chain per weighting and pass band, each run to its own stop, one after the
+  // other: one chain's iterate stays in cache, and only the best result so far is kept (not
+  // every chain's), for the same choice as stepping them together.
+  const ChainInput in{neighbours, movable, start, X0, t, mesh.F, s2, free_vertices, o, threads};
+  std::optional<LowPassResult> kept;  // the chain of lowest risk (the first on a tie)
   for (size_t i = 0; i < o.weightings.size(); ++i)
     for (double band : o.pass_bands) {
-      Chain& ch = chains.emplace_back();
-      ch.weights = &weights[i];
-      ch.mu = 1.0 / (band - 1.0 / o.lambda);  // negative: the inflating step
-      ch.Y = start;
-      ch.best.pass_band = band;
-      ch.best.weights = o.weightings[i];
+      LowPassResult best = run_chain(in, weights[i], band);
+      best.weights = o.weightings[i];
+      if (best.iterations > 0 && (!kept || best.risk < kept->risk)) kept = std::move(best);
     }
-  Pair scratch;            // the step's output, swapped in: one for the whole bank
-  Positions face_normals;  // scratch of the normal move
-  for (int it = 1; it <= o.max_iterations; ++it) {
-    bool active = false;
-    for (Chain& ch : chains) {
-      if (ch.done) continue;
-      active = true;
-      for (double c : {o.lambda, ch.mu}) {
-        umbrella_step(neighbours, *ch.weights, movable, c, threads, ch.Y, scratch);
-        ch.Y.swap(scratch);
-      }
-      // R(k) / n: the move along the iterate's own normals (model/discrepancy.h; the input's
-      // noisy normals made SURE stop far too early on bunny 0.3: 17.95 deg against 3.22) and
-      // the probe's trace in vertex order (the same for any thread count). Pinned vertices
-      // neither move nor carry probe, so n counts the free ones.
-      const double move = model::normal_residual_rms(t, mesh.F, ch.Y.leftCols<3>(), X0, threads, face_normals);
-      const double rss = move * move * static_cast<double>(X0.rows());
-      double trace = 0;
-      for (Eigen::Index v = 0; v < X0.rows(); ++v) trace += start.block<1, 3>(v, 3).dot(ch.Y.block<1, 3>(v, 3));
-      trace /= 3;
-      const double risk = (rss + 2 * s2 * trace) / free_vertices - s2;
-      if (risk < ch.best_risk) {
-        ch.best_risk = risk;
-        ch.since_best = 0;
-        ch.best.V = ch.Y.leftCols<3>();
-        ch.best.iterations = it;
-        ch.best.risk = risk;
-        ch.best.normal_move = move;
-      } else if (++ch.since_best >= o.patience) {
-        ch.done = true;
-      }
-    }
-    if (!active) break;
-  }
-  // The chain of lowest risk (the first on a tie; none when no chain took an iterate).
-  Chain* kept = nullptr;
-  for (Chain& ch : chains)
-    if (ch.best.iterations > 0 && (!kept || ch.best.risk < kept->best.risk)) kept = &ch;
-  if (!kept) return r;
+  if (!kept) return r;  // no chain took an iterate
   const double sigma = r.sigma;
-  r = std::move(kept->best);
+  r = std::move(*kept);
   r.sigma = sigma;
   r.V *= l;
   return r;
