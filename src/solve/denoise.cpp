@@ -13,7 +13,7 @@
 #include "util/threads.h"
 #include "mesh/reorder.h"
 #include "solve/checks.h"
-#include "solve/low_pass_reordered.h"
+#include "solve/ordered.h"
 
 namespace mrfmesh {
 namespace {
@@ -57,23 +57,22 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   const double bound = o.max_discrepancy * r.noise.sigma;
 
   // Both models gather neighbours on every step: they run on the mesh in breadth-first order
-  // (mesh/reorder.h; bunny00 0.2: 1.05 s -> X s), and hand back in the caller's numbering.
+  // (solve/ordered.h), and hand back in the caller's numbering.
   const reorder::Reordered m(mesh, t, o.pinned);
   NormalMrfOptions nf = o.normal_field;
-  nf.pinned = m.pinned();
+  nf.pinned = o.pinned;
   nf.threads = threads;
   nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
   nf.stop_above_move = bound;  // rejected anyway once it crosses: the move grows with the rounds
-  r.normal_field = smooth_normal_mrf(m.mesh(), m.topology(), nf);
+  solve::validate_normal_mrf(nf, mesh.num_vertices());
+  r.normal_field = solve::normal_mrf_reordered(m, nf);
   const double move = r.normal_field.trace.back().normal_move;
   r.normal_field_move = move / r.noise.sigma;
   if (move <= bound) {
+    // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
     r.model = DenoiseModel::NormalField;
-    r.V = m.to_caller(r.normal_field.V);
-    r.labels = m.edges_to_caller(r.normal_field.labels);
-    // Released, not kept beside the result: on the 1M-vertex cube copies were 46 MB of the peak.
-    r.normal_field.V = Positions();
-    r.normal_field.labels = std::vector<double>();
+    r.V = std::move(r.normal_field.V);
+    r.labels = std::move(r.normal_field.labels);
     return r;
   }
   LowPassOptions lp = o.low_pass;

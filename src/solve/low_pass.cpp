@@ -14,7 +14,7 @@
 #include "model/discrepancy.h"
 #include "util/threads.h"
 #include "solve/checks.h"
-#include "solve/low_pass_reordered.h"
+#include "solve/ordered.h"
 
 namespace mrfmesh {
 namespace {

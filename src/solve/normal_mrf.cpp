@@ -16,6 +16,7 @@
 #include "solve/normal_field.h"
 #include "solve/vertex_fit.h"
 #include "solve/checks.h"
+#include "solve/ordered.h"
 
 namespace mrfmesh {
 namespace {
@@ -49,9 +50,11 @@ using vertex_fit::clamp_moves;
 using vertex_fit::fit_vertices;
 using vertex_fit::untangle_folds;
 
-NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
-  const util::AdaptiveThreads adaptive(o.threads);
-  validate(o, mesh.num_vertices());
+namespace {
+
+// The rounds on a mesh in cache-friendly order (solve/ordered.h), options validated, pins in
+// this mesh's numbering.
+NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
   const int threads = util::resolve_threads(o.threads);
   const double l = solve::unit_length(t, mesh.V);
   std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
@@ -120,6 +123,33 @@ NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const Nor
   r.V = V;
   r.labels = field.eps;
   return r;
+}
+
+}  // namespace
+
+namespace solve {
+
+void validate_normal_mrf(const NormalMrfOptions& o, int num_vertices) { validate(o, num_vertices); }
+
+NormalMrfResult normal_mrf_reordered(const reorder::Reordered& m, const NormalMrfOptions& o) {
+  NormalMrfOptions po = o;
+  po.pinned = m.pinned();
+  NormalMrfResult r = normal_mrf_in_order(m.mesh(), m.topology(), po);
+  if (!m.kept_order()) {
+    r.V = m.to_caller(r.V);
+    r.labels = m.edges_to_caller(r.labels);
+  }
+  return r;
+}
+
+}  // namespace solve
+
+NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  validate(o, mesh.num_vertices());
+  solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
+  const reorder::Reordered ordered(mesh, t, o.pinned);
+  return solve::normal_mrf_reordered(ordered, o);
 }
 
 }  // namespace mrfmesh

@@ -1,0 +1,31 @@
+#pragma once
+// The default's two models (normal_mrf.h, low_pass.h) on a mesh already in breadth-first
+// order (mesh/reorder.h): their steps gather neighbours, which in file order are scattered
+// over the whole array (bunny00 0.2: the normal field's four rounds 0.46 s -> 0.2 s). The
+// public functions reorder and call these; the default (denoise.cpp) reorders once for
+// both. Results come back in the caller's numbering. Internal to src/.
+
+#include "mesh/reorder.h"
+#include "mrfmesh/low_pass.h"
+#include "mrfmesh/normal_mrf.h"
+
+namespace mrfmesh::solve {
+
+/// Throws UsageError for options outside their domain (what low_pass checks first).
+void validate_low_pass(const LowPassOptions& options, int num_vertices);
+
+/// \brief The filter bank of low_pass on `ordered`, the caller's `mesh` in breadth-first
+/// order (its pins renumbered there), with options validated and options.sigma > 0 (the
+/// caller's pins in options.pinned). Returns the result in the caller's numbering, pinned
+/// vertices exactly as in `mesh`, `mesh.V` bit for bit when no iterate was taken.
+LowPassResult low_pass_reordered(const Mesh& mesh, const reorder::Reordered& ordered, const LowPassOptions& options);
+
+/// Throws UsageError for options outside their domain (what smooth_normal_mrf checks first).
+void validate_normal_mrf(const NormalMrfOptions& options, int num_vertices);
+
+/// \brief smooth_normal_mrf on `ordered`, with options validated (the caller's pins in
+/// options.pinned). V and labels in the caller's numbering (labels per edge of the caller's
+/// topology).
+NormalMrfResult normal_mrf_reordered(const reorder::Reordered& ordered, const NormalMrfOptions& options);
+
+}  // namespace mrfmesh::solve
