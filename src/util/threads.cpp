@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <chrono>
+#include <thread>
 
 namespace mrfmesh::util {
 namespace {
@@ -32,19 +34,33 @@ int own_runnable_threads() {
   return std::max(running, 1);  // the caller is running
 }
 
+// Runnable tasks of other processes at this instant (-1 when /proc/loadavg cannot be read).
+int others_running() {
+  FILE* f = std::fopen("/proc/loadavg", "r");
+  if (!f) return -1;
+  double a = 0, b = 0, c = 0;
+  int running = 0, total = 0;
+  const int read = std::fscanf(f, "%lf %lf %lf %d/%d", &a, &b, &c, &running, &total);
+  std::fclose(f);
+  if (read != 5 || running < 1) return -1;
+  return std::max(0, running - own_runnable_threads());
+}
+
 }  // namespace
 
 int idle_cores() {
 #ifdef _OPENMP
   const int cores = omp_get_max_threads();
-  int running = 0, total = 0;
-  FILE* f = std::fopen("/proc/loadavg", "r");
-  if (!f) return cores;
-  double a = 0, b = 0, c = 0;
-  const int read = std::fscanf(f, "%lf %lf %lf %d/%d", &a, &b, &c, &running, &total);
-  std::fclose(f);
-  if (read != 5 || running < 1) return cores;
-  const int others = std::max(0, running - own_runnable_threads());
+  // The fewest of a few looks 0.2 ms apart: kernel threads and exiting shell commands are
+  // runnable for microseconds, a competing computation all the time (one look at the start
+  // took one thread in 3 of 9 quiet runs of bunny00).
+  int others = -1;
+  for (int look = 0; look < 4 && others != 0; ++look) {
+    if (look > 0) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    const int now = others_running();
+    if (now < 0) return cores;
+    others = others < 0 ? now : std::min(others, now);
+  }
   return std::clamp(cores - others, 1, cores);
 #else
   return 1;
