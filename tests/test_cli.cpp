@@ -110,3 +110,35 @@ TEST(Cli, DemoRunsWithoutInput) {
   EXPECT_NE(r.out.find("symmetric"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "demo/cube_noisy.off"));
 }
+
+// An output that is the input (issue 15 item 5): refused by path, symbolic and hard link,
+// the input's bytes unchanged; --in-place allows it for the mesh output; two outputs of one
+// command naming one file are refused too.
+TEST(Cli, OutputThatIsTheInputIsRefused) {
+  TempDir d;
+  ASSERT_EQ(run_mrfmesh("generate cube -o " + (d / "c.off")).code, 0);
+  ASSERT_EQ(run_mrfmesh("noise " + (d / "c.off") + " -o " + (d / "n.off") + " --sigma 0.2").code, 0);
+  const std::string input = d / "n.off";
+  const std::string bytes = slurp(input);
+  fs::create_symlink(input, d / "soft.off");
+  fs::create_hard_link(input, d / "hard.off");
+  for (const std::string& out : {input, d / "soft.off", d / "hard.off", d / "./n.off"}) {
+    for (const std::string& cmd : {"smooth " + input + " -o " + out, "convert " + input + " -o " + out,
+                                   "noise " + input + " -o " + out + " --sigma 0.1"}) {
+      const auto r = run_mrfmesh(cmd);
+      EXPECT_EQ(r.code, 2) << cmd;
+      EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("--in-place"), std::string::npos) << r.err;
+    }
+  }
+  EXPECT_EQ(run_mrfmesh("ridges " + input + " -o " + input).code, 2);
+  EXPECT_EQ(run_mrfmesh("smooth " + input + " -o " + (d / "s.off") + " --labels " + input).code, 2);
+  EXPECT_TRUE(slurp(input) == bytes);
+  auto r = run_mrfmesh("smooth " + input + " -o " + (d / "s.off") + " --labels " + (d / "x.csv") + " --ridges " + (d / "x.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("name the same file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "s.off"));
+  r = run_mrfmesh("smooth " + input + " -o " + input + " --in-place");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(slurp(input) != bytes);  // replaced by the smoothed mesh
+}

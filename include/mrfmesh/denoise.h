@@ -14,6 +14,8 @@
 // 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
 //    neighbour weights, pass band and iterations chosen by SURE with the measured noise
 //    (low_pass.h). SURE stops it; no move bound (docs/defaults.md).
+// Steps 2 and 4 run on the mesh in breadth-first vertex order when the file's order is
+// scattered (src/solve/ordered.h); results come back in the caller's numbering.
 
 #include <vector>
 

@@ -30,6 +30,7 @@ void add_generate(CLI::App& root, Globals& g) {
   add_encoding_flags(*cmd, o->encoding);
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
+    check_outputs({}, {{"-o", o->output}, {"--labels", o->labels}});
     const Shape s = make_shape(o->model, o->n, o->angle);
     save_mesh(o->output, s.mesh, o->encoding);
     if (!o->labels.empty()) write_edge_labels(o->labels, ridge_truth(s));

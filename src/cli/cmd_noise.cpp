@@ -11,6 +11,7 @@ void add_noise(CLI::App& root, Globals& g) {
     std::string input, output, direction = "iso", encoding;
     double sigma = 0;
     std::uint64_t seed = 1;
+    bool in_place = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand("noise", "Add Gaussian noise of sigma mean edge lengths to every vertex");
@@ -25,8 +26,10 @@ void add_noise(CLI::App& root, Globals& g) {
       ->check(CLI::IsMember({"iso", "normal"}))
       ->capture_default_str();
   add_encoding_flags(*cmd, o->encoding);
+  add_in_place_flag(*cmd, o->in_place);
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
+    check_outputs({o->input}, {{"-o", o->output, o->in_place}});
     Mesh mesh = load_mesh(o->input, g);
     mesh.V = add_gaussian_noise(mesh, o->sigma, o->seed,
                                 o->direction == "normal" ? NoiseDirection::Normal : NoiseDirection::Isotropic);

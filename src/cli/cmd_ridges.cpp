@@ -87,6 +87,7 @@ void add_ridges(CLI::App& root, Globals& g) {
       ->check(CLI::Range(0.0, 180.0));
   add_quiet_flag(*cmd, g);
   cmd->callback([o, theta0, &g] {
+    check_outputs({o->input, o->truth}, {{"-o", o->output}, {"--labels", o->labels}, {"--trace", o->trace}});
     EdgeOptions e = o->e;
     e.formulation = parse_edge_method(o->method);
     e.phi0 = o->phi0_deg * kDeg;

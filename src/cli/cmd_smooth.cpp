@@ -36,6 +36,7 @@ namespace {
 
 struct Opts {
   std::string input, output, trace, labels, ridges, encoding, preset, method;
+  bool in_place = false;
   // The library's options (request_options.h) as typed, by their names there.
   std::map<std::string, std::string> text;
   std::map<std::string, std::vector<std::string>> lists;
@@ -156,8 +157,11 @@ void add_smooth(CLI::App& root, Globals& g) {
   cmd->add_option("--ridges", o->ridges, "auto, normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
                                          "'l' lines");
   add_encoding_flags(*cmd, o->encoding);
+  add_in_place_flag(*cmd, o->in_place);
   add_quiet_flag(*cmd, g);
   cmd->callback([o, cmd, &g] {
+    check_outputs({o->input}, {{"-o", o->output, o->in_place}, {"--labels", o->labels}, {"--ridges", o->ridges},
+                               {"--trace", o->trace}});
     SmoothRequest q = make_smooth_request(o->method, o->preset, given_options(*cmd, *o), cli_syntax());
     if (!o->trace.empty() && q.method != "metropolis")
       throw UsageError(fmt::format("--trace applies to --method metropolis, not to --method {}", q.method));

@@ -1,5 +1,7 @@
 #include "cli/common.h"
 
+#include "mrfmesh/errors.h"
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -80,6 +82,37 @@ CLI::Validator integer_at_least(long long lo) {
         return {};
       },
       fmt::format("INTEGER >= {}", lo));
+}
+
+namespace {
+
+// The same file: one inode when both exist (links included), else the same normalised path.
+bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  const fs::path ca = fs::weakly_canonical(a, ec), cb = fs::weakly_canonical(b, ec);
+  return !ec && ca == cb;
+}
+
+}  // namespace
+
+void check_outputs(const std::vector<std::string>& inputs, const std::vector<Output>& outputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const Output& out = outputs[i];
+    if (out.path.empty()) continue;
+    for (const std::string& in : inputs)
+      if (!in.empty() && !out.may_replace_input && same_file(in, out.path))
+        throw UsageError(fmt::format("{} {} is the input file {}: it would be replaced{}", out.option, out.path, in,
+                                     out.option == "-o" ? " (give --in-place to overwrite it)" : ""));
+    for (size_t j = 0; j < i; ++j)
+      if (!outputs[j].path.empty() && same_file(outputs[j].path, out.path))
+        throw UsageError(fmt::format("{} and {} name the same file {}", outputs[j].option, out.option, out.path));
+  }
+}
+
+void add_in_place_flag(CLI::App& cmd, bool& in_place) {
+  cmd.add_flag("--in-place", in_place, "Allow -o to be the input file and replace it (written atomically)");
 }
 
 CLI::Validator existing_file() {

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "mrfmesh/io.h"
 #include "mrfmesh/mesh.h"
@@ -38,6 +39,21 @@ CLI::Validator finite_positive();
 
 /// An integer option of at least `lo` (CLI11's PositiveNumber prints a range up to 1.8e308).
 CLI::Validator integer_at_least(long long lo);
+
+/// A file a command writes: the option that names it, its path (empty: not written), and
+/// whether it may replace an input (the mesh output with --in-place).
+struct Output {
+  std::string option, path;
+  bool may_replace_input = false;
+};
+
+/// \brief Refuses (UsageError), before any work, an output that is one of the inputs (the
+/// same path, or the same file through a symbolic or hard link) unless it may replace it, and
+/// two outputs that are one file. The README promises that inputs are never modified.
+void check_outputs(const std::vector<std::string>& inputs, const std::vector<Output>& outputs);
+
+/// Adds --in-place: the output mesh may be the input file (written atomically).
+void add_in_place_flag(CLI::App& cmd, bool& in_place);
 
 /// Input file must exist (as CLI::ExistingFile, with our wording).
 CLI::Validator existing_file();
