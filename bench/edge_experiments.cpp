@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/io.h"
@@ -297,10 +298,45 @@ void fandisk_table(const std::string& path, int seeds) {
 
 }  // namespace
 
+// The default detector (`mrfmesh ridges` without --method, issue 15) against the edge process
+// with its defaults (Fig. 11.5) and the plain 60 deg threshold, on the noisy cube and fandisk:
+// truth = the clean mesh's edges sharper than 30 deg, mean of `seeds` noise seeds.
+void default_detector_table(const std::string& fandisk, int seeds) {
+  std::vector<std::pair<std::string, Mesh>> models{{"cube", make_cube(10).mesh}};
+  if (!fandisk.empty()) models.emplace_back("fandisk", read_mesh(fandisk));
+  std::printf("\n## The default detector: truth = clean edges sharper than 30 deg, mean of %d noise seeds\n\n", seeds);
+  std::printf("| model | sigma | default P | R | **F1** | edge process (linear, Fig. 11.5) F1 | threshold 60 deg F1 |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, clean] : models) {
+    const Topology topo = build_topology(clean.F, clean.num_vertices());
+    const EdgeLabels truth = threshold_truth(clean, 30 * kDeg);
+    for (double sigma : {0.1, 0.2, 0.3}) {
+      Mean d, lin, thr;
+      for (int seed = 1; seed <= seeds; ++seed) {
+        Mesh noisy = clean;
+        noisy.V = add_gaussian_noise(clean, sigma, static_cast<std::uint64_t>(100 + seed));
+        const RidgeScore sd = score_ridges(to_edge_labels(topo, detect_default_ridges(noisy, topo).labels), truth);
+        const RidgeScore sl = score_ridges(detect_ridges(noisy, topo, EdgeOptions{}).labels, truth);
+        EdgeOptions t;
+        t.formulation = parse_edge_method("threshold");
+        const RidgeScore st = score_ridges(detect_ridges(noisy, topo, t).labels, truth);
+        d.p += sd.precision / seeds, d.r += sd.recall / seeds, d.f += sd.f1 / seeds;
+        lin.f += sl.f1 / seeds, thr.f += st.f1 / seeds;
+      }
+      std::printf("| %s | %.1f | %.3f | %.3f | **%.3f** | %.3f | %.3f |\n", name.c_str(), sigma, d.p, d.r, d.f, lin.f, thr.f);
+    }
+  }
+}
+
 int main(int argc, char** argv) {
   const std::string fandisk = argc > 1 ? argv[1] : "";
   const int seeds = argc > 2 ? std::atoi(argv[2]) : 5;
   std::printf("# Edge process experiments (thesis ch. 9)\n");
+  if (argc > 3 && std::string(argv[3]) == "--default-only") {
+    default_detector_table(fandisk, seeds);
+    return 0;
+  }
+  default_detector_table(fandisk, seeds);
   clean_cube_table();
   zigzag_table();
   noisy_cube_table(seeds);

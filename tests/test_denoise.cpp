@@ -5,6 +5,7 @@
 // other draws, so these runs also check that the default is not fitted to those files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +19,9 @@
 #include "mrfmesh/low_pass.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/noise_estimate.h"
+#include "mrfmesh/ridge_metrics.h"
+#include "mrfmesh/ridges.h"
+#include "mrfmesh/edge_labels.h"
 #include "mrfmesh/shapes.h"
 
 using namespace mrfmesh;
@@ -228,4 +232,32 @@ TEST(Denoise, SameResultForAnyThreadCount) {
   one.threads = 1;
   two.threads = 2;
   EXPECT_TRUE(denoise(noisy, t, one).V == denoise(noisy, t, two).V);
+}
+
+// The default ridge detector (issue 15 item 2): on the noisy cube at sigma 0.2 the mean F1
+// over the edge benchmark's five noise seeds is >= 0.95 against the clean mesh's edges
+// sharper than 30 deg (bench/edge_experiments: the edge process with its defaults about 0.4,
+// the plain 60 deg threshold about 0.54; single seeds range 0.946-0.992), and a noisy sphere,
+// whose surface the default finds smooth, has no ridge.
+TEST(DefaultRidges, CubeF1AndNoneOnTheSphere) {
+  const Shape cube = make_cube(10);
+  const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
+  const EdgeLabels truth = threshold_truth(cube.mesh, 30 * kDeg);
+  double mean_f1 = 0;
+  for (std::uint64_t seed = 101; seed <= 105; ++seed) {
+    Mesh noisy = cube.mesh;
+    noisy.V = add_gaussian_noise(cube.mesh, 0.2, seed);
+    const DefaultRidges r = detect_default_ridges(noisy, t);
+    const RidgeScore s = score_ridges(to_edge_labels(t, r.labels), truth);
+    std::printf("seed %d: %s\n", static_cast<int>(seed), format_score(s).c_str());
+    EXPECT_GE(s.f1, 0.9) << "seed " << seed;
+    EXPECT_GT(r.phi0, 0);
+    mean_f1 += s.f1 / 5;
+  }
+  EXPECT_GE(mean_f1, 0.95);
+  const Shape sphere = make_sphere(4);
+  Mesh noisy = sphere.mesh;
+  noisy.V = add_gaussian_noise(sphere.mesh, 0.2, 5);
+  const DefaultRidges r = detect_default_ridges(noisy, build_topology(noisy.F, noisy.num_vertices()));
+  EXPECT_EQ(std::count(r.labels.begin(), r.labels.end(), 0.0), 0);
 }

@@ -53,6 +53,22 @@ struct DenoiseResult {
 /// their domain, InputError for a mesh without an edge of positive length.
 DenoiseResult denoise(const Mesh& mesh, const Topology& topology, const DenoiseOptions& options = {});
 
+/// The default ridge detector (`mrfmesh ridges` without --method, `mrfmesh.ridges(V, F)`).
+struct DefaultRidges {
+  std::vector<double> labels;  ///< per topology edge: 0 = ridge, 1 = not
+  double phi0 = 0;             ///< radians: the normal field's final feature threshold (0 when it was not the model)
+  DenoiseResult denoised;      ///< the default denoiser's run the ridges come from
+};
+
+/// \brief The ridges of the default denoiser's result: the edges its normal field labels
+/// ridges (label < 0.5) along which the denoised surface bends by more than the field's
+/// final feature threshold phi0. The labels come from the smoothed normals, the bend from the
+/// fitted vertices; asking for both drops ridges the vertex fit flattened (fandisk 0.2
+/// against the clean edges above 30 deg: precision 0.80 -> 0.83, recall 0.985 -> 0.982;
+/// bench/README.md, "The default ridge detector"). When the denoiser chose the smooth model
+/// or left the mesh unchanged, no edge is a ridge: the surface is smooth (issue 13).
+DefaultRidges detect_default_ridges(const Mesh& mesh, const Topology& topology, const DenoiseOptions& options = {});
+
 /// The model's name as the CLI prints it: "unchanged", "normal-field", "low-pass".
 const char* model_name(DenoiseModel model);
 

@@ -191,32 +191,46 @@ smooth.__doc__ += _options_doc()
 _RIDGES = _mrfmesh.ridges_defaults()  # from EdgeOptions (one source with `mrfmesh ridges`)
 
 
-def ridges(V, F, *, method="linear", phi0=_RIDGES["phi0"], theta0=None, beta=_RIDGES["beta"], s=_RIDGES["s"],
-           gamma=_RIDGES["gamma"], temperature=_RIDGES["temperature"], k=_RIDGES["k"],
-           iterations=_RIDGES["iterations"], step=_RIDGES["step"], seed=_RIDGES["seed"], threads=_RIDGES["threads"],
-           return_trace=False):
-    """Detects ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9); ``mrfmesh ridges``.
+def ridges(V, F, *, method="auto", phi0=None, theta0=None, beta=None, s=None, gamma=None, temperature=None, k=None,
+           iterations=None, step=None, seed=None, threads=0, return_trace=False):
+    """Detects ridges; ``mrfmesh ridges``.
 
     Returns ``(edges, labels)``: every edge (m x 2 int32, v0 < v1, sorted) and its label in
     [0, 1] (0 = ridge; an edge is detected when its label is < 0.5). With ``return_trace=True``
-    also the trace dict (sweep, temperature, sharpness, support, total, changed, flipped, detected).
+    also the trace dict.
 
-    method: see edge_method_names(): threshold, cutoff, support, or SHARPNESS-SUPPORT[-binary]
-    (default "linear" = linear-linear, the edge process of Fig. 11.5). phi0 / theta0 in degrees
-    (theta0 None: 90 for linear support, 40 for difference support); beta support weight; s, gamma
-    steepness of h and g; temperature T_E of the first sweep with cooling k; iterations sweeps at
-    most; step the Metropolis step of continuous labels; seed; threads (0 = all cores; the
-    result does not depend on it).
+    method: "auto" (default, no parameters): the ridges of the default denoiser's result (the
+    edges its normal field labels ridges along which the denoised surface bends more than the
+    field's feature threshold; none when it finds the surface smooth); trace: the normal
+    field's rounds. Or one of edge_method_names(): the thesis's edge process on the fixed mesh,
+    threshold, cutoff, support, or SHARPNESS-SUPPORT[-binary] ("linear" = linear-linear, the
+    edge process of Fig. 11.5), with phi0 / theta0 in degrees (theta0 None: 90 for linear
+    support, 40 for difference support), beta support weight, s, gamma steepness of h and g,
+    temperature T_E of the first sweep with cooling k, iterations sweeps at most, step the
+    Metropolis step of continuous labels, seed; those default to the values of
+    ``mrfmesh ridges --help`` and are refused with "auto". Trace: sweep, temperature,
+    sharpness, support, total, changed, flipped, detected. threads: 0 = all cores; the result
+    does not depend on it.
     """
     V, F = _mesh(V, F)
-    method = _choice("method", method, edge_method_names())
-    th = None if theta0 is None else _number("theta0", theta0, lo=0.0, hi=180.0) * _DEG
+    method = _choice("method", method, ["auto"] + edge_method_names())
+    threads = _integer("threads", threads, 0)
+    fixed = dict(phi0=phi0, theta0=theta0, beta=beta, s=s, gamma=gamma, temperature=temperature, k=k,
+                 iterations=iterations, step=step, seed=seed)
+    if method == "auto":
+        for key, value in fixed.items():
+            if value is not None:
+                raise UsageError(f"{key} applies to the edge process (method='linear', ...), not to method='auto'")
+        edges, labels, trace = _mrfmesh.default_ridges(V, F, threads)
+        return (edges, labels, trace) if return_trace else (edges, labels)
+    o = {key: (_RIDGES[key] if value is None and key in _RIDGES else value) for key, value in fixed.items()}
+    th = None if o["theta0"] is None else _number("theta0", o["theta0"], lo=0.0, hi=180.0) * _DEG
     edges, labels, trace, _converged, _flickering = _mrfmesh.ridges(
-        V, F, method, _number("phi0", phi0, hi=180.0, positive=True) * _DEG, th, _number("beta", beta, lo=0.0),
-        _number("s", s, positive=True), _number("gamma", gamma, positive=True),
-        _number("temperature", temperature, lo=0.0), _number("k", k, hi=1.0, positive=True),
-        _integer("iterations", iterations, 0), _number("step", step, positive=True), _integer("seed", seed, 0),
-        _integer("threads", threads, 0))
+        V, F, method, _number("phi0", o["phi0"], hi=180.0, positive=True) * _DEG, th, _number("beta", o["beta"], lo=0.0),
+        _number("s", o["s"], positive=True), _number("gamma", o["gamma"], positive=True),
+        _number("temperature", o["temperature"], lo=0.0), _number("k", o["k"], hi=1.0, positive=True),
+        _integer("iterations", o["iterations"], 0), _number("step", o["step"], positive=True),
+        _integer("seed", o["seed"], 0), threads)
     return (edges, labels, trace) if return_trace else (edges, labels)
 
 

@@ -417,6 +417,23 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("has_edge_process", &has_edge_process, py::arg("request"));
   m.def("smooth_options", &smooth_option_rows);
   m.def("smooth", &smooth_request, py::arg("V"), py::arg("F"), py::arg("request"));
+  m.def(
+      "default_ridges",
+      [](const Varr& Va, const Farr& Fa, int threads) {
+        const Mesh mesh = to_mesh(Va, Fa);
+        std::optional<Topology> topo;
+        DefaultRidges r;
+        {
+          py::gil_scoped_release release;
+          topo = build_topology(mesh.F, mesh.num_vertices());
+          DenoiseOptions d;
+          d.threads = threads;
+          r = detect_default_ridges(mesh, *topo, d);
+        }
+        py::tuple l = labels_tuple(*topo, r.labels);
+        return py::make_tuple(l[0], l[1], trace_dict(r.denoised.normal_field.trace, normal_field_trace_columns()));
+      },
+      py::arg("V"), py::arg("F"), py::arg("threads"));
   m.def("ridges", &ridges, py::arg("V"), py::arg("F"), py::arg("method"), py::arg("phi0"), py::arg("theta0"),
         py::arg("beta"), py::arg("s"), py::arg("gamma"), py::arg("temperature"), py::arg("k"), py::arg("iterations"),
         py::arg("step"), py::arg("seed"), py::arg("threads"));

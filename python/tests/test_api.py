@@ -73,8 +73,14 @@ def test_ridges(cube):
     V, F, W = cube
     edges, labels = mrfmesh.ridges(V, F, method="threshold")
     assert int((labels < 0.5).sum()) == 12 * 6
-    edges, labels, trace = mrfmesh.ridges(W, F, return_trace=True)
+    edges, labels, trace = mrfmesh.ridges(W, F, method="linear", return_trace=True)
     assert "detected" in trace and len(edges) == len(labels)
+    # The default: the default denoiser's ridges, the normal field's rounds as its trace.
+    edges, labels, trace = mrfmesh.ridges(W, F, return_trace=True)
+    assert "normal_move" in trace and len(edges) == len(labels)
+    assert abs(int((labels < 0.5).sum()) - 12 * 6) <= 4
+    with pytest.raises(mrfmesh.UsageError, match="edge process"):
+        mrfmesh.ridges(W, F, phi0=40)
 
 
 def test_read_write_roundtrip(tmp_path, cube):

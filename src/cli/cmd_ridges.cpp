@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli/commands.h"
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/errors.h"
@@ -28,26 +29,33 @@ bool ends_with_csv(std::string path) {
 
 void add_ridges(CLI::App& root, Globals& g) {
   struct Opts {
-    std::string input, output, labels, trace, truth, method = "linear";
+    std::string input, output, labels, trace, truth, method = "auto";
     EdgeOptions e;
     double phi0_deg = 60, theta0_deg = 0, truth_phi0_deg = 0;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = root.add_subcommand(
       "ridges",
-      "Detect ridges on a fixed mesh with the MRF edge process (thesis chs. 8-9). Labels are 0 = ridge; an edge "
-      "is detected when its label is < 0.5. Defaults: the edge process of Fig. 11.5; the settings of Figs. "
-      "9.2-9.4 are in bench/README.md, \"Edge process as a ridge detector\"");
+      "Detect ridges. Default (auto, no parameters): the ridges of the default denoiser's result (the edges "
+      "its normal field labels ridges along which the denoised surface bends more than the field's feature "
+      "threshold; none when it finds the surface smooth), drawn on the input's vertices. --method THRESHOLD or an "
+      "MRF formulation labels the fixed noisy mesh with the thesis's edge process (chs. 8-9; defaults of Fig. "
+      "11.5, the settings of Figs. 9.2-9.4 in bench/README.md, \"Edge process as a ridge detector\"). Labels "
+      "are 0 = ridge; an edge is detected when its label is < 0.5");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
   cmd->add_option("-o,--output", o->output, "Output OBJ: the mesh's vertices and the detected edges as 'l' lines")
       ->required();
   cmd->add_option("--labels", o->labels, "Also write every edge's label as CSV 'v0,v1,label' (v0 < v1, 0-based)");
-  cmd->add_option("--trace", o->trace, "Write per-sweep energies and label changes as CSV");
+  cmd->add_option("--trace", o->trace, "Write the trace as CSV: per sweep energies and label changes; auto: the normal field's rounds");
   cmd->add_option("--method", o->method,
-                  "threshold (8.3), cutoff (h, 8.3), support (g, 8.6), or a stochastic MRF SHARPNESS-SUPPORT"
+                  "auto (default: the default denoiser's ridges), threshold (8.3), cutoff (h, 8.3), support (g, 8.6), or a stochastic MRF SHARPNESS-SUPPORT"
                   "[-binary] with SHARPNESS linear|quadratic, SUPPORT none|linear|difference (8.3-8.5): continuous "
                   "labels by Metropolis, -binary by Gibbs; aliases linear[-binary] = linear-linear[-binary], quadratic[-binary] = quadratic-none[-binary]")
-      ->check(CLI::IsMember(edge_method_names()))
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> v{"auto"};
+        for (const auto& n : edge_method_names()) v.push_back(n);
+        return v;
+      }()))
       ->capture_default_str();
   cmd->add_option("--phi0", o->phi0_deg, "Sharpness threshold phi_0, degrees (0 = flat)")
       ->check(finite_positive())
@@ -86,10 +94,16 @@ void add_ridges(CLI::App& root, Globals& g) {
       ->check(finite_positive())
       ->check(CLI::Range(0.0, 180.0));
   add_quiet_flag(*cmd, g);
-  cmd->callback([o, theta0, &g] {
+  cmd->callback([o, theta0, cmd, &g] {
     check_outputs({o->input, o->truth}, {{"-o", o->output}, {"--labels", o->labels}, {"--trace", o->trace}});
+    if (o->method == "auto") {
+      for (const char* name : {"--phi0", "--theta0", "--beta", "--s", "--gamma", "--temperature", "--k", "--iterations",
+                               "--step", "--seed"})
+        if (cmd->get_option(name)->count())
+          throw UsageError(fmt::format("{} applies to the edge process (--method threshold, linear, ...), not to --method auto", name));
+    }
     EdgeOptions e = o->e;
-    e.formulation = parse_edge_method(o->method);
+    e.formulation = parse_edge_method(o->method == "auto" ? "linear" : o->method);
     e.phi0 = o->phi0_deg * kDeg;
     if (theta0->count()) e.theta0 = o->theta0_deg * kDeg;
     validate_edge_options(e);
@@ -108,6 +122,23 @@ void add_ridges(CLI::App& root, Globals& g) {
       }
     }
     const auto start = std::chrono::steady_clock::now();
+    if (o->method == "auto") {
+      DenoiseOptions d;
+      d.threads = e.threads;
+      const Topology topo = build_topology(mesh.F, mesh.num_vertices());
+      const DefaultRidges dr = detect_default_ridges(mesh, topo, d);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const EdgeLabels labels = to_edge_labels(topo, dr.labels);
+      write_ridges_obj(o->output, mesh.V, labels);
+      if (!o->labels.empty()) write_edge_labels(o->labels, labels);
+      if (!o->trace.empty()) write_trace_csv(o->trace, dr.denoised.normal_field.trace, normal_field_trace_columns());
+      const auto ridges = std::count(dr.labels.begin(), dr.labels.end(), 0.0);
+      info(g, fmt::format("{}: default detector: {} of {} edges are ridges ({}{}) in {:.3f} s", o->output, ridges,
+                          dr.labels.size(), model_name(dr.denoised.model),
+                          dr.phi0 > 0 ? fmt::format(", feature threshold {:.1f} deg", dr.phi0 / kDeg) : "", seconds));
+      if (!o->truth.empty()) std::cout << format_score(score_ridges(labels, truth)) << '\n';
+      return;
+    }
     const RidgeResult r = detect_ridges(mesh, e);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const RidgeScore score = o->truth.empty() ? RidgeScore{} : score_ridges(r.labels, truth);

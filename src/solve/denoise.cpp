@@ -10,6 +10,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
+#include "model/edge_potentials.h"
 #include "util/threads.h"
 #include "mesh/reorder.h"
 #include "solve/checks.h"
@@ -90,6 +91,18 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
   r.V = std::move(r.low_pass.V);
   r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
   return r;
+}
+
+DefaultRidges detect_default_ridges(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
+  DefaultRidges out;
+  out.denoised = denoise(mesh, t, o);
+  out.labels.assign(t.num_edges, 1.0);
+  if (out.denoised.model != DenoiseModel::NormalField) return out;
+  out.phi0 = out.denoised.normal_field.trace.back().phi0;
+  const std::vector<double> bend = dihedral_angles(t, out.denoised.V);
+  for (int e = 0; e < t.num_edges; ++e)
+    if (model::is_detected(out.denoised.labels[e]) && bend[e] > out.phi0) out.labels[e] = 0.0;
+  return out;
 }
 
 }  // namespace mrfmesh
