@@ -9,8 +9,9 @@ packages=(
   build-essential cmake
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
   libcli11-dev librandom123-dev nlohmann-json3-dev libfmt-dev
-  libgtest-dev
+  libgtest-dev pkg-config  # tests; pkg-config: the installed mrfmesh.pc is tested
   python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib  # Python module, pictures
+  python3-venv python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (tested in a venv)
   libcgal-demo  # test data: fandisk, the thesis's 13k-face model (no GUI: recommends skipped)
 )
 missing=()

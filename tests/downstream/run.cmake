@@ -23,6 +23,16 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build ${gen} -DCMAKE_BUILD_
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/downstream)
 run(${prefix}/bin/mrfmesh --version)
+# pkg-config: the same program built with nothing but `pkg-config --cflags --libs mrfmesh`.
+find_program(PKG_CONFIG NAMES pkg-config pkgconf REQUIRED)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env PKG_CONFIG_PATH=${prefix}/lib/pkgconfig ${PKG_CONFIG} --cflags --libs mrfmesh
+                OUTPUT_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "pkg-config --cflags --libs mrfmesh failed (${rc})")
+endif()
+separate_arguments(flags UNIX_COMMAND "${flags}")
+run(c++ -std=c++20 -O1 ${SOURCE_DIR}/main.cpp ${flags} -o ${WORK_DIR}/downstream_pkgconfig)
+run(${WORK_DIR}/downstream_pkgconfig)
 # The Python package, when it was built: importable from the prefix.
 if(PYTHON)
   file(GLOB_RECURSE init ${prefix}/__init__.py)
