@@ -29,6 +29,7 @@ add_library(mrfmesh_lib
   src/model/discrepancy.cpp
   src/io/atomic_file.cpp
   src/io/polygon_soup.cpp
+  src/io/attributes.cpp
   src/io/read_obj.cpp
   src/io/read_off.cpp
   src/io/read_ply.cpp

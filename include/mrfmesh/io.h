@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/attributes.h"
 #include "mrfmesh/mesh.h"
 
 namespace mrfmesh {
@@ -21,6 +22,17 @@ struct ReadReport {
 /// repairs made are listed in `report` (never silently). See docs/input.md for the rules.
 Mesh read_mesh(const std::string& path, ReadReport* report = nullptr);
 
+/// A mesh with what its file carries besides positions and connectivity.
+struct MeshWithAttributes {
+  Mesh mesh;
+  MeshAttributes attributes;  ///< per vertex and per face of `mesh` (after the repairs of read_mesh)
+};
+
+/// \brief read_mesh, keeping the file's other vertex and face properties (attributes.h):
+/// PLY: every property besides x, y, z and the face index list. OBJ, OFF and STL carry none
+/// here yet. The attributes follow the repairs (split, merged, removed, triangulated).
+MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report = nullptr);
+
 enum class Encoding { Default, Ascii, Binary };
 
 /// \brief Writes a mesh, the format from the extension. Written to a temporary file in the
@@ -29,5 +41,17 @@ enum class Encoding { Default, Ascii, Binary };
 /// format); OBJ and OFF are text. Text coordinates are written in the shortest form that
 /// reads back to the same double (exact round trip). Throws InputError on failure.
 void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding = Encoding::Default);
+
+/// \brief write_mesh with attributes (one value or list per vertex / face of `mesh`). PLY
+/// writes each with its name and type (floats as floats, so values come back bit for bit);
+/// normal components nx, ny, nz are recomputed from `mesh` (vertex normals as
+/// vertex_normals, thesis 6.7.1; face normals the unit normals).
+/// OBJ, OFF and STL cannot hold them: `attributes_dropped` says which were not written.
+/// Throws InputError when an attribute's size does not match the mesh.
+void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, const MeshAttributes& attributes);
+
+/// The attributes a file of `path`'s format cannot hold ("vertex red, green, blue; face
+/// quality"), empty when it holds them all.
+std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes);
 
 }  // namespace mrfmesh

@@ -17,7 +17,8 @@ void add_convert(CLI::App& root, Globals& g) {
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
     check_outputs({o->input}, {{"-o", o->output, o->in_place}});
-    save_mesh(o->output, load_mesh(o->input, g), o->encoding);
+    const MeshWithAttributes m = load_mesh_with_attributes(o->input, g);
+    save_mesh(o->output, m.mesh, o->encoding, m.attributes, g);
   });
 }
 

@@ -30,10 +30,10 @@ void add_noise(CLI::App& root, Globals& g) {
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
     check_outputs({o->input}, {{"-o", o->output, o->in_place}});
-    Mesh mesh = load_mesh(o->input, g);
-    mesh.V = add_gaussian_noise(mesh, o->sigma, o->seed,
-                                o->direction == "normal" ? NoiseDirection::Normal : NoiseDirection::Isotropic);
-    save_mesh(o->output, mesh, o->encoding);
+    MeshWithAttributes m = load_mesh_with_attributes(o->input, g);
+    m.mesh.V = add_gaussian_noise(m.mesh, o->sigma, o->seed,
+                                  o->direction == "normal" ? NoiseDirection::Normal : NoiseDirection::Isotropic);
+    save_mesh(o->output, m.mesh, o->encoding, m.attributes, g);
   });
 }
 

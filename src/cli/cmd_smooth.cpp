@@ -172,7 +172,8 @@ void add_smooth(CLI::App& root, Globals& g) {
     Progress progress(g.quiet || q.method != "metropolis", q.vertex.iterations);
     if (q.method == "metropolis") q.vertex.on_sweep = [&progress](const SweepRecord& r) { progress(r); };
 
-    const Mesh mesh = load_mesh(o->input, g);
+    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g);
+    const Mesh& mesh = input.mesh;
     const Topology topo = build_topology(mesh.F, mesh.num_vertices());
     const auto start = std::chrono::steady_clock::now();
     const SmoothOutcome r = run_smooth(mesh, topo, q);
@@ -182,7 +183,7 @@ void add_smooth(CLI::App& root, Globals& g) {
       else write_trace_csv(o->trace, r.vertex_trace);
     }
     const Mesh out{r.V, mesh.F};
-    save_mesh(o->output, out, o->encoding);
+    save_mesh(o->output, out, o->encoding, input.attributes, g);
     if (!r.labels.empty()) {
       const EdgeLabels el = to_edge_labels(topo, r.labels);
       if (!o->labels.empty()) write_edge_labels(o->labels, el);

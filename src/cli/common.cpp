@@ -19,14 +19,29 @@ void info(const Globals& g, const std::string& message) {
   if (!g.quiet) std::cerr << message << '\n';
 }
 
-Mesh load_mesh(const std::string& path, const Globals& g) {
-  ReadReport report;
-  Mesh mesh = read_mesh(path, &report);
+namespace {
+
+void report_repairs(const std::string& path, const ReadReport& report, const Globals& g) {
   for (const auto& r : report.repairs) info(g, fmt::format("warning: {}: {}", path, r));
   if (report.vertices_renumbered)
     info(g, fmt::format("warning: {}: vertex indices changed; the output does not correspond "
                         "vertex by vertex to the input", path));
+}
+
+}  // namespace
+
+Mesh load_mesh(const std::string& path, const Globals& g) {
+  ReadReport report;
+  Mesh mesh = read_mesh(path, &report);
+  report_repairs(path, report, g);
   return mesh;
+}
+
+MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g) {
+  ReadReport report;
+  MeshWithAttributes m = read_mesh_with_attributes(path, &report);
+  report_repairs(path, report, g);
+  return m;
 }
 
 void add_encoding_flags(CLI::App& cmd, std::string& encoding) {
@@ -37,9 +52,16 @@ void add_encoding_flags(CLI::App& cmd, std::string& encoding) {
   a->excludes(b);
 }
 
-void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding) {
+void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding, const MeshAttributes& attributes,
+               const Globals& g) {
   const Encoding e = encoding == "ascii" ? Encoding::Ascii : encoding == "binary" ? Encoding::Binary : Encoding::Default;
-  write_mesh(path, mesh, e);
+  write_mesh(path, mesh, e, attributes);
+  const std::string dropped = attributes_dropped(path, attributes);
+  if (!dropped.empty()) info(g, fmt::format("warning: {}: not written, only PLY holds them: {}", path, dropped));
+}
+
+void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding) {
+  save_mesh(path, mesh, encoding, MeshAttributes{}, Globals{});
 }
 
 namespace {

@@ -24,8 +24,17 @@ void add_quiet_flag(CLI::App& cmd, Globals& g);
 /// Reads a mesh and prints each repair as a warning on stderr (unless quiet).
 Mesh load_mesh(const std::string& path, const Globals& g);
 
+/// Reads a mesh with its other vertex and face properties (read_mesh_with_attributes),
+/// repairs printed as load_mesh does.
+MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g);
+
 /// Writes a mesh atomically (see write_mesh).
 void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding);
+
+/// Writes a mesh with the input's attributes (normals recomputed); warns (unless quiet) when
+/// the output format cannot hold some of them.
+void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding, const MeshAttributes& attributes,
+               const Globals& g);
 
 /// Adds --ascii/--binary for the encoding of PLY and STL output; returns the chosen name.
 void add_encoding_flags(CLI::App& cmd, std::string& encoding);

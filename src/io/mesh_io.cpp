@@ -27,7 +27,9 @@ MeshFormat mesh_format_of(const std::string& path) {
 
 }  // namespace io
 
-Mesh read_mesh(const std::string& path, ReadReport* report) {
+namespace {
+
+MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool keep_attributes) {
   using namespace io;
   // The extension is checked before touching the file: a typo fails without I/O.
   const MeshFormat format = mesh_format_of(path);
@@ -44,8 +46,35 @@ Mesh read_mesh(const std::string& path, ReadReport* report) {
   // STL repeats each vertex in every triangle: welded, a closed mesh has about F/2 vertices.
   check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
                        static_cast<std::uint64_t>(soup.num_polygons()));
+  MeshAttributes raw = std::move(soup.attributes);
+  SourceMap sources;
+  MeshWithAttributes out;
   // OBJ counts vertices from 1; messages about vertices follow the file's convention.
-  return soup_to_mesh(std::move(soup), path, format == MeshFormat::Obj ? 1 : 0, report);
+  out.mesh = soup_to_mesh(std::move(soup), path, format == MeshFormat::Obj ? 1 : 0, report, keep_attributes ? &sources : nullptr);
+  if (!keep_attributes) return out;
+  for (const Attribute& a : raw.vertex) out.attributes.vertex.push_back(reindexed(a, sources.vertex));
+  for (const Attribute& a : raw.face) out.attributes.face.push_back(reindexed(a, sources.face));
+  return out;
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::string& path, ReadReport* report) { return read_any(path, report, false).mesh; }
+
+MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report) {
+  return read_any(path, report, true);
+}
+
+std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes) {
+  if (attributes.empty() || io::mesh_format_of(path) == io::MeshFormat::Ply) return "";
+  std::string out;
+  for (const auto* list : {&attributes.vertex, &attributes.face}) {
+    if (list->empty()) continue;
+    std::string names;
+    for (const Attribute& a : *list) names += (names.empty() ? "" : ", ") + a.name;
+    out += fmt::format("{}{} {}", out.empty() ? "" : "; ", list == &attributes.vertex ? "vertex" : "face", names);
+  }
+  return out;
 }
 
 }  // namespace mrfmesh

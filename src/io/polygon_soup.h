@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/attributes.h"
+
 namespace mrfmesh::io {
 
 struct PolygonSoup {
@@ -14,6 +16,7 @@ struct PolygonSoup {
   std::vector<int> polygon_offsets{0};  ///< CSR: polygon i uses indices[offsets[i] .. offsets[i+1])
   std::vector<int> indices;             ///< 0-based point indices, already range-checked
   bool from_stl = false;                ///< STL stores corners, not shared vertices: weld them
+  MeshAttributes attributes;            ///< per point and per polygon, as in the file
 
   int num_polygons() const { return static_cast<int>(polygon_offsets.size()) - 1; }
   void add_polygon(const int* first, int count) {

@@ -1,7 +1,9 @@
 // Stanford PLY in its three encodings. The header declares elements (each a count and a
-// list of properties); only vertex x, y, z and the face index list are kept, everything
-// else is skipped property by property, so the same record walker serves all encodings.
+// list of properties). Vertex x, y, z and the face index list make the mesh; every other
+// vertex and face property is kept as an attribute (mrfmesh/attributes.h) with its name and
+// type; other elements are skipped. The same record walker serves all encodings.
 
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cstring>
@@ -53,6 +55,21 @@ std::size_t scalar_size(Scalar t) {
 }
 
 bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
+
+// The name an attribute keeps and the writer writes (the original names, not the sized ones).
+const char* scalar_name(Scalar t) {
+  switch (t) {
+    case Scalar::Int8: return "char";
+    case Scalar::UInt8: return "uchar";
+    case Scalar::Int16: return "short";
+    case Scalar::UInt16: return "ushort";
+    case Scalar::Int32: return "int";
+    case Scalar::UInt32: return "uint";
+    case Scalar::Float32: return "float";
+    case Scalar::Float64: return "double";
+  }
+  return "double";
+}
 
 struct Property {
   std::string name;
@@ -359,6 +376,11 @@ class BodyReader {
     const Roles& roles = header_.roles;
     if (roles.vertex_element >= 0) num_vertices_ = header_.elements[roles.vertex_element].count;
     reserve(header_, soup_);
+    if (roles.vertex_element >= 0)
+      vertex_slot_ = declare(header_.elements[roles.vertex_element], {roles.xyz[0], roles.xyz[1], roles.xyz[2]},
+                             soup_.attributes.vertex);
+    if (roles.face_element >= 0)
+      face_slot_ = declare(header_.elements[roles.face_element], {roles.face_list}, soup_.attributes.face);
     for (std::size_t e = 0; e < header_.elements.size(); ++e) read_element(static_cast<int>(e));
     return std::move(soup_);
   }
@@ -386,6 +408,45 @@ class BodyReader {
     }
   }
 
+  // One attribute per property that is not one of `own`; returns the property -> attribute
+  // index map (-1 for the mesh's own properties).
+  static std::vector<int> declare(const Element& element, std::initializer_list<int> own, std::vector<Attribute>& out) {
+    std::vector<int> slot(element.properties.size(), -1);
+    for (int i = 0; i < static_cast<int>(element.properties.size()); ++i) {
+      if (std::find(own.begin(), own.end(), i) != own.end()) continue;
+      const Property& p = element.properties[i];
+      Attribute a;
+      a.name = p.name;
+      a.type = scalar_name(p.type);
+      if (p.is_list) {
+        a.count_type = scalar_name(p.count_type);
+        a.offsets.push_back(0);
+      }
+      slot[i] = static_cast<int>(out.size());
+      out.push_back(std::move(a));
+    }
+    return slot;
+  }
+
+  // One attribute value: a float property holds a float, so ASCII text is rounded to one
+  // (as the binary encodings store it), and it is written back as the same float.
+  double value(Scalar t) {
+    const double x = source_.real(t);
+    return t == Scalar::Float32 ? static_cast<double>(static_cast<float>(x)) : x;
+  }
+
+  // Reads one value (or list) of property p into attribute a.
+  void read_into(const Property& p, Attribute& a) {
+    if (!p.is_list) {
+      a.values.push_back(value(p.type));
+      return;
+    }
+    const std::uint64_t n = list_length(p, "list");
+    if (a.values.size() + n > static_cast<std::size_t>(INT_MAX)) source_.fail_here("too many list items");
+    for (std::uint64_t i = 0; i < n; ++i) a.values.push_back(value(p.type));
+    a.offsets.push_back(static_cast<int>(a.values.size()));
+  }
+
   void skip(const Property& p) {
     if (!p.is_list) return source_.skip(p.type);
     const std::uint64_t n = list_length(p, "list");
@@ -407,7 +468,7 @@ class BodyReader {
       const Property& p = element.properties[i];
       const int axis = i == roles.xyz[0] ? 0 : i == roles.xyz[1] ? 1 : i == roles.xyz[2] ? 2 : -1;
       if (axis < 0) {
-        skip(p);
+        read_into(p, soup_.attributes.vertex[vertex_slot_[i]]);
       } else {
         point[axis] = source_.real(p.type);
       }
@@ -420,7 +481,7 @@ class BodyReader {
     for (int i = 0; i < static_cast<int>(element.properties.size()); ++i) {
       const Property& p = element.properties[i];
       if (i != header_.roles.face_list) {
-        skip(p);
+        read_into(p, soup_.attributes.face[face_slot_[i]]);
         continue;
       }
       const std::uint64_t n = list_length(p, "face index list");
@@ -444,6 +505,7 @@ class BodyReader {
   Source& source_;
   std::uint64_t num_vertices_ = 0;
   std::vector<int> corners_;
+  std::vector<int> vertex_slot_, face_slot_;  // property -> attribute (-1: position or indices)
   PolygonSoup soup_;
 };
 

@@ -30,6 +30,9 @@ struct Work {
   std::vector<Tri> tris;
   std::vector<std::string> repairs;
   bool renumbered = false;
+  // Where each point and triangle came from in the soup (its attributes follow them).
+  std::vector<int> point_source;
+  std::vector<int> tri_source;
 };
 
 [[noreturn]] void no_faces(const Work& w, std::string_view why = {}) { fail(w.path, fmt::format("the mesh has no faces{}", why)); }
@@ -107,6 +110,7 @@ void triangulate(const PolygonSoup& soup, Work& w) {
     const int n = soup.polygon_offsets[f + 1] - soup.polygon_offsets[f];
     if (n == 3) {
       w.tris.push_back({c[0], c[1], c[2]});
+      w.tri_source.push_back(f);
       continue;
     }
     ++polygons;
@@ -121,9 +125,10 @@ void triangulate(const PolygonSoup& soup, Work& w) {
         w.tris.push_back({c[0], c[1], c[3]});
         w.tris.push_back({c[1], c[2], c[3]});
       }
-      continue;
+    } else {
+      for (int k = 1; k + 1 < n; ++k) w.tris.push_back({c[0], c[k], c[k + 1]});
     }
-    for (int k = 1; k + 1 < n; ++k) w.tris.push_back({c[0], c[k], c[k + 1]});
+    w.tri_source.resize(w.tris.size(), f);  // each triangle of the polygon has its values
   }
   if (polygons > 0)
     w.repairs.push_back(fmt::format("triangulated {} with 4+ corners into {}", count_of(polygons, "polygon", "polygons"),
@@ -134,8 +139,16 @@ void triangulate(const PolygonSoup& soup, Work& w) {
 
 void remove_repeated_corners(Work& w) {
   const std::size_t before = w.tris.size();
-  std::erase_if(w.tris, [](const Tri& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; });
-  const std::size_t removed = before - w.tris.size();
+  std::size_t kept = 0;
+  for (std::size_t f = 0; f < before; ++f) {
+    const Tri& t = w.tris[f];
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    w.tris[kept] = t;
+    w.tri_source[kept++] = w.tri_source[f];
+  }
+  w.tris.resize(kept);
+  w.tri_source.resize(kept);
+  const std::size_t removed = before - kept;
   if (removed > 0)
     w.repairs.push_back(fmt::format("removed {} with a repeated vertex", count_of(removed, "face", "faces")));
 }
@@ -157,10 +170,16 @@ void remove_duplicate_faces(Work& w) {
   const int removed = static_cast<int>(std::count(duplicate.begin(), duplicate.end(), 1));
   if (removed == 0) return;
   std::vector<Tri> kept;
+  std::vector<int> kept_source;
   kept.reserve(n - removed);
+  kept_source.reserve(n - removed);
   for (int f = 0; f < n; ++f)
-    if (!duplicate[f]) kept.push_back(w.tris[f]);
+    if (!duplicate[f]) {
+      kept.push_back(w.tris[f]);
+      kept_source.push_back(w.tri_source[f]);
+    }
   w.tris = std::move(kept);
+  w.tri_source = std::move(kept_source);
   w.repairs.push_back(fmt::format("removed {}", count_of(removed, "duplicate face", "duplicate faces")));
 }
 
@@ -270,6 +289,7 @@ Split split_nonmanifold_vertices(Work& w, const std::vector<Adjacency>& adjacent
       copy_of_fan[root] = static_cast<int>(w.points.size());
       const Point p = w.points[v];  // a copy: push_back may reallocate
       w.points.push_back(p);
+      w.point_source.push_back(w.point_source[v]);  // the copy carries the vertex's values
       ++split.copies;
       if (!was_split[v]) {
         was_split[v] = 1;
@@ -361,10 +381,12 @@ void remove_unreferenced(Work& w) {
   for (int v = 0; v < n; ++v) {
     if (new_index[v] < 0) continue;
     w.points[kept] = w.points[v];  // kept <= v: in place, relative order preserved
+    w.point_source[kept] = w.point_source[v];
     new_index[v] = kept++;
   }
   if (kept == n) return;
   w.points.resize(kept);
+  w.point_source.resize(kept);
   for (Tri& t : w.tris)
     for (int& v : t) v = new_index[v];
   w.renumbered = true;
@@ -384,8 +406,9 @@ Mesh to_mesh(const Work& w) {
 
 }  // namespace
 
-Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, ReadReport* report) {
-  Work w{path, vertex_base, {}, {}, {}, false};
+Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, ReadReport* report,
+                  SourceMap* sources) {
+  Work w{path, vertex_base, {}, {}, {}, false, {}, {}};
   if (soup.num_polygons() == 0 || soup.points.empty()) no_faces(w);
 
   if (soup.from_stl) {
@@ -393,6 +416,8 @@ Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, Re
   } else {
     w.points = std::move(soup.points);
   }
+  w.point_source.resize(w.points.size());
+  std::iota(w.point_source.begin(), w.point_source.end(), 0);
   triangulate(soup, w);
   // Corners are numbered 3f + k in int: keep that in range (only absurd polygons get here).
   if (w.tris.size() > static_cast<std::size_t>(INT_MAX / 3)) fail(path, "too many triangles for mrfmesh");
@@ -413,6 +438,10 @@ Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, Re
   if (report) {
     report->repairs.insert(report->repairs.end(), w.repairs.begin(), w.repairs.end());
     report->vertices_renumbered = report->vertices_renumbered || w.renumbered;
+  }
+  if (sources) {
+    sources->vertex = std::move(w.point_source);
+    sources->face = std::move(w.tri_source);
   }
   return to_mesh(w);
 }

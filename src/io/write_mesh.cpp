@@ -14,6 +14,7 @@
 #include "io/io_common.h"
 #include "io/mesh_format.h"
 #include "mrfmesh/errors.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/io.h"
 
 namespace mrfmesh {
@@ -97,22 +98,71 @@ void write_off(Out& out, const Mesh& mesh) {
   }
 }
 
-void write_ply(Out& out, const Mesh& mesh, bool binary) {
+// One attribute value in its PLY type: binary little endian, or its shortest text (floats
+// as float, so that a float attribute reads back bit for bit).
+void attribute_value(Out& out, const std::string& type, double x, bool binary) {
+  if (type == "double") {
+    binary ? out.f64(x) : out.number(x);
+  } else if (type == "float") {
+    if (binary) {
+      out.f32(static_cast<float>(x));
+    } else {
+      char tmp[32];
+      out.text(std::string_view(tmp, static_cast<std::size_t>(std::to_chars(tmp, tmp + sizeof tmp, static_cast<float>(x)).ptr - tmp)));
+    }
+  } else if (!binary) {
+    out.number(static_cast<std::int64_t>(x));
+  } else if (type == "char" || type == "uchar") {
+    out.little_endian(static_cast<std::uint8_t>(static_cast<std::int64_t>(x)));
+  } else if (type == "short" || type == "ushort") {
+    out.little_endian(static_cast<std::uint16_t>(static_cast<std::int64_t>(x)));
+  } else {  // int, uint
+    out.little_endian(static_cast<std::uint32_t>(static_cast<std::int64_t>(x)));
+  }
+}
+
+void attribute_header(Out& out, const Attribute& a) {
+  if (a.is_list()) out.text("property list ").text(a.count_type).text(" ").text(a.type).text(" ").text(a.name).text("\n");
+  else out.text("property ").text(a.type).text(" ").text(a.name).text("\n");
+}
+
+// Element i of every attribute, in header order.
+void attribute_record(Out& out, const std::vector<Attribute>& attributes, int i, bool binary) {
+  for (const Attribute& a : attributes) {
+    if (a.is_list()) {
+      const int n = a.offsets[i + 1] - a.offsets[i];
+      if (!binary) out.text(" ");
+      attribute_value(out, a.count_type, n, binary);
+      for (int k = a.offsets[i]; k < a.offsets[i + 1]; ++k) {
+        if (!binary) out.text(" ");
+        attribute_value(out, a.type, a.values[k], binary);
+      }
+    } else {
+      if (!binary) out.text(" ");
+      attribute_value(out, a.type, a.values[i], binary);
+    }
+  }
+}
+
+void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& attributes) {
   out.text("ply\n")
       .text(binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n")
       .text("comment written by mrfmesh\n")
       .text("element vertex ")
       .number(std::int64_t{mesh.num_vertices()})
-      .text("\nproperty double x\nproperty double y\nproperty double z\n")
-      .text("element face ")
-      .number(std::int64_t{mesh.num_faces()})
-      .text("\nproperty list uchar int vertex_indices\nend_header\n");
+      .text("\nproperty double x\nproperty double y\nproperty double z\n");
+  for (const Attribute& a : attributes.vertex) attribute_header(out, a);
+  out.text("element face ").number(std::int64_t{mesh.num_faces()}).text("\nproperty list uchar int vertex_indices\n");
+  for (const Attribute& a : attributes.face) attribute_header(out, a);
+  out.text("end_header\n");
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     if (binary) {
       for (int k = 0; k < 3; ++k) out.f64(mesh.V(v, k));
     } else {
-      out.point(mesh.vertex(v)).text("\n");
+      out.point(mesh.vertex(v));
     }
+    attribute_record(out, attributes.vertex, v, binary);
+    if (!binary) out.text("\n");
     out.end_record();
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -122,8 +172,9 @@ void write_ply(Out& out, const Mesh& mesh, bool binary) {
     } else {
       out.text("3");
       for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
-      out.text("\n");
     }
+    attribute_record(out, attributes.face, f, binary);
+    if (!binary) out.text("\n");
     out.end_record();
   }
 }
@@ -188,11 +239,45 @@ void check_writable(const std::string& path, const Mesh& mesh, bool float32) {
                                count_of(mesh.num_vertices(), "vertex", "vertices")));
 }
 
+// The attributes as written: sizes checked against the mesh, normal components (nx, ny, nz)
+// recomputed from the geometry being written (vertex: vertex_normals; face: unit normal).
+MeshAttributes attributes_to_write(const std::string& path, const Mesh& mesh, const MeshAttributes& in) {
+  MeshAttributes out = in;
+  const auto check = [&](const std::vector<Attribute>& list, int n, const char* what) {
+    for (const Attribute& a : list) {
+      if (a.size() != n || (a.is_list() && (a.offsets.front() != 0 || a.offsets.back() != static_cast<int>(a.values.size()))))
+        fail(path, fmt::format("cannot write: {} attribute '{}' describes {} elements, the mesh has {}", what, a.name,
+                               a.size(), n));
+      if (a.name.empty() || a.name.find_first_of(" \t\r\n") != std::string::npos)
+        fail(path, fmt::format("cannot write: {} attribute name '{}' is empty or has a space", what, a.name));
+    }
+  };
+  check(out.vertex, mesh.num_vertices(), "vertex");
+  check(out.face, mesh.num_faces(), "face");
+  Positions vertex_normals;
+  for (Attribute& a : out.vertex) {
+    if (!is_normal_component(a.name) || a.is_list()) continue;
+    if (vertex_normals.rows() == 0) vertex_normals = mrfmesh::vertex_normals(mesh.V, mesh.F);
+    const int k = a.name[1] - 'x';
+    for (int v = 0; v < mesh.num_vertices(); ++v) a.values[v] = vertex_normals(v, k);
+  }
+  for (Attribute& a : out.face) {
+    if (!is_normal_component(a.name) || a.is_list()) continue;
+    const int k = a.name[1] - 'x';
+    for (int f = 0; f < mesh.num_faces(); ++f) a.values[f] = unit_normal(mesh, f)[k];
+  }
+  return out;
+}
+
 }  // namespace
 
 }  // namespace io
 
 void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding) {
+  write_mesh(path, mesh, encoding, MeshAttributes{});
+}
+
+void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, const MeshAttributes& attributes) {
   using namespace io;
   const MeshFormat format = mesh_format_of(path);
   const bool text_only = format == MeshFormat::Obj || format == MeshFormat::Off;
@@ -201,13 +286,14 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding) {
   // Default: binary where the format has it (PLY keeps doubles exactly, STL is float32 anyway).
   const bool binary = !text_only && encoding != Encoding::Ascii;
   check_writable(path, mesh, binary && format == MeshFormat::Stl);
+  const MeshAttributes written = attributes_to_write(path, mesh, attributes);
 
   write_file_atomically(path, [&](std::ostream& os) {
     Out out(os);
     switch (format) {
       case MeshFormat::Obj: write_obj(out, mesh); break;
       case MeshFormat::Off: write_off(out, mesh); break;
-      case MeshFormat::Ply: write_ply(out, mesh, binary); break;
+      case MeshFormat::Ply: write_ply(out, mesh, binary, written); break;
       case MeshFormat::Stl: binary ? write_stl_binary(out, mesh) : write_stl_ascii(out, mesh); break;
     }
     out.flush();
