@@ -267,21 +267,77 @@ def generate(model, *, n=10, angle=60.0, return_labels=False):
     return (V, F, edges, labels) if return_labels else (V, F)
 
 
-def read(path, *, return_report=False):
+# PLY types of attributes and their numpy dtypes (attributes.h).
+_PLY_DTYPES = {"char": _np.int8, "uchar": _np.uint8, "short": _np.int16, "ushort": _np.uint16, "int": _np.int32,
+               "uint": _np.uint32, "float": _np.float32, "double": _np.float64}
+
+
+def _attributes_from_rows(rows):
+    out = {"vertex": {}, "face": {}}
+    for element, name, ply_type, count_type, values, offsets in rows:
+        values = _np.asarray(values).astype(_PLY_DTYPES[ply_type])
+        out[element][name] = values if offsets is None else (values, _np.asarray(offsets, dtype=_np.int64))
+    return out
+
+
+def _attributes_to_rows(attributes, n_vertices, n_faces):
+    if attributes is None:
+        return []
+    if not isinstance(attributes, dict) or set(attributes) - {"vertex", "face"}:
+        raise UsageError("attributes must be a dict with the keys 'vertex' and/or 'face'")
+    by_dtype = {_np.dtype(d): t for t, d in _PLY_DTYPES.items()}
+    rows = []
+    for element, n in (("vertex", n_vertices), ("face", n_faces)):
+        for name, value in attributes.get(element, {}).items():
+            offsets = None
+            if isinstance(value, tuple):  # a list property: (values, offsets)
+                value, offsets = value
+                offsets = _np.asarray(offsets, dtype=_np.int64)
+                if offsets.ndim != 1 or len(offsets) != n + 1:
+                    raise InputError(f"{element} attribute {name!r}: offsets must have {n + 1} entries")
+            value = _np.asarray(value)
+            if value.dtype not in by_dtype:
+                value = value.astype(_np.float64)
+            if value.ndim != 1 or (offsets is None and len(value) != n):
+                raise InputError(f"{element} attribute {name!r} must be one value per {element} ({n}), got shape {value.shape}")
+            count_type = "" if offsets is None else ("uchar" if len(offsets) < 2 or _np.diff(offsets).max() < 256 else "int")
+            rows.append((element, str(name), by_dtype[value.dtype], count_type, value.astype(_np.float64),
+                         None if offsets is None else offsets.astype(_np.int32)))
+    return rows
+
+
+def read(path, *, return_report=False, attributes=False):
     """Reads and validates a mesh (OBJ, OFF, PLY, STL by extension; polygons are
-    triangulated). Returns ``(V, F)``; with ``return_report=True`` ``(V, F, report)``, report a
-    dict: repairs (list of what was repaired), vertices_renumbered (bool). Raises InputError
-    naming the file and the problem when it cannot be used (docs/input.md)."""
-    V, F, repairs, renumbered = _mrfmesh.read(str(path))
-    return (V, F, {"repairs": list(repairs), "vertices_renumbered": renumbered}) if return_report else (V, F)
+    triangulated). Returns ``(V, F)``; with ``attributes=True`` ``(V, F, attributes)``; with
+    ``return_report=True`` the report dict is appended: repairs (list of what was repaired),
+    vertices_renumbered (bool). Raises InputError naming the file and the problem when it
+    cannot be used (docs/input.md).
+
+    attributes: what the file carries besides positions and faces (PLY: every other vertex and
+    face property), ``{"vertex": {name: array}, "face": {name: array}}``, each array one value
+    per vertex / face in the dtype of the file's type (uchar -> uint8, float -> float32, ...);
+    a list property is a pair ``(values, offsets)``, element i holding
+    ``values[offsets[i]:offsets[i + 1]]``. They follow the repairs (a split vertex's copy has
+    its values, each triangle of a polygon the polygon's)."""
+    V, F, repairs, renumbered, rows = _mrfmesh.read(str(path), bool(attributes))
+    out = (V, F) + ((_attributes_from_rows(rows),) if attributes else ())
+    if return_report:
+        out += ({"repairs": list(repairs), "vertices_renumbered": renumbered},)
+    return out
 
 
-def write(path, V, F, *, encoding=None):
+def write(path, V, F, *, encoding=None, attributes=None):
     """Writes a mesh, the format from the extension, atomically (temporary file + rename).
     encoding: None (binary PLY with exact float64 and binary STL; OBJ/OFF text, exact),
-    "ascii" or "binary". Raises InputError when the file cannot be written."""
+    "ascii" or "binary". attributes: as read(..., attributes=True) returns them; PLY writes
+    each with the type of its dtype (normals nx, ny, nz recomputed from V and F); other formats
+    cannot hold them (UsageError names them). Raises InputError when the file cannot be written."""
     V, F = _mesh(V, F)
-    _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")))
+    rows = _attributes_to_rows(attributes, V.shape[0], F.shape[0])
+    dropped = _mrfmesh.attributes_dropped(str(path), rows)
+    if dropped:
+        raise UsageError(f"{path}: only PLY holds attributes; not written: {dropped}")
+    _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")), rows)
 
 
 def unique_edges(F, num_vertices=None):

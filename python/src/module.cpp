@@ -215,23 +215,57 @@ py::tuple generate(const std::string& model, int n, double angle) {
 }
 
 // read_mesh: (V, F, repairs, vertices_renumbered).
-py::tuple read_file(const std::string& path) {
-  Mesh mesh;
+// Attributes as plain rows for __init__.py, which turns them into numpy arrays of their
+// dtypes: (element, name, type, count_type, values float64, offsets int32 or None).
+py::list attribute_rows(const MeshAttributes& attributes) {
+  py::list rows;
+  for (const auto* list : {&attributes.vertex, &attributes.face})
+    for (const Attribute& a : *list) {
+      py::array_t<double> values(static_cast<py::ssize_t>(a.values.size()));
+      if (!a.values.empty()) std::memcpy(values.mutable_data(), a.values.data(), sizeof(double) * a.values.size());
+      py::object offsets = py::none();
+      if (a.is_list()) offsets = py::array_t<int>(static_cast<py::ssize_t>(a.offsets.size()), a.offsets.data());
+      rows.append(py::make_tuple(list == &attributes.vertex ? "vertex" : "face", a.name, a.type, a.count_type, values, offsets));
+    }
+  return rows;
+}
+
+MeshAttributes attributes_from_rows(const py::list& rows) {
+  MeshAttributes out;
+  for (const py::handle row : rows) {
+    const auto t = row.cast<py::tuple>();
+    Attribute a;
+    const std::string element = t[0].cast<std::string>();
+    a.name = t[1].cast<std::string>();
+    a.type = t[2].cast<std::string>();
+    a.count_type = t[3].cast<std::string>();
+    a.values = t[4].cast<std::vector<double>>();
+    if (!t[5].is_none()) a.offsets = t[5].cast<std::vector<int>>();
+    (element == "vertex" ? out.vertex : out.face).push_back(std::move(a));
+  }
+  return out;
+}
+
+py::tuple read_file(const std::string& path, bool attributes) {
+  MeshWithAttributes m;
   ReadReport report;
   {
     py::gil_scoped_release release;
-    mesh = read_mesh(path, &report);
+    if (attributes) m = read_mesh_with_attributes(path, &report);
+    else m.mesh = read_mesh(path, &report);
   }
-  return py::make_tuple(from_positions(mesh.V), from_triangles(mesh.F), report.repairs, report.vertices_renumbered);
+  return py::make_tuple(from_positions(m.mesh.V), from_triangles(m.mesh.F), report.repairs, report.vertices_renumbered,
+                        attribute_rows(m.attributes));
 }
 
-void write_file(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding) {
+void write_file(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding, const py::list& rows) {
   if (encoding != "" && encoding != "ascii" && encoding != "binary")
     throw UsageError("encoding must be None, 'ascii' or 'binary', not '" + encoding + "'");
   const Mesh mesh = to_mesh(Va, Fa);
   const Encoding e = encoding == "ascii" ? Encoding::Ascii : encoding == "binary" ? Encoding::Binary : Encoding::Default;
+  const MeshAttributes attributes = attributes_from_rows(rows);
   py::gil_scoped_release release;
-  write_mesh(path, mesh, e);
+  write_mesh(path, mesh, e, attributes);
 }
 
 py::array_t<int> edges_of(const Farr& F, int num_vertices) {
@@ -440,8 +474,9 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("noise", &noise, py::arg("V"), py::arg("F"), py::arg("sigma"), py::arg("seed"), py::arg("direction"));
   m.def("compare", &compare, py::arg("V_ref"), py::arg("F_ref"), py::arg("V"), py::arg("F"));
   m.def("generate", &generate, py::arg("model"), py::arg("n"), py::arg("angle"));
-  m.def("read", &read_file, py::arg("path"));
-  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"));
+  m.def("read", &read_file, py::arg("path"), py::arg("attributes") = false);
+  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"), py::arg("attributes") = py::list());
+  m.def("attributes_dropped", [](const std::string& path, const py::list& rows) { return attributes_dropped(path, attributes_from_rows(rows)); });
   m.def("unique_edges", &edges_of, py::arg("F"), py::arg("num_vertices"));
   m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
   m.def("read_labels", &read_labels, py::arg("path"));

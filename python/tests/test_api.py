@@ -191,3 +191,31 @@ def test_low_pass_has_no_labels(cube):
         mrfmesh.smooth(W, F, method="low-pass", return_labels=True)
     with pytest.raises(mrfmesh.UsageError):
         mrfmesh.smooth(W, F, method="low-pass", rounds=3)
+
+
+def test_attributes_round_trip_and_follow_smooth(tmp_path, cube):
+    V, F, W = cube
+    n, m = len(W), len(F)
+    attributes = {"vertex": {"red": (np.arange(n) % 256).astype(np.uint8),
+                             "quality": np.linspace(0, 1, n, dtype=np.float32),
+                             "nx": np.zeros(n, np.float32), "ny": np.zeros(n, np.float32), "nz": np.ones(n, np.float32)},
+                  "face": {"label": (np.arange(m) % 7).astype(np.int32),
+                           "texcoord": (np.arange(6 * m, dtype=np.float32) / 7, np.arange(0, 6 * m + 1, 6))}}
+    for encoding in (None, "ascii"):
+        mrfmesh.write(tmp_path / "a.ply", W, F, attributes=attributes, encoding=encoding)
+        R, G, back = mrfmesh.read(tmp_path / "a.ply", attributes=True)
+        for element in ("vertex", "face"):
+            for name, value in attributes[element].items():
+                got = back[element][name]
+                if name in ("nx", "ny", "nz"):
+                    continue
+                if isinstance(value, tuple):
+                    assert got[0].dtype == value[0].dtype and np.array_equal(got[0], value[0]) and np.array_equal(got[1], value[1])
+                else:
+                    assert got.dtype == value.dtype and np.array_equal(got, value), name
+        # Normals are those of the written geometry, not the stale (0, 0, 1).
+        assert not np.allclose(back["vertex"]["nz"], 1)
+    with pytest.raises(mrfmesh.UsageError, match="only PLY"):
+        mrfmesh.write(tmp_path / "a.off", W, F, attributes=attributes)
+    with pytest.raises(mrfmesh.InputError, match="one value per vertex"):
+        mrfmesh.write(tmp_path / "b.ply", W, F, attributes={"vertex": {"red": np.zeros(3, np.uint8)}})
