@@ -20,9 +20,15 @@ inline int run_one(Parser parse, const char* path, int vertex_base, const std::u
   if (bytes.empty()) return 0;  // read_mesh rejects an empty file before any parser runs
   try {
     io::PolygonSoup soup = parse(path, bytes);
+    // The attributes follow the repairs as read_mesh_with_attributes makes them follow.
+    const MeshAttributes raw = soup.attributes;
     ReadReport report;
-    Mesh mesh = io::soup_to_mesh(std::move(soup), path, vertex_base, &report);
-    (void)mesh;
+    io::SourceMap sources;
+    Mesh mesh = io::soup_to_mesh(std::move(soup), path, vertex_base, &report, &sources);
+    for (const Attribute& a : raw.vertex)
+      if (reindexed(a, sources.vertex).size() != mesh.num_vertices()) __builtin_trap();
+    for (const Attribute& a : raw.face)
+      if (reindexed(a, sources.face).size() != mesh.num_faces()) __builtin_trap();
   } catch (const InputError&) {
     // a clear refusal is the expected outcome for most inputs
   }

@@ -31,7 +31,7 @@ out=build-fuzz
 mkdir -p "$out/obj" "$out/logs"
 flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=undefined -Isrc -Iinclude -I/usr/include/eigen3)
-io_sources=(polygon_soup read_obj read_off read_ply read_stl validate)
+io_sources=(polygon_soup attributes read_obj read_off read_ply read_stl validate)
 # The io sources once, as objects for every harness (-fsanitize=fuzzer-no-link: no main).
 objs=()
 for s in "${io_sources[@]}"; do

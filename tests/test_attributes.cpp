@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
+
 #include "cli_helpers.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -168,4 +170,53 @@ TEST(Attributes, MismatchedSizesAreRefused) {
   m.attributes.vertex[3].values.pop_back();
   EXPECT_THROW(write_mesh(d / "x.ply", m.mesh, Encoding::Binary, m.attributes), InputError);
   EXPECT_FALSE(std::filesystem::exists(d / "x.ply"));
+}
+
+// A textured OBJ with a material through `smooth`: texture coordinates and the corners that
+// use them come back bit for bit, mtllib / usemtl / g / s stay in their place, vn is
+// recomputed, vertex colours are kept; a quad's corners keep their texture coordinates.
+TEST(Attributes, TexturedObjThroughSmooth) {
+  TempDir d;
+  const Mesh cube = [] {
+    Mesh m = make_cube(6).mesh;
+    m.V = add_gaussian_noise(m, 0.2, 4);
+    return m;
+  }();
+  std::string obj = "# a textured cube\nmtllib cube.mtl\no cube\n";
+  for (int v = 0; v < cube.num_vertices(); ++v)
+    obj += fmt::format("v {} {} {} {} {} {}\n", cube.V(v, 0), cube.V(v, 1), cube.V(v, 2), 0.25, 0.5, v % 2 ? 1.0 : 0.0);
+  for (int v = 0; v < cube.num_vertices(); ++v) obj += fmt::format("vt {} {}\n", 0.001 * v + 1e-7, 1.0 / (v + 3));
+  obj += "vn 0 0 1\nusemtl red\ns 1\n";
+  for (int f = 0; f < cube.num_faces(); ++f) {
+    if (f == cube.num_faces() / 2) obj += "usemtl blue\ng half\n";
+    obj += fmt::format("f {0}/{0}/1 {1}/{1}/1 {2}/{2}/1\n", cube.F(f, 0) + 1, cube.F(f, 1) + 1, cube.F(f, 2) + 1);
+  }
+  {
+    std::ofstream(std::string(d / "in.obj")) << obj;
+  }
+  const auto r = run_mrfmesh("smooth " + (d / "in.obj") + " -o " + (d / "out.obj"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err.find("not written"), std::string::npos) << r.err;
+  const MeshWithAttributes in = read_mesh_with_attributes(d / "in.obj");
+  const MeshWithAttributes out = read_mesh_with_attributes(d / "out.obj");
+  EXPECT_TRUE(out.attributes.obj.texcoords == in.attributes.obj.texcoords);
+  EXPECT_EQ(out.attributes.obj.corner_texcoord, in.attributes.obj.corner_texcoord);
+  EXPECT_EQ(out.attributes.obj.statements, in.attributes.obj.statements);
+  ASSERT_EQ(in.attributes.obj.statements.size(), 6u);
+  EXPECT_EQ(in.attributes.obj.statements[4], std::make_pair(cube.num_faces() / 2, std::string("usemtl blue")));
+  EXPECT_TRUE(out.attributes.obj.normals);
+  for (const char* name : {"red", "green", "blue"}) expect_same_values(*find(out.attributes.vertex, name), *find(in.attributes.vertex, name));
+  const std::string text = slurp(d / "out.obj");
+  EXPECT_EQ(text.rfind("mtllib cube.mtl\no cube\n", 0), 0u);
+  size_t normals = 0;
+  for (size_t p = text.find("\nvn "); p != std::string::npos; p = text.find("\nvn ", p + 1)) ++normals;
+  EXPECT_EQ(normals, static_cast<size_t>(cube.num_vertices()));  // one per vertex, of the new geometry
+
+  // A quad: its two triangles keep the corners' texture coordinates.
+  {
+    std::ofstream(std::string(d / "q.obj")) << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n";
+  }
+  const MeshWithAttributes q = read_mesh_with_attributes(d / "q.obj");
+  ASSERT_EQ(q.mesh.num_faces(), 2);
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(q.attributes.obj.corner_texcoord[c], q.mesh.F(c / 3, c % 3)) << c;
 }

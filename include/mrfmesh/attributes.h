@@ -1,13 +1,16 @@
 #pragma once
 // What a mesh file carries besides positions and connectivity: per-vertex and per-face
 // properties (PLY: every property other than x, y, z and the face index list, with its name
-// and type: colours, alpha, quality, labels, normals, any scalar or list). read_mesh_with_
+// and type: colours, alpha, quality, labels, normals, any scalar or list; OBJ: vertex
+// colours, texture coordinates of the corners, normals, materials and groups). read_mesh_with_
 // attributes keeps them in step with the validated mesh (a vertex split into copies gives
 // each copy the values, a removed vertex or face takes its values along, a triangulated
 // polygon gives each triangle its values); write_mesh writes them back, with normals
 // (nx, ny, nz) recomputed from the geometry being written, never carried stale.
 
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace mrfmesh {
@@ -27,11 +30,28 @@ struct Attribute {
   int size() const;
 };
 
+/// What an OBJ file carries besides "v x y z" and the corners' vertex indices (its vertex
+/// colours "v x y z r g b" are the vertex attributes red, green, blue).
+struct ObjExtras {
+  std::vector<std::array<double, 3>> texcoords;  ///< "vt u v [w]", in file order
+  int texcoord_dims = 2;                          ///< values written per vt: 3 when any vt has a w
+  /// Per face corner (3 f + k): the corner's index into texcoords, -1 when it has none. Empty
+  /// when no corner has one.
+  std::vector<int> corner_texcoord;
+  bool normals = false;  ///< the file had "vn": written again, recomputed, one per vertex
+  /// The statements mtllib, usemtl, g, o and s as written, each with the number of faces that
+  /// precede it, so that they are written back in their place.
+  std::vector<std::pair<int, std::string>> statements;
+
+  bool empty() const { return texcoords.empty() && !normals && statements.empty(); }
+};
+
 struct MeshAttributes {
   std::vector<Attribute> vertex;  ///< per vertex, in the file's order of properties
   std::vector<Attribute> face;    ///< per face
+  ObjExtras obj;                  ///< OBJ only
 
-  bool empty() const { return vertex.empty() && face.empty(); }
+  bool empty() const { return vertex.empty() && face.empty() && obj.empty(); }
 };
 
 /// \brief The attributes for a new numbering: element i of the result is element source[i]

@@ -1,8 +1,10 @@
 // read_mesh: format from the extension, parse, then validate and repair.
 
+#include <algorithm>
 #include <filesystem>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "io/io_common.h"
 #include "io/memory_limit.h"
@@ -54,6 +56,18 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
   if (!keep_attributes) return out;
   for (const Attribute& a : raw.vertex) out.attributes.vertex.push_back(reindexed(a, sources.vertex));
   for (const Attribute& a : raw.face) out.attributes.face.push_back(reindexed(a, sources.face));
+  // OBJ: the corners' texture coordinates follow the corners; each statement goes before
+  // the first face made from a polygon after it (faces keep the polygons' order).
+  ObjExtras& obj = out.attributes.obj;
+  obj.texcoords = std::move(raw.obj.texcoords);
+  obj.texcoord_dims = raw.obj.texcoord_dims;
+  obj.normals = raw.obj.normals;
+  if (!raw.obj.corner_texcoord.empty())
+    for (int c : sources.corner) obj.corner_texcoord.push_back(raw.obj.corner_texcoord[c]);
+  for (auto& [polygons, line] : raw.obj.statements) {
+    const auto first = std::lower_bound(sources.face.begin(), sources.face.end(), polygons);
+    obj.statements.emplace_back(static_cast<int>(first - sources.face.begin()), std::move(line));
+  }
   return out;
 }
 
@@ -66,14 +80,25 @@ MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport
 }
 
 std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes) {
-  if (attributes.empty() || io::mesh_format_of(path) == io::MeshFormat::Ply) return "";
-  std::string out;
-  for (const auto* list : {&attributes.vertex, &attributes.face}) {
-    if (list->empty()) continue;
-    std::string names;
-    for (const Attribute& a : *list) names += (names.empty() ? "" : ", ") + a.name;
-    out += fmt::format("{}{} {}", out.empty() ? "" : "; ", list == &attributes.vertex ? "vertex" : "face", names);
+  const io::MeshFormat format = io::mesh_format_of(path);
+  const bool ply = format == io::MeshFormat::Ply, obj = format == io::MeshFormat::Obj;
+  std::vector<std::string> vertex, face, other;
+  for (const Attribute& a : attributes.vertex)
+    if (!ply && !(obj && !a.is_list() && (a.name == "red" || a.name == "green" || a.name == "blue"))) vertex.push_back(a.name);
+  if (!ply)
+    for (const Attribute& a : attributes.face) face.push_back(a.name);
+  if (!obj) {
+    if (!attributes.obj.texcoords.empty()) other.push_back("texture coordinates");
+    if (!attributes.obj.statements.empty()) other.push_back("mtllib/usemtl/g/o/s statements");
   }
+  std::string out;
+  const auto add = [&](const char* what, const std::vector<std::string>& names) {
+    if (names.empty()) return;
+    out += fmt::format("{}{}{}", out.empty() ? "" : "; ", what, fmt::join(names, ", "));
+  };
+  add("vertex ", vertex);
+  add("face ", face);
+  add("", other);
   return out;
 }
 

@@ -1,6 +1,9 @@
-// Wavefront OBJ: "v x y z" and "f i j k ..." statements; everything else is skipped.
+// Wavefront OBJ: "v x y z [r g b]" and "f i j k ..." make the mesh; vertex colours, "vt"
+// texture coordinates with the corners that use them, the presence of "vn", and the
+// mtllib / usemtl / g / o / s statements are kept (attributes.h); the rest is skipped.
 
 #include <climits>
+#include <cmath>
 
 #include <fmt/format.h>
 
@@ -19,14 +22,25 @@ class ObjParser {
     while (lines_.next()) {
       split_tokens(lines_.line(), tokens_, /*hash_comments=*/true);
       if (tokens_.empty()) continue;
-      if (tokens_[0] == "v") {
+      const std::string_view keyword = tokens_[0];
+      if (keyword == "v") {
         read_vertex();
-      } else if (tokens_[0] == "f") {
+      } else if (keyword == "f") {
         read_face();
+      } else if (keyword == "vt") {
+        read_texcoord();
+      } else if (keyword == "vn") {
+        soup_.attributes.obj.normals = true;  // recomputed when written
+      } else if (keyword == "mtllib" || keyword == "usemtl" || keyword == "g" || keyword == "o" || keyword == "s") {
+        std::string statement;  // its tokens, comment dropped
+        for (std::string_view t : tokens_) statement.append(statement.empty() ? "" : " ").append(t);
+        soup_.attributes.obj.statements.emplace_back(soup_.num_polygons(), std::move(statement));
       }
-      // vn, vt, g, o, s, usemtl, mtllib, l, p, curves ...: nothing a triangle mesh needs.
+      // l, p, curves ...: nothing a triangle mesh needs.
     }
     check_forward_references();
+    keep_colours();
+    if (!any_texcoord_) soup_.attributes.obj.corner_texcoord.clear();
     return std::move(soup_);
   }
 
@@ -52,7 +66,37 @@ class ObjParser {
     if (const char* problem = nonfinite_problem(p))
       fail_here(fmt::format("vertex {} has {}", soup_.points.size() + 1, problem));
     soup_.points.push_back(p);
-    // Extra values (w, or r g b colours) are not needed.
+    // "v x y z r g b": the common colour extension (a fourth value alone is w, not kept).
+    std::array<double, 3> rgb{};
+    bool has_rgb = tokens_.size() >= 7;
+    for (int k = 0; has_rgb && k < 3; ++k) has_rgb = parse_double(tokens_[4 + k], rgb[k]) == NumberParse::Ok && std::isfinite(rgb[k]);
+    coloured_ += has_rgb;
+    for (int k = 0; k < 3; ++k) colours_[k].push_back(has_rgb ? rgb[k] : 0.0);
+  }
+
+  // Vertex colours become the attributes red, green, blue when every vertex has them.
+  void keep_colours() {
+    if (coloured_ == 0 || coloured_ != soup_.points.size()) return;
+    static constexpr const char* kNames[] = {"red", "green", "blue"};
+    for (int k = 0; k < 3; ++k) {
+      Attribute a;
+      a.name = kNames[k];
+      a.type = "double";
+      a.values = std::move(colours_[k]);
+      soup_.attributes.vertex.push_back(std::move(a));
+    }
+  }
+
+  void read_texcoord() {
+    if (tokens_.size() < 3) fail_here("texture coordinate needs at least u and v");
+    std::array<double, 3> t{};
+    for (std::size_t k = 0; k < 3 && k + 1 < tokens_.size(); ++k) {
+      const NumberParse status = parse_double(tokens_[1 + k], t[k]);
+      if (status != NumberParse::Ok) fail_here(number_problem(tokens_[1 + k], status));
+    }
+    if (tokens_.size() >= 4) soup_.attributes.obj.texcoord_dims = 3;
+    if (soup_.attributes.obj.texcoords.size() >= static_cast<std::size_t>(INT_MAX)) fail_here("too many texture coordinates");
+    soup_.attributes.obj.texcoords.push_back(t);
   }
 
   void read_face() {
@@ -60,7 +104,10 @@ class ObjParser {
       fail_here(fmt::format("face has {} (at least 3 needed)",
                             count_of(tokens_.size() - 1, "corner", "corners")));
     corners_.clear();
-    for (std::size_t k = 1; k < tokens_.size(); ++k) corners_.push_back(vertex_of_corner(tokens_[k]));
+    for (std::size_t k = 1; k < tokens_.size(); ++k) {
+      corners_.push_back(vertex_of_corner(tokens_[k]));
+      soup_.attributes.obj.corner_texcoord.push_back(texcoord_of_corner(tokens_[k]));
+    }
     if (soup_.indices.size() + corners_.size() > static_cast<std::size_t>(INT_MAX))
       fail_here("too many face corners");
     soup_.add_polygon(corners_.data(), static_cast<int>(corners_.size()));
@@ -86,6 +133,24 @@ class ObjParser {
     return static_cast<int>(index - 1);
   }
 
+  // The vt of a corner "v/vt[/vn]": an index into the texture coordinates so far (they
+  // precede the faces that use them), -1 when the corner has none.
+  int texcoord_of_corner(std::string_view corner) {
+    const std::size_t slash = corner.find('/');
+    if (slash == std::string_view::npos) return -1;
+    const std::string_view vt = corner.substr(slash + 1, corner.find('/', slash + 1) - slash - 1);
+    if (vt.empty()) return -1;
+    std::int64_t index = 0;
+    if (!parse_int64(vt, index)) fail_here(fmt::format("cannot read '{}' as a texture coordinate index", corner.substr(0, 40)));
+    const auto defined = static_cast<std::int64_t>(soup_.attributes.obj.texcoords.size());
+    if (index < 0) index += defined + 1;
+    if (index < 1 || index > defined)
+      fail_here(fmt::format("face refers to texture coordinate {} but {} precede it", index,
+                            count_of(defined, "texture coordinate", "texture coordinates")));
+    any_texcoord_ = true;
+    return static_cast<int>(index - 1);
+  }
+
   void check_forward_references() const {
     const int num_points = static_cast<int>(soup_.points.size());
     for (int f = 0; f < soup_.num_polygons(); ++f) {
@@ -103,6 +168,9 @@ class ObjParser {
   std::vector<std::string_view> tokens_;
   std::vector<int> corners_;
   std::vector<int> face_lines_;  // line of each polygon, for deferred index errors
+  std::array<std::vector<double>, 3> colours_;  // r, g, b per vertex (0 where a vertex has none)
+  std::size_t coloured_ = 0;                    // vertices with colours
+  bool any_texcoord_ = false;
   PolygonSoup soup_;
 };
 

@@ -33,6 +33,7 @@ struct Work {
   // Where each point and triangle came from in the soup (its attributes follow them).
   std::vector<int> point_source;
   std::vector<int> tri_source;
+  std::vector<Tri> tri_corners;  // per triangle corner, its corner in the soup (an offset into soup.indices)
 };
 
 [[noreturn]] void no_faces(const Work& w, std::string_view why = {}) { fail(w.path, fmt::format("the mesh has no faces{}", why)); }
@@ -108,9 +109,11 @@ void triangulate(const PolygonSoup& soup, Work& w) {
   for (int f = 0; f < soup.num_polygons(); ++f) {
     const int* c = soup.indices.data() + soup.polygon_offsets[f];
     const int n = soup.polygon_offsets[f + 1] - soup.polygon_offsets[f];
+    const int o = soup.polygon_offsets[f];
     if (n == 3) {
       w.tris.push_back({c[0], c[1], c[2]});
       w.tri_source.push_back(f);
+      w.tri_corners.push_back({o, o + 1, o + 2});
       continue;
     }
     ++polygons;
@@ -121,12 +124,19 @@ void triangulate(const PolygonSoup& soup, Work& w) {
       if (squared_distance(p[c[0]], p[c[2]]) <= squared_distance(p[c[1]], p[c[3]])) {
         w.tris.push_back({c[0], c[1], c[2]});
         w.tris.push_back({c[0], c[2], c[3]});
+        w.tri_corners.push_back({o, o + 1, o + 2});
+        w.tri_corners.push_back({o, o + 2, o + 3});
       } else {
         w.tris.push_back({c[0], c[1], c[3]});
         w.tris.push_back({c[1], c[2], c[3]});
+        w.tri_corners.push_back({o, o + 1, o + 3});
+        w.tri_corners.push_back({o + 1, o + 2, o + 3});
       }
     } else {
-      for (int k = 1; k + 1 < n; ++k) w.tris.push_back({c[0], c[k], c[k + 1]});
+      for (int k = 1; k + 1 < n; ++k) {
+        w.tris.push_back({c[0], c[k], c[k + 1]});
+        w.tri_corners.push_back({o, o + k, o + k + 1});
+      }
     }
     w.tri_source.resize(w.tris.size(), f);  // each triangle of the polygon has its values
   }
@@ -144,9 +154,11 @@ void remove_repeated_corners(Work& w) {
     const Tri& t = w.tris[f];
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
     w.tris[kept] = t;
+    w.tri_corners[kept] = w.tri_corners[f];
     w.tri_source[kept++] = w.tri_source[f];
   }
   w.tris.resize(kept);
+  w.tri_corners.resize(kept);
   w.tri_source.resize(kept);
   const std::size_t removed = before - kept;
   if (removed > 0)
@@ -171,15 +183,19 @@ void remove_duplicate_faces(Work& w) {
   if (removed == 0) return;
   std::vector<Tri> kept;
   std::vector<int> kept_source;
+  std::vector<Tri> kept_corners;
   kept.reserve(n - removed);
   kept_source.reserve(n - removed);
+  kept_corners.reserve(n - removed);
   for (int f = 0; f < n; ++f)
     if (!duplicate[f]) {
       kept.push_back(w.tris[f]);
       kept_source.push_back(w.tri_source[f]);
+      kept_corners.push_back(w.tri_corners[f]);
     }
   w.tris = std::move(kept);
   w.tri_source = std::move(kept_source);
+  w.tri_corners = std::move(kept_corners);
   w.repairs.push_back(fmt::format("removed {}", count_of(removed, "duplicate face", "duplicate faces")));
 }
 
@@ -363,6 +379,7 @@ void orient(Work& w, const std::vector<Adjacency>& adjacent) {
     for (int f : component) {
       if ((flip[f] == 1) != invert) {
         std::swap(w.tris[f][1], w.tris[f][2]);
+        std::swap(w.tri_corners[f][1], w.tri_corners[f][2]);
         ++reoriented;
       }
     }
@@ -408,7 +425,7 @@ Mesh to_mesh(const Work& w) {
 
 Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, ReadReport* report,
                   SourceMap* sources) {
-  Work w{path, vertex_base, {}, {}, {}, false, {}, {}};
+  Work w{path, vertex_base, {}, {}, {}, false, {}, {}, {}};
   if (soup.num_polygons() == 0 || soup.points.empty()) no_faces(w);
 
   if (soup.from_stl) {
@@ -442,6 +459,9 @@ Mesh soup_to_mesh(PolygonSoup soup, const std::string& path, int vertex_base, Re
   if (sources) {
     sources->vertex = std::move(w.point_source);
     sources->face = std::move(w.tri_source);
+    sources->corner.clear();
+    sources->corner.reserve(3 * w.tri_corners.size());
+    for (const Tri& t : w.tri_corners) sources->corner.insert(sources->corner.end(), t.begin(), t.end());
   }
   return to_mesh(w);
 }

@@ -17,6 +17,7 @@ namespace mrfmesh::io {
 struct SourceMap {
   std::vector<int> vertex;  ///< per mesh vertex, a soup point (a split copy names the point it copies)
   std::vector<int> face;    ///< per mesh face, a soup polygon (each triangle of a polygon names it)
+  std::vector<int> corner;  ///< per mesh face corner (3 f + k), its corner in the soup (an offset into soup.indices)
 };
 
 /// \brief Repairs what can be repaired and rejects the rest with InputError("<path>: ...").

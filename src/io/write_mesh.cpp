@@ -4,7 +4,9 @@
 
 #include <bit>
 #include <cfloat>
+#include <array>
 #include <charconv>
+#include <climits>
 #include <cmath>
 #include <cstring>
 
@@ -71,17 +73,69 @@ class Out {
 
 // ---- formats --------------------------------------------------------------------------
 
-void write_obj(Out& out, const Mesh& mesh) {
+// The vertex attributes red, green, blue when all three are there: OBJ's "v x y z r g b".
+// OBJ colours are in [0, 1]: integer types (PLY's uchar 0-255) are scaled.
+std::array<const Attribute*, 3> obj_colours(const MeshAttributes& attributes) {
+  std::array<const Attribute*, 3> rgb{};
+  static constexpr const char* kNames[] = {"red", "green", "blue"};
+  for (int k = 0; k < 3; ++k)
+    for (const Attribute& a : attributes.vertex)
+      if (a.name == kNames[k] && !a.is_list()) rgb[k] = &a;
+  if (!rgb[0] || !rgb[1] || !rgb[2]) return {};
+  return rgb;
+}
+
+double obj_colour(const Attribute& a, int v) {
+  const double x = a.values[v];
+  if (a.type == "uchar") return x / 255.0;
+  if (a.type == "ushort") return x / 65535.0;
+  return x;
+}
+
+void write_obj(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
+  const ObjExtras& obj = attributes.obj;
+  std::size_t next = 0;  // the next statement to write
+  const auto statements_before = [&](int face) {
+    for (; next < obj.statements.size() && obj.statements[next].first <= face; ++next)
+      out.text(obj.statements[next].second).text("\n");
+  };
+  statements_before(0);  // mtllib and the first group or material, before the vertices
+  const auto rgb = obj_colours(attributes);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    out.text("v ").point(mesh.vertex(v)).text("\n");
-    out.end_record();
-  }
-  for (int f = 0; f < mesh.num_faces(); ++f) {
-    out.text("f");
-    for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)} + 1);  // OBJ counts from 1
+    out.text("v ").point(mesh.vertex(v));
+    if (rgb[0])
+      for (int k = 0; k < 3; ++k) out.text(" ").number(obj_colour(*rgb[k], v));
     out.text("\n");
     out.end_record();
   }
+  for (const auto& t : obj.texcoords) {
+    out.text("vt ").number(t[0]).text(" ").number(t[1]);
+    if (obj.texcoord_dims == 3) out.text(" ").number(t[2]);
+    out.text("\n");
+    out.end_record();
+  }
+  if (obj.normals) {  // recomputed from the geometry written, one per vertex
+    const Positions N = vertex_normals(mesh.V, mesh.F);
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+      out.text("vn ").point(N.row(v).transpose()).text("\n");
+      out.end_record();
+    }
+  }
+  const bool texcoords = !obj.corner_texcoord.empty();
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    statements_before(f);
+    out.text("f");
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t v = std::int64_t{mesh.F(f, k)} + 1;  // OBJ counts from 1
+      out.text(" ").number(v);
+      const int vt = texcoords ? obj.corner_texcoord[3 * static_cast<std::size_t>(f) + k] : -1;
+      if (vt >= 0) out.text("/").number(std::int64_t{vt} + 1);
+      if (obj.normals) out.text(vt >= 0 ? "/" : "//").number(v);
+    }
+    out.text("\n");
+    out.end_record();
+  }
+  statements_before(INT_MAX);
 }
 
 void write_off(Out& out, const Mesh& mesh) {
@@ -253,6 +307,16 @@ MeshAttributes attributes_to_write(const std::string& path, const Mesh& mesh, co
     }
   };
   check(out.vertex, mesh.num_vertices(), "vertex");
+  const ObjExtras& obj = out.obj;
+  if (!obj.corner_texcoord.empty()) {
+    if (obj.corner_texcoord.size() != 3 * static_cast<std::size_t>(mesh.num_faces()))
+      fail(path, fmt::format("cannot write: {} corner texture coordinates for {} faces", obj.corner_texcoord.size(), mesh.num_faces()));
+    for (int t : obj.corner_texcoord)
+      if (t < -1 || t >= static_cast<int>(obj.texcoords.size()))
+        fail(path, fmt::format("cannot write: a corner refers to texture coordinate {} of {}", t, obj.texcoords.size()));
+  }
+  for (const auto& [face, line] : obj.statements)
+    if (line.find_first_of("\r\n") != std::string::npos) fail(path, "cannot write: an OBJ statement spans lines");
   check(out.face, mesh.num_faces(), "face");
   Positions vertex_normals;
   for (Attribute& a : out.vertex) {
@@ -291,7 +355,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, co
   write_file_atomically(path, [&](std::ostream& os) {
     Out out(os);
     switch (format) {
-      case MeshFormat::Obj: write_obj(out, mesh); break;
+      case MeshFormat::Obj: write_obj(out, mesh, written); break;
       case MeshFormat::Off: write_off(out, mesh); break;
       case MeshFormat::Ply: write_ply(out, mesh, binary, written); break;
       case MeshFormat::Stl: binary ? write_stl_binary(out, mesh) : write_stl_ascii(out, mesh); break;
