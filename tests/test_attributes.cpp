@@ -120,8 +120,13 @@ TEST(Attributes, SmoothKeepsColoursAndRecomputesNormals) {
   // A format that cannot hold them says so.
   const auto r = run_mrfmesh("smooth " + (d / "in.ply") + " -o " + (d / "out.off"));
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("only PLY holds them: vertex nx, ny, nz, red, green, blue, alpha, quality; face label, texcoord"),
-            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(PLY holds every one): vertex quality; face label, texcoord"), std::string::npos) << r.err;
+  // OFF holds the normals and colours (COFF/NOFF).
+  const MeshWithAttributes off = read_mesh_with_attributes(d / "out.off");
+  for (const char* name : {"red", "green", "blue", "alpha"})
+    expect_same_values(*find(off.attributes.vertex, name), *find(m.attributes.vertex, name));
+  ASSERT_NE(find(off.attributes.vertex, "nx"), nullptr);
+  EXPECT_EQ(slurp(d / "out.off").rfind("CNOFF\n", 0), 0u);
 }
 
 // Attributes follow validation: a quad's two triangles both get its values, an unreferenced
@@ -219,4 +224,34 @@ TEST(Attributes, TexturedObjThroughSmooth) {
   const MeshWithAttributes q = read_mesh_with_attributes(d / "q.obj");
   ASSERT_EQ(q.mesh.num_faces(), 2);
   for (int c = 0; c < 6; ++c) EXPECT_EQ(q.attributes.obj.corner_texcoord[c], q.mesh.F(c / 3, c % 3)) << c;
+}
+
+// OFF: COFF vertex colours (integers: uchar), NOFF normals, face colours; a header that
+// announces columns a vertex lacks keeps the mesh and says the columns were dropped.
+TEST(Attributes, OffColoursAndNormals) {
+  TempDir d;
+  {
+    std::ofstream(std::string(d / "c.off")) << "CNOFF\n4 2 0\n0 0 0 0 0 1 255 0 0 255\n1 0 0 0 0 1 0 255 0 255\n"
+                                                "1 1 0 0 0 1 0 0 255 128\n0 1 0 0 0 1 9 9 9 0\n3 0 1 2 0.5 0.25 1\n3 0 2 3 1 1 0\n";
+  }
+  const MeshWithAttributes m = read_mesh_with_attributes(d / "c.off");
+  ASSERT_NE(find(m.attributes.vertex, "alpha"), nullptr);
+  EXPECT_EQ(find(m.attributes.vertex, "red")->type, "uchar");
+  EXPECT_EQ(find(m.attributes.vertex, "blue")->values, (std::vector<double>{0, 0, 255, 9}));
+  EXPECT_EQ(find(m.attributes.face, "red")->type, "double");
+  EXPECT_EQ(find(m.attributes.face, "green")->values, (std::vector<double>{0.25, 1}));
+  write_mesh(d / "back.off", m.mesh, Encoding::Default, m.attributes);
+  const MeshWithAttributes back = read_mesh_with_attributes(d / "back.off");
+  for (const char* name : {"red", "green", "blue", "alpha"}) {
+    expect_same_values(*find(back.attributes.vertex, name), *find(m.attributes.vertex, name));
+    if (std::string(name) != "alpha") expect_same_values(*find(back.attributes.face, name), *find(m.attributes.face, name));
+  }
+  {
+    std::ofstream(std::string(d / "short.off")) << "COFF\n3 1 0\n0 0 0 1 2 3\n1 0 0\n0 1 0 1 2 3\n3 0 1 2\n";
+  }
+  ReadReport report;
+  const MeshWithAttributes s = read_mesh_with_attributes(d / "short.off", &report);
+  EXPECT_TRUE(s.attributes.vertex.empty());
+  ASSERT_FALSE(report.repairs.empty());
+  EXPECT_NE(report.repairs[0].find("not kept"), std::string::npos) << report.repairs[0];
 }

@@ -331,12 +331,13 @@ def write(path, V, F, *, encoding=None, attributes=None):
     encoding: None (binary PLY with exact float64 and binary STL; OBJ/OFF text, exact),
     "ascii" or "binary". attributes: as read(..., attributes=True) returns them; PLY writes
     each with the type of its dtype (normals nx, ny, nz recomputed from V and F); other formats
-    cannot hold them (UsageError names them). Raises InputError when the file cannot be written."""
+    hold some (OBJ: vertex colours; OFF: vertex normals, colours, s t and face colours) and
+    refuse the rest (UsageError names them). Raises InputError when the file cannot be written."""
     V, F = _mesh(V, F)
     rows = _attributes_to_rows(attributes, V.shape[0], F.shape[0])
     dropped = _mrfmesh.attributes_dropped(str(path), rows)
     if dropped:
-        raise UsageError(f"{path}: only PLY holds attributes; not written: {dropped}")
+        raise UsageError(f"{path}: this format cannot hold these attributes (PLY holds every one): {dropped}")
     _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")), rows)
 
 

@@ -215,7 +215,7 @@ def test_attributes_round_trip_and_follow_smooth(tmp_path, cube):
                     assert got.dtype == value.dtype and np.array_equal(got, value), name
         # Normals are those of the written geometry, not the stale (0, 0, 1).
         assert not np.allclose(back["vertex"]["nz"], 1)
-    with pytest.raises(mrfmesh.UsageError, match="only PLY"):
+    with pytest.raises(mrfmesh.UsageError, match="cannot hold"):
         mrfmesh.write(tmp_path / "a.off", W, F, attributes=attributes)
     with pytest.raises(mrfmesh.InputError, match="one value per vertex"):
         mrfmesh.write(tmp_path / "b.ply", W, F, attributes={"vertex": {"red": np.zeros(3, np.uint8)}})

@@ -57,7 +57,7 @@ void save_mesh(const std::string& path, const Mesh& mesh, const std::string& enc
   const Encoding e = encoding == "ascii" ? Encoding::Ascii : encoding == "binary" ? Encoding::Binary : Encoding::Default;
   write_mesh(path, mesh, e, attributes);
   const std::string dropped = attributes_dropped(path, attributes);
-  if (!dropped.empty()) info(g, fmt::format("warning: {}: not written, only PLY holds them: {}", path, dropped));
+  if (!dropped.empty()) info(g, fmt::format("warning: {}: attributes this format cannot hold were not written (PLY holds every one): {}", path, dropped));
 }
 
 void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding) {

@@ -49,6 +49,8 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
   check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
                        static_cast<std::uint64_t>(soup.num_polygons()));
   MeshAttributes raw = std::move(soup.attributes);
+  if (keep_attributes && report)
+    for (const std::string& note : soup.dropped) report->repairs.push_back(note);
   SourceMap sources;
   MeshWithAttributes out;
   // OBJ counts vertices from 1; messages about vertices follow the file's convention.
@@ -81,12 +83,23 @@ MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport
 
 std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes) {
   const io::MeshFormat format = io::mesh_format_of(path);
-  const bool ply = format == io::MeshFormat::Ply, obj = format == io::MeshFormat::Obj;
+  const bool ply = format == io::MeshFormat::Ply, obj = format == io::MeshFormat::Obj, off = format == io::MeshFormat::Off;
+  const auto named = [](const Attribute& a, std::initializer_list<const char*> names) {
+    if (a.is_list()) return false;
+    for (const char* n : names)
+      if (a.name == n) return true;
+    return false;
+  };
+  // What each format holds (write_mesh.cpp): PLY everything; OBJ vertex colours; OFF vertex
+  // normals, colours and s t, and face colours. STL nothing.
   std::vector<std::string> vertex, face, other;
-  for (const Attribute& a : attributes.vertex)
-    if (!ply && !(obj && !a.is_list() && (a.name == "red" || a.name == "green" || a.name == "blue"))) vertex.push_back(a.name);
-  if (!ply)
-    for (const Attribute& a : attributes.face) face.push_back(a.name);
+  for (const Attribute& a : attributes.vertex) {
+    const bool kept = ply || (obj && named(a, {"red", "green", "blue"})) ||
+                      (off && named(a, {"nx", "ny", "nz", "red", "green", "blue", "alpha", "s", "t"}));
+    if (!kept) vertex.push_back(a.name);
+  }
+  for (const Attribute& a : attributes.face)
+    if (!(ply || (off && named(a, {"red", "green", "blue", "alpha"})))) face.push_back(a.name);
   if (!obj) {
     if (!attributes.obj.texcoords.empty()) other.push_back("texture coordinates");
     if (!attributes.obj.statements.empty()) other.push_back("mtllib/usemtl/g/o/s statements");

@@ -17,6 +17,7 @@ struct PolygonSoup {
   std::vector<int> indices;             ///< 0-based point indices, already range-checked
   bool from_stl = false;                ///< STL stores corners, not shared vertices: weld them
   MeshAttributes attributes;            ///< per point and per polygon, as in the file
+  std::vector<std::string> dropped;     ///< attributes the reader could not keep, in words (reported as repairs)
 
   int num_polygons() const { return static_cast<int>(polygon_offsets.size()) - 1; }
   void add_polygon(const int* first, int count) {

@@ -76,7 +76,11 @@ class ObjParser {
 
   // Vertex colours become the attributes red, green, blue when every vertex has them.
   void keep_colours() {
-    if (coloured_ == 0 || coloured_ != soup_.points.size()) return;
+    if (coloured_ == 0) return;
+    if (coloured_ != soup_.points.size()) {
+      soup_.dropped.push_back(fmt::format("vertex colours not kept: {} of {} have them", coloured_, soup_.points.size()));
+      return;
+    }
     static constexpr const char* kNames[] = {"red", "green", "blue"};
     for (int k = 0; k < 3; ++k) {
       Attribute a;

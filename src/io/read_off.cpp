@@ -1,6 +1,9 @@
-// Object File Format: optional "OFF" header, "nv nf [ne]", nv vertex lines, nf face lines
-// "n i0 ... i(n-1) [colour]". Read line by line so that per-vertex extras (colours,
-// normals of COFF/NOFF) and per-face colours can simply be ignored.
+// Object File Format: optional "[ST][C][N]OFF" header, "nv nf [ne]", nv vertex lines
+// "x y z [nx ny nz] [r g b [a]] [s t]" (the columns the keyword announces, in that order),
+// nf face lines "n i0 ... i(n-1) [r g b [a]]". Normals, colours and texture coordinates are
+// kept as vertex attributes (nx ny nz, red green blue alpha, s t) and face colours as face
+// attributes (attributes.h); colours are uchar when every value is an integer (0-255), else
+// doubles (0-1). Read line by line.
 
 #include <climits>
 
@@ -41,6 +44,7 @@ class OffParser {
       read_face();
     }
     // Anything after the faces (edges of some writers) is not needed.
+    keep_attributes();
     return std::move(soup_);
   }
 
@@ -69,6 +73,10 @@ class OffParser {
     if (!next_content_line()) fail(path_, "the file has no OFF header");
     std::size_t first = 0;
     if (is_off_keyword(tokens_[0])) {
+      const std::string_view prefix = tokens_[0].substr(0, tokens_[0].size() - 3);
+      has_normals_ = prefix.find('N') != std::string_view::npos;
+      has_colours_ = prefix.find('C') != std::string_view::npos;
+      has_texcoords_ = prefix.find("ST") != std::string_view::npos;
       if (tokens_.size() > 1 && tokens_[1] == "BINARY") fail_here("binary OFF is not supported");
       // The counts may follow on the same line ("OFF 8 6 0") or on the next.
       if (tokens_.size() > 1) {
@@ -118,6 +126,69 @@ class OffParser {
     }
     if (const char* problem = nonfinite_problem(p)) fail_here(fmt::format("vertex {} has {}", v, problem));
     soup_.points.push_back(p);
+    // The announced columns: normals (3), colour (3 or 4, fixed by the first vertex), s t (2).
+    // A vertex without them (some writers announce columns they do not write) drops them all.
+    if (!extras_ok_) return;
+    std::size_t next = 3;
+    if (has_normals_) {
+      vertex_extra(next, 3, normals_, "normal");
+      next += 3;
+    }
+    if (has_colours_) {
+      if (v == 0) colour_size_ = tokens_.size() >= next + 4 + (has_texcoords_ ? 2 : 0) ? 4 : 3;
+      vertex_extra(next, colour_size_, colours_, "colour");
+      next += colour_size_;
+    }
+    if (has_texcoords_) vertex_extra(next, 2, texcoords_, "texture coordinate");
+  }
+
+  // `count` numbers of column `first` on; all integers keeps colours as uchar.
+  void vertex_extra(std::size_t first, std::size_t count, std::vector<double>& out, const char* what) {
+    if (!extras_ok_) return;
+    if (tokens_.size() < first + count) {
+      extras_ok_ = false;
+      soup_.dropped.push_back(fmt::format("vertex columns of the {}OFF header not kept: vertex {} has no {}",
+                                          std::string(has_texcoords_ ? "ST" : "") + (has_colours_ ? "C" : "") + (has_normals_ ? "N" : ""),
+                                          soup_.points.size() - 1, what));
+      return;
+    }
+    for (std::size_t k = first; k < first + count; ++k) {
+      double x = 0;
+      const NumberParse status = parse_double(tokens_[k], x);
+      if (status != NumberParse::Ok) fail_here(number_problem(tokens_[k], status));
+      std::int64_t i = 0;
+      if (&out == &colours_ && !parse_int64(tokens_[k], i)) colours_integer_ = false;
+      out.push_back(x);
+    }
+  }
+
+  // Columns of `values` (count per element) as attributes named `names`.
+  static void add_columns(std::vector<Attribute>& out, const std::vector<double>& values, std::size_t count,
+                          std::initializer_list<const char*> names, const char* type) {
+    std::size_t k = 0;
+    for (const char* name : names) {
+      if (k == count) break;
+      Attribute a;
+      a.name = name;
+      a.type = type;
+      for (std::size_t i = k; i < values.size(); i += count) a.values.push_back(values[i]);
+      out.push_back(std::move(a));
+      ++k;
+    }
+  }
+
+  void keep_attributes() {
+    MeshAttributes& a = soup_.attributes;
+    if (!extras_ok_) has_normals_ = has_colours_ = has_texcoords_ = false;
+    if (has_normals_) add_columns(a.vertex, normals_, 3, {"nx", "ny", "nz"}, "float");
+    if (has_colours_)
+      add_columns(a.vertex, colours_, colour_size_, {"red", "green", "blue", "alpha"}, colours_integer_ ? "uchar" : "double");
+    if (has_texcoords_) add_columns(a.vertex, texcoords_, 2, {"s", "t"}, "double");
+    if (face_colour_size_ > 0)
+      add_columns(a.face, face_colours_, static_cast<std::size_t>(face_colour_size_), {"red", "green", "blue", "alpha"},
+                  face_colours_integer_ ? "uchar" : "double");
+    else if (face_colour_size_ < 0)
+      soup_.dropped.push_back("face colours not kept: the faces list different numbers of colour values");
   }
 
   void read_face() {
@@ -138,7 +209,25 @@ class OffParser {
                               count_of(num_vertices_, "vertex", "vertices")));
       corners_.push_back(static_cast<int>(index));
     }
-    // Tokens after the corners are a colour.
+    // Tokens after the corners are a colour (3 or 4 values); kept when every face has one
+    // of the same size (face_colour_size_: 0 before the first face, -1 when they differ).
+    const int extra = static_cast<int>(tokens_.size() - 1 - static_cast<std::size_t>(n));
+    const int size = extra == 3 || extra == 4 ? extra : 0;
+    if (soup_.num_polygons() == 0) face_colour_size_ = size;
+    if (face_colour_size_ != size) face_colour_size_ = face_colour_size_ == 0 && size == 0 ? 0 : -1;
+    if (face_colour_size_ > 0) {
+      for (int k = 0; k < size; ++k) {
+        const std::string_view t = tokens_[1 + n + k];
+        double x = 0;
+        std::int64_t i = 0;
+        if (parse_double(t, x) != NumberParse::Ok) {
+          face_colour_size_ = -1;
+          break;
+        }
+        if (!parse_int64(t, i)) face_colours_integer_ = false;
+        face_colours_.push_back(x);
+      }
+    }
     soup_.add_polygon(corners_.data(), static_cast<int>(n));
   }
 
@@ -149,6 +238,12 @@ class OffParser {
   std::vector<int> corners_;
   std::uint64_t num_vertices_ = 0;
   std::uint64_t num_faces_ = 0;
+  bool has_normals_ = false, has_colours_ = false, has_texcoords_ = false;
+  bool extras_ok_ = true;  // every vertex so far had the announced columns
+  std::size_t colour_size_ = 3;
+  bool colours_integer_ = true, face_colours_integer_ = true;
+  int face_colour_size_ = 0;
+  std::vector<double> normals_, colours_, texcoords_, face_colours_;
   PolygonSoup soup_;
 };
 

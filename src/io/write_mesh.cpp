@@ -138,15 +138,61 @@ void write_obj(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
   statements_before(INT_MAX);
 }
 
-void write_off(Out& out, const Mesh& mesh) {
+void attribute_value(Out& out, const std::string& type, double x, bool binary);
+
+// The scalar attribute `name` of `list`, or nullptr.
+const Attribute* scalar_attribute(const std::vector<Attribute>& list, const char* name) {
+  for (const Attribute& a : list)
+    if (a.name == name && !a.is_list()) return &a;
+  return nullptr;
+}
+
+// OFF's optional columns, in the order they are written: what the header keyword announces.
+struct OffColumns {
+  std::vector<const Attribute*> normals, colours, texcoords, face_colours;
+};
+
+// A group is written when all of its attributes are there (colours: alpha is optional).
+OffColumns off_columns(const MeshAttributes& attributes) {
+  OffColumns c;
+  const auto group = [&](const std::vector<Attribute>& list, std::initializer_list<const char*> names, std::size_t needed) {
+    std::vector<const Attribute*> out;
+    for (const char* name : names)
+      if (const Attribute* a = scalar_attribute(list, name)) out.push_back(a);
+      else break;
+    if (out.size() < needed) out.clear();
+    return out;
+  };
+  c.normals = group(attributes.vertex, {"nx", "ny", "nz"}, 3);
+  c.colours = group(attributes.vertex, {"red", "green", "blue", "alpha"}, 3);
+  c.texcoords = group(attributes.vertex, {"s", "t"}, 2);
+  c.face_colours = group(attributes.face, {"red", "green", "blue", "alpha"}, 3);
+  return c;
+}
+
+void off_values(Out& out, const std::vector<const Attribute*>& columns, int i) {
+  for (const Attribute* a : columns) {
+    out.text(" ");
+    attribute_value(out, a->type, a->values[i], false);
+  }
+}
+
+void write_off(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
+  const OffColumns c = off_columns(attributes);
+  out.text(!c.texcoords.empty() ? "ST" : "").text(!c.colours.empty() ? "C" : "").text(!c.normals.empty() ? "N" : "");
   out.text("OFF\n").number(std::int64_t{mesh.num_vertices()}).text(" ").number(std::int64_t{mesh.num_faces()}).text(" 0\n");
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    out.point(mesh.vertex(v)).text("\n");
+    out.point(mesh.vertex(v));
+    off_values(out, c.normals, v);
+    off_values(out, c.colours, v);
+    off_values(out, c.texcoords, v);
+    out.text("\n");
     out.end_record();
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
     out.text("3");
     for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
+    off_values(out, c.face_colours, f);
     out.text("\n");
     out.end_record();
   }
@@ -356,7 +402,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, co
     Out out(os);
     switch (format) {
       case MeshFormat::Obj: write_obj(out, mesh, written); break;
-      case MeshFormat::Off: write_off(out, mesh); break;
+      case MeshFormat::Off: write_off(out, mesh, written); break;
       case MeshFormat::Ply: write_ply(out, mesh, binary, written); break;
       case MeshFormat::Stl: binary ? write_stl_binary(out, mesh) : write_stl_ascii(out, mesh); break;
     }
