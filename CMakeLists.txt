@@ -90,7 +90,21 @@ add_executable(mrfmesh
   src/cli/cmd_demo.cpp
   src/cli/cmd_smooth.cpp
   src/cli/cmd_ridges.cpp
+  src/cli/cmd_view.cpp
+  src/cli/view_page.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_assets.cpp
 )
+# The viewer's WebGL library, embedded (src/cli/viewer_assets.h; `npm ci` in viewer/ installs it).
+set(MRFMESH_THREE_JS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/node_modules/three/build/three.min.js)
+set(MRFMESH_ORBIT_JS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/node_modules/three/examples/js/controls/OrbitControls.js)
+if(NOT EXISTS ${MRFMESH_THREE_JS})
+  message(WARNING "viewer/node_modules is missing (run `npm ci` in viewer/): `mrfmesh view` will refuse to write pages")
+endif()
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_assets.cpp
+                   COMMAND ${CMAKE_COMMAND} -DTHREE=${MRFMESH_THREE_JS} -DORBIT=${MRFMESH_ORBIT_JS}
+                           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/viewer_assets.cpp -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake
+                   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_viewer.cmake ${CMAKE_CURRENT_SOURCE_DIR}/viewer/package-lock.json
+                   COMMENT "Embedding the viewer's three.js")
 target_include_directories(mrfmesh PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(mrfmesh PRIVATE MRFMESH_VERSION="${PROJECT_VERSION}")
@@ -98,6 +112,10 @@ target_compile_options(mrfmesh PRIVATE -Wall -Wextra)
 
 if(MRFMESH_BUILD_TESTS)
   enable_testing()
+  # `mrfmesh view` in headless Chromium (Debian's chromium; skipped when it is missing).
+  add_test(NAME viewer_chromium COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tests/viewer/test_view.py
+                                        $<TARGET_FILE:mrfmesh> ${CMAKE_CURRENT_BINARY_DIR}/viewer-test)
+  set_tests_properties(viewer_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)
   add_subdirectory(tests)
 endif()
 

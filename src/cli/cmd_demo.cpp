@@ -9,10 +9,13 @@
 
 #include "cli/commands.h"
 #include "cli/report.h"
+#include "cli/view_page.h"
+#include "io/atomic_file.h"
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/noise.h"
+#include "mrfmesh/ridges.h"
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/topology.h"
 
@@ -42,10 +45,27 @@ void add_demo(CLI::App& root, Globals& g) {
     write_edge_labels(path("cube_ridges.csv"), ridge_truth(cube));
     save_mesh(path("cube_noisy.off"), noisy, "");
     Mesh smoothed = noisy;
-    smoothed.V = denoise(noisy, build_topology(noisy.F, noisy.num_vertices())).V;  // the default of `smooth`
+    const Topology topo = build_topology(noisy.F, noisy.num_vertices());
+    const DenoiseResult r = denoise(noisy, topo);  // the default of `smooth`
+    smoothed.V = r.V;
     save_mesh(path("cube_smoothed.off"), smoothed, "");
     info(g, fmt::format("wrote {}, {}, {} and {}", path("cube.off"), path("cube_ridges.csv"), path("cube_noisy.off"),
                         path("cube_smoothed.off")));
+    // The page of `mrfmesh view`: noisy and smoothed side by side, the default's ridges drawn.
+    ViewPage page;
+    page.meshes = {{path("cube_noisy.off"), noisy}, {path("cube_smoothed.off"), smoothed}};
+    const EdgeLabels labels = to_edge_labels(topo, r.labels);
+    for (size_t e = 0; e < labels.edges.size(); ++e)
+      if (labels.labels[e] < 0.5) page.ridges.push_back({labels.edges[e][0], labels.edges[e][1]});
+    page.ridges_source = "the default's ridge labels";
+    page.comparison = compare_meshes(noisy, smoothed);
+    try {
+      const std::string html = view_html(page);
+      io::write_file_atomically(path("view.html"), [&](std::ostream& os) { os << html; });
+      info(g, fmt::format("wrote {}: open it in a browser", path("view.html")));
+    } catch (const InputError& e) {
+      info(g, fmt::format("{} not written: {}", path("view.html"), e.what()));
+    }
     std::cout << fmt::format("noisy cube (sigma = {} mean edge lengths, seed {}) against the clean cube:\n",
                              o->sigma, o->seed)
               << comparison_table(compare_meshes(cube.mesh, noisy))

@@ -12,5 +12,6 @@ void add_convert(CLI::App& root, Globals& g);
 void add_demo(CLI::App& root, Globals& g);
 void add_smooth(CLI::App& root, Globals& g);
 void add_ridges(CLI::App& root, Globals& g);
+void add_view(CLI::App& root, Globals& g);
 
 }  // namespace mrfmesh::cli

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   cli::add_compare(app, g);
   cli::add_convert(app, g);
   cli::add_demo(app, g);
+  cli::add_view(app, g);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
