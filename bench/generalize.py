@@ -24,10 +24,12 @@ MODELS = ["armadillo", "cow", "ChineseDragon-10kv", "hand", "femur", "camel", "d
 
 
 def read_off(path):
-    toks = open(path).read().split()
-    nv, nf = int(toks[1]), int(toks[2])
-    V = np.array(toks[4:4 + 3 * nv], float).reshape(nv, 3)
-    F = np.array(toks[4 + 3 * nv:4 + 3 * nv + 4 * nf], int).reshape(nf, 4)[:, 1:]
+    """V (n x 3) and F (m x 3) of an OFF that `mrfmesh convert` wrote: triangles, one element
+    per line; the extra columns of [ST][C][N]OFF (kept by convert) are ignored."""
+    lines = [ln.split() for ln in open(path) if ln.strip() and not ln.lstrip().startswith("#")]
+    nv, nf = int(lines[1][0]), int(lines[1][1])
+    V = np.array([ln[:3] for ln in lines[2:2 + nv]], float).reshape(nv, 3)
+    F = np.array([ln[1:4] for ln in lines[2 + nv:2 + nv + nf]], int).reshape(nf, 3)
     return V, F
 
 

@@ -65,12 +65,13 @@ RUN_TIMEOUT_S = 600
 
 def read_off(path):
     """Small OFF reader: returns V (n x 3 float) and F (m x 3 int); polygons are fan-split,
-    anything after a face's indices (colours) is ignored, '#' starts a comment."""
+    anything after a vertex's coordinates or a face's indices ([ST][C][N]OFF columns, colours)
+    is ignored, '#' starts a comment."""
     with open(path, "r") as fh:
         lines = [ln.split("#", 1)[0].split() for ln in fh]
     lines = [ln for ln in lines if ln]
-    if not lines or lines[0][0] != "OFF":
-        raise ValueError(f"{path}: not a plain OFF file")
+    if not lines or not lines[0][0].endswith("OFF"):
+        raise ValueError(f"{path}: not an OFF file")
     head = lines[0][1:] if len(lines[0]) > 1 else None
     pos = 1
     if head is None:
