@@ -283,8 +283,8 @@ def _attributes_from_rows(rows):
 def _attributes_to_rows(attributes, n_vertices, n_faces):
     if attributes is None:
         return []
-    if not isinstance(attributes, dict) or set(attributes) - {"vertex", "face"}:
-        raise UsageError("attributes must be a dict with the keys 'vertex' and/or 'face'")
+    if not isinstance(attributes, dict) or set(attributes) - {"vertex", "face", "obj"}:
+        raise UsageError("attributes must be a dict with the keys 'vertex', 'face' and/or 'obj'")
     by_dtype = {_np.dtype(d): t for t, d in _PLY_DTYPES.items()}
     rows = []
     for element, n in (("vertex", n_vertices), ("face", n_faces)):
@@ -317,10 +317,17 @@ def read(path, *, return_report=False, attributes=False):
     face property), ``{"vertex": {name: array}, "face": {name: array}}``, each array one value
     per vertex / face in the dtype of the file's type (uchar -> uint8, float -> float32, ...);
     a list property is a pair ``(values, offsets)``, element i holding
-    ``values[offsets[i]:offsets[i + 1]]``. They follow the repairs (a split vertex's copy has
-    its values, each triangle of a polygon the polygon's)."""
-    V, F, repairs, renumbered, rows = _mrfmesh.read(str(path), bool(attributes))
-    out = (V, F) + ((_attributes_from_rows(rows),) if attributes else ())
+    ``values[offsets[i]:offsets[i + 1]]``. An OBJ adds ``"obj"``: ``texcoords`` (k x 3),
+    ``texcoord_dims``, ``corner_texcoords`` (m x 3 indices into texcoords, -1 none, or None),
+    ``normals`` (the file had vn; written again, recomputed) and ``statements`` (mtllib, usemtl,
+    g, o, s as ``(faces before it, text)``). They follow the repairs (a split vertex's copy has
+    its values, each triangle of a polygon the polygon's, each corner its texture coordinate)."""
+    V, F, repairs, renumbered, rows, obj = _mrfmesh.read(str(path), bool(attributes))
+    if attributes:
+        found = _attributes_from_rows(rows)
+        if obj is not None:
+            found["obj"] = obj
+    out = (V, F) + ((found,) if attributes else ())
     if return_report:
         out += ({"repairs": list(repairs), "vertices_renumbered": renumbered},)
     return out
@@ -335,10 +342,12 @@ def write(path, V, F, *, encoding=None, attributes=None):
     refuse the rest (UsageError names them). Raises InputError when the file cannot be written."""
     V, F = _mesh(V, F)
     rows = _attributes_to_rows(attributes, V.shape[0], F.shape[0])
-    dropped = _mrfmesh.attributes_dropped(str(path), rows)
+    obj = None if attributes is None else attributes.get("obj")
+    dropped = _mrfmesh.attributes_dropped(str(path), rows, obj)
     if dropped:
         raise UsageError(f"{path}: this format cannot hold these attributes (PLY holds every one): {dropped}")
-    _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")), rows)
+    _mrfmesh.write(str(path), V, F, "" if encoding is None else _choice("encoding", encoding, ("ascii", "binary")), rows,
+                   obj)
 
 
 def unique_edges(F, num_vertices=None):

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstring>
 #include <map>
@@ -246,6 +247,51 @@ MeshAttributes attributes_from_rows(const py::list& rows) {
   return out;
 }
 
+// OBJ extras as a dict (None when the file had none): texcoords (k x 3 float64), texcoord_dims,
+// corner_texcoords (m x 3 int32, -1 none; None when no corner has one), normals (bool),
+// statements (list of (faces before it, text)).
+py::object obj_dict(const ObjExtras& obj) {
+  if (obj.empty()) return py::none();
+  py::dict d;
+  py::array_t<double> t({static_cast<py::ssize_t>(obj.texcoords.size()), py::ssize_t{3}});
+  if (!obj.texcoords.empty()) std::memcpy(t.mutable_data(), obj.texcoords.data(), sizeof(double) * 3 * obj.texcoords.size());
+  d["texcoords"] = t;
+  d["texcoord_dims"] = obj.texcoord_dims;
+  if (obj.corner_texcoord.empty()) {
+    d["corner_texcoords"] = py::none();
+  } else {
+    py::array_t<int> c({static_cast<py::ssize_t>(obj.corner_texcoord.size() / 3), py::ssize_t{3}});
+    std::memcpy(c.mutable_data(), obj.corner_texcoord.data(), sizeof(int) * obj.corner_texcoord.size());
+    d["corner_texcoords"] = c;
+  }
+  d["normals"] = obj.normals;
+  py::list statements;
+  for (const auto& [face, text] : obj.statements) statements.append(py::make_tuple(face, text));
+  d["statements"] = statements;
+  return d;
+}
+
+ObjExtras obj_from_dict(const py::object& o) {
+  ObjExtras obj;
+  if (o.is_none()) return obj;
+  const py::dict d = o.cast<py::dict>();
+  if (d.contains("texcoords"))
+    for (const auto& row : d["texcoords"].cast<std::vector<std::vector<double>>>()) {
+      std::array<double, 3> t{};
+      for (size_t k = 0; k < std::min<size_t>(3, row.size()); ++k) t[k] = row[k];
+      obj.texcoords.push_back(t);
+    }
+  if (d.contains("texcoord_dims")) obj.texcoord_dims = d["texcoord_dims"].cast<int>() == 3 ? 3 : 2;
+  if (d.contains("corner_texcoords") && !d["corner_texcoords"].is_none())
+    for (const auto& row : d["corner_texcoords"].cast<std::vector<std::vector<int>>>())
+      obj.corner_texcoord.insert(obj.corner_texcoord.end(), row.begin(), row.end());
+  if (d.contains("normals")) obj.normals = d["normals"].cast<bool>();
+  if (d.contains("statements"))
+    for (const auto& [face, text] : d["statements"].cast<std::vector<std::pair<int, std::string>>>())
+      obj.statements.emplace_back(face, text);
+  return obj;
+}
+
 py::tuple read_file(const std::string& path, bool attributes) {
   MeshWithAttributes m;
   ReadReport report;
@@ -255,15 +301,17 @@ py::tuple read_file(const std::string& path, bool attributes) {
     else m.mesh = read_mesh(path, &report);
   }
   return py::make_tuple(from_positions(m.mesh.V), from_triangles(m.mesh.F), report.repairs, report.vertices_renumbered,
-                        attribute_rows(m.attributes));
+                        attribute_rows(m.attributes), obj_dict(m.attributes.obj));
 }
 
-void write_file(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding, const py::list& rows) {
+void write_file(const std::string& path, const Varr& Va, const Farr& Fa, const std::string& encoding, const py::list& rows,
+                const py::object& obj) {
   if (encoding != "" && encoding != "ascii" && encoding != "binary")
     throw UsageError("encoding must be None, 'ascii' or 'binary', not '" + encoding + "'");
   const Mesh mesh = to_mesh(Va, Fa);
   const Encoding e = encoding == "ascii" ? Encoding::Ascii : encoding == "binary" ? Encoding::Binary : Encoding::Default;
-  const MeshAttributes attributes = attributes_from_rows(rows);
+  MeshAttributes attributes = attributes_from_rows(rows);
+  attributes.obj = obj_from_dict(obj);
   py::gil_scoped_release release;
   write_mesh(path, mesh, e, attributes);
 }
@@ -475,8 +523,13 @@ PYBIND11_MODULE(_mrfmesh, m) {
   m.def("compare", &compare, py::arg("V_ref"), py::arg("F_ref"), py::arg("V"), py::arg("F"));
   m.def("generate", &generate, py::arg("model"), py::arg("n"), py::arg("angle"));
   m.def("read", &read_file, py::arg("path"), py::arg("attributes") = false);
-  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"), py::arg("attributes") = py::list());
-  m.def("attributes_dropped", [](const std::string& path, const py::list& rows) { return attributes_dropped(path, attributes_from_rows(rows)); });
+  m.def("write", &write_file, py::arg("path"), py::arg("V"), py::arg("F"), py::arg("encoding"), py::arg("attributes") = py::list(),
+        py::arg("obj") = py::none());
+  m.def("attributes_dropped", [](const std::string& path, const py::list& rows, const py::object& obj) {
+    MeshAttributes a = attributes_from_rows(rows);
+    a.obj = obj_from_dict(obj);
+    return attributes_dropped(path, a);
+  }, py::arg("path"), py::arg("rows"), py::arg("obj") = py::none());
   m.def("unique_edges", &edges_of, py::arg("F"), py::arg("num_vertices"));
   m.def("write_labels", &write_labels, py::arg("path"), py::arg("edges"), py::arg("labels"));
   m.def("read_labels", &read_labels, py::arg("path"));

@@ -219,3 +219,18 @@ def test_attributes_round_trip_and_follow_smooth(tmp_path, cube):
         mrfmesh.write(tmp_path / "a.off", W, F, attributes=attributes)
     with pytest.raises(mrfmesh.InputError, match="one value per vertex"):
         mrfmesh.write(tmp_path / "b.ply", W, F, attributes={"vertex": {"red": np.zeros(3, np.uint8)}})
+
+
+def test_obj_texture_coordinates_round_trip(tmp_path):
+    (tmp_path / "q.obj").write_text("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0.25 1\n"
+                                    "usemtl skin\nf 1/1 2/2 3/3 4/4\n")
+    V, F, attributes = mrfmesh.read(tmp_path / "q.obj", attributes=True)
+    obj = attributes["obj"]
+    assert obj["statements"] == [(0, "mtllib m.mtl"), (0, "usemtl skin")]
+    assert obj["corner_texcoords"].tolist() == F.tolist()  # vt i belongs to vertex i in this file
+    mrfmesh.write(tmp_path / "out.obj", V + 0.5, F, attributes=attributes)
+    _, G, back = mrfmesh.read(tmp_path / "out.obj", attributes=True)
+    assert np.array_equal(back["obj"]["texcoords"], obj["texcoords"]) and back["obj"]["statements"] == obj["statements"]
+    assert np.array_equal(back["obj"]["corner_texcoords"], obj["corner_texcoords"]) and np.array_equal(G, F)
+    with pytest.raises(mrfmesh.UsageError, match="texture coordinates"):
+        mrfmesh.write(tmp_path / "out.ply", V, F, attributes=attributes)
