@@ -46,7 +46,8 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding = E
 /// writes each with its name and type (floats as floats, so values come back bit for bit);
 /// normal components nx, ny, nz are recomputed from `mesh` (vertex normals as
 /// vertex_normals, thesis 6.7.1; face normals the unit normals).
-/// OBJ, OFF and STL cannot hold them: `attributes_dropped` says which were not written.
+/// OBJ writes the vertex colours (and its own extras), OFF the [ST][C][N]OFF columns and
+/// face colours, STL none: `attributes_dropped` says which were not written.
 /// Throws InputError when an attribute's size does not match the mesh.
 void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, const MeshAttributes& attributes);
 

@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "io/io_common.h"
 #include "io/memory_limit.h"
@@ -79,40 +78,6 @@ Mesh read_mesh(const std::string& path, ReadReport* report) { return read_any(pa
 
 MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report) {
   return read_any(path, report, true);
-}
-
-std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes) {
-  const io::MeshFormat format = io::mesh_format_of(path);
-  const bool ply = format == io::MeshFormat::Ply, obj = format == io::MeshFormat::Obj, off = format == io::MeshFormat::Off;
-  const auto named = [](const Attribute& a, std::initializer_list<const char*> names) {
-    if (a.is_list()) return false;
-    for (const char* n : names)
-      if (a.name == n) return true;
-    return false;
-  };
-  // What each format holds (write_mesh.cpp): PLY everything; OBJ vertex colours; OFF vertex
-  // normals, colours and s t, and face colours. STL nothing.
-  std::vector<std::string> vertex, face, other;
-  for (const Attribute& a : attributes.vertex) {
-    const bool kept = ply || (obj && named(a, {"red", "green", "blue"})) ||
-                      (off && named(a, {"nx", "ny", "nz", "red", "green", "blue", "alpha", "s", "t"}));
-    if (!kept) vertex.push_back(a.name);
-  }
-  for (const Attribute& a : attributes.face)
-    if (!(ply || (off && named(a, {"red", "green", "blue", "alpha"})))) face.push_back(a.name);
-  if (!obj) {
-    if (!attributes.obj.texcoords.empty()) other.push_back("texture coordinates");
-    if (!attributes.obj.statements.empty()) other.push_back("mtllib/usemtl/g/o/s statements");
-  }
-  std::string out;
-  const auto add = [&](const char* what, const std::vector<std::string>& names) {
-    if (names.empty()) return;
-    out += fmt::format("{}{}{}", out.empty() ? "" : "; ", what, fmt::join(names, ", "));
-  };
-  add("vertex ", vertex);
-  add("face ", face);
-  add("", other);
-  return out;
 }
 
 }  // namespace mrfmesh

@@ -40,7 +40,6 @@ class ObjParser {
     }
     check_forward_references();
     keep_colours();
-    if (!any_texcoord_) soup_.attributes.obj.corner_texcoord.clear();
     return std::move(soup_);
   }
 
@@ -70,8 +69,12 @@ class ObjParser {
     std::array<double, 3> rgb{};
     bool has_rgb = tokens_.size() >= 7;
     for (int k = 0; has_rgb && k < 3; ++k) has_rgb = parse_double(tokens_[4 + k], rgb[k]) == NumberParse::Ok && std::isfinite(rgb[k]);
+    // Kept only while every vertex so far has one, so files without colours store nothing.
+    if (has_rgb && coloured_ + 1 == soup_.points.size())
+      for (int k = 0; k < 3; ++k) colours_[k].push_back(rgb[k]);
+    if (!has_rgb && coloured_ > 0)
+      for (auto& c : colours_) std::vector<double>().swap(c);
     coloured_ += has_rgb;
-    for (int k = 0; k < 3; ++k) colours_[k].push_back(has_rgb ? rgb[k] : 0.0);
   }
 
   // Vertex colours become the attributes red, green, blue when every vertex has them.
@@ -110,7 +113,14 @@ class ObjParser {
     corners_.clear();
     for (std::size_t k = 1; k < tokens_.size(); ++k) {
       corners_.push_back(vertex_of_corner(tokens_[k]));
-      soup_.attributes.obj.corner_texcoord.push_back(texcoord_of_corner(tokens_[k]));
+      const int vt = texcoord_of_corner(tokens_[k]);
+      // Stored from the first corner with a texture coordinate on (the earlier ones get -1).
+      std::vector<int>& ct = soup_.attributes.obj.corner_texcoord;
+      if (vt >= 0 && !texcoords_used_) {
+        ct.assign(soup_.indices.size() + corners_.size() - 1, -1);
+        texcoords_used_ = true;
+      }
+      if (texcoords_used_) ct.push_back(vt);
     }
     if (soup_.indices.size() + corners_.size() > static_cast<std::size_t>(INT_MAX))
       fail_here("too many face corners");
@@ -151,7 +161,6 @@ class ObjParser {
     if (index < 1 || index > defined)
       fail_here(fmt::format("face refers to texture coordinate {} but {} precede it", index,
                             count_of(defined, "texture coordinate", "texture coordinates")));
-    any_texcoord_ = true;
     return static_cast<int>(index - 1);
   }
 
@@ -172,9 +181,9 @@ class ObjParser {
   std::vector<std::string_view> tokens_;
   std::vector<int> corners_;
   std::vector<int> face_lines_;  // line of each polygon, for deferred index errors
-  std::array<std::vector<double>, 3> colours_;  // r, g, b per vertex (0 where a vertex has none)
+  std::array<std::vector<double>, 3> colours_;  // r, g, b per vertex, while every vertex has them
   std::size_t coloured_ = 0;                    // vertices with colours
-  bool any_texcoord_ = false;
+  bool texcoords_used_ = false;                 // a corner so far had a texture coordinate
   PolygonSoup soup_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cfloat>
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <climits>
@@ -175,6 +176,26 @@ void off_values(Out& out, const std::vector<const Attribute*>& columns, int i) {
     out.text(" ");
     attribute_value(out, a->type, a->values[i], false);
   }
+}
+
+// The attributes a format writes, by the same selection its writer makes: PLY every one, OBJ
+// the vertex colours, OFF the [ST][C][N]OFF columns and face colours, STL none.
+std::vector<const Attribute*> held(MeshFormat format, const MeshAttributes& attributes, bool vertex) {
+  std::vector<const Attribute*> out;
+  if (format == MeshFormat::Ply) {
+    for (const Attribute& a : vertex ? attributes.vertex : attributes.face) out.push_back(&a);
+  } else if (format == MeshFormat::Obj && vertex) {
+    const auto rgb = obj_colours(attributes);
+    if (rgb[0]) out.assign(rgb.begin(), rgb.end());
+  } else if (format == MeshFormat::Off) {
+    const OffColumns c = off_columns(attributes);
+    if (vertex) {
+      for (const auto* group : {&c.normals, &c.colours, &c.texcoords}) out.insert(out.end(), group->begin(), group->end());
+    } else {
+      out = c.face_colours;
+    }
+  }
+  return out;
 }
 
 void write_off(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
@@ -385,6 +406,25 @@ MeshAttributes attributes_to_write(const std::string& path, const Mesh& mesh, co
 
 void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding) {
   write_mesh(path, mesh, encoding, MeshAttributes{});
+}
+
+std::string attributes_dropped(const std::string& path, const MeshAttributes& attributes) {
+  using namespace io;
+  const MeshFormat format = mesh_format_of(path);
+  std::string out;
+  const auto add = [&](const std::string& what) { out += (out.empty() ? "" : "; ") + what; };
+  for (const bool vertex : {true, false}) {
+    const std::vector<const Attribute*> kept = held(format, attributes, vertex);
+    std::string names;
+    for (const Attribute& a : vertex ? attributes.vertex : attributes.face)
+      if (std::find(kept.begin(), kept.end(), &a) == kept.end()) names += (names.empty() ? "" : ", ") + a.name;
+    if (!names.empty()) add((vertex ? "vertex " : "face ") + names);
+  }
+  if (format != MeshFormat::Obj) {
+    if (!attributes.obj.texcoords.empty()) add("texture coordinates");
+    if (!attributes.obj.statements.empty()) add("mtllib/usemtl/g/o/s statements");
+  }
+  return out;
 }
 
 void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, const MeshAttributes& attributes) {
