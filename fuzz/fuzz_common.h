@@ -13,7 +13,7 @@
 
 namespace mrfmesh::fuzz {
 
-using Parser = io::PolygonSoup (*)(const std::string&, const std::string&);
+using Parser = io::PolygonSoup (*)(const std::string&, const std::string&);  // with the attributes kept
 
 inline int run_one(Parser parse, const char* path, int vertex_base, const std::uint8_t* data, std::size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);

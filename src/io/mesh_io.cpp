@@ -39,16 +39,16 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
   if (bytes.empty()) fail(path, "the file is empty");
   PolygonSoup soup;
   switch (format) {
-    case MeshFormat::Obj: soup = parse_obj(path, bytes); break;
-    case MeshFormat::Off: soup = parse_off(path, bytes); break;
-    case MeshFormat::Ply: soup = parse_ply(path, bytes); break;
+    case MeshFormat::Obj: soup = parse_obj(path, bytes, keep_attributes); break;
+    case MeshFormat::Off: soup = parse_off(path, bytes, keep_attributes); break;
+    case MeshFormat::Ply: soup = parse_ply(path, bytes, keep_attributes); break;
     case MeshFormat::Stl: soup = parse_stl(path, bytes); break;
   }
   // STL repeats each vertex in every triangle: welded, a closed mesh has about F/2 vertices.
   check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
                        static_cast<std::uint64_t>(soup.num_polygons()));
   MeshAttributes raw = std::move(soup.attributes);
-  if (keep_attributes && report)
+  if (report)
     for (const std::string& note : soup.dropped) report->repairs.push_back(note);
   SourceMap sources;
   MeshWithAttributes out;

@@ -33,9 +33,11 @@ std::string read_file_bytes(const std::string& path);
 // Each parser throws InputError with "<path>: line N: <problem>" (text formats) or
 // "<path>: <problem> at byte N" (binary), for: truncated data, unparsable numbers,
 // NaN/Inf coordinates, indices out of range, counts that the file size cannot hold.
-PolygonSoup parse_obj(const std::string& path, const std::string& bytes);
-PolygonSoup parse_off(const std::string& path, const std::string& bytes);
-PolygonSoup parse_ply(const std::string& path, const std::string& bytes);
+// `attributes`: also keep what the file carries besides positions and faces (soup.attributes,
+// soup.dropped); read_mesh passes false, so the common path stores nothing extra.
+PolygonSoup parse_obj(const std::string& path, const std::string& bytes, bool attributes = true);
+PolygonSoup parse_off(const std::string& path, const std::string& bytes, bool attributes = true);
+PolygonSoup parse_ply(const std::string& path, const std::string& bytes, bool attributes = true);
 PolygonSoup parse_stl(const std::string& path, const std::string& bytes);
 
 }  // namespace mrfmesh::io

@@ -16,7 +16,8 @@ namespace {
 
 class ObjParser {
  public:
-  ObjParser(const std::string& path, std::string_view text) : path_(path), lines_(text) {}
+  ObjParser(const std::string& path, std::string_view text, bool attributes)
+      : path_(path), lines_(text), keep_(attributes) {}
 
   PolygonSoup parse() {
     while (lines_.next()) {
@@ -27,6 +28,8 @@ class ObjParser {
         read_vertex();
       } else if (keyword == "f") {
         read_face();
+      } else if (!keep_) {
+        // vt, vn, g, o, s, usemtl, mtllib: attributes, not asked for
       } else if (keyword == "vt") {
         read_texcoord();
       } else if (keyword == "vn") {
@@ -39,7 +42,7 @@ class ObjParser {
       // l, p, curves ...: nothing a triangle mesh needs.
     }
     check_forward_references();
-    keep_colours();
+    if (keep_) keep_colours();
     return std::move(soup_);
   }
 
@@ -65,6 +68,7 @@ class ObjParser {
     if (const char* problem = nonfinite_problem(p))
       fail_here(fmt::format("vertex {} has {}", soup_.points.size() + 1, problem));
     soup_.points.push_back(p);
+    if (!keep_) return;
     // "v x y z r g b": the common colour extension (a fourth value alone is w, not kept).
     std::array<double, 3> rgb{};
     bool has_rgb = tokens_.size() >= 7;
@@ -113,6 +117,7 @@ class ObjParser {
     corners_.clear();
     for (std::size_t k = 1; k < tokens_.size(); ++k) {
       corners_.push_back(vertex_of_corner(tokens_[k]));
+      if (!keep_) continue;
       const int vt = texcoord_of_corner(tokens_[k]);
       // Stored from the first corner with a texture coordinate on (the earlier ones get -1).
       std::vector<int>& ct = soup_.attributes.obj.corner_texcoord;
@@ -184,15 +189,16 @@ class ObjParser {
   std::array<std::vector<double>, 3> colours_;  // r, g, b per vertex, while every vertex has them
   std::size_t coloured_ = 0;                    // vertices with colours
   bool texcoords_used_ = false;                 // a corner so far had a texture coordinate
+  bool keep_;                                   // keep the attributes
   PolygonSoup soup_;
 };
 
 }  // namespace
 
-PolygonSoup parse_obj(const std::string& path, const std::string& bytes) {
+PolygonSoup parse_obj(const std::string& path, const std::string& bytes, bool attributes) {
   const std::string_view text = skip_bom(bytes);
   require_text(path, text);
-  return ObjParser(path, text).parse();
+  return ObjParser(path, text, attributes).parse();
 }
 
 }  // namespace mrfmesh::io

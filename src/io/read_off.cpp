@@ -31,7 +31,8 @@ bool is_off_keyword(std::string_view token) {
 
 class OffParser {
  public:
-  OffParser(const std::string& path, std::string_view text) : path_(path), text_(text), lines_(text) {}
+  OffParser(const std::string& path, std::string_view text, bool attributes)
+      : path_(path), text_(text), lines_(text), extras_ok_(attributes), keep_(attributes) {}
 
   PolygonSoup parse() {
     read_header();
@@ -44,7 +45,7 @@ class OffParser {
       read_face();
     }
     // Anything after the faces (edges of some writers) is not needed.
-    keep_attributes();
+    if (keep_) keep_attributes();
     return std::move(soup_);
   }
 
@@ -211,7 +212,7 @@ class OffParser {
     }
     // Tokens after the corners are a colour (3 or 4 values); kept when every face has one
     // of the same size (face_colour_size_: 0 before the first face, -1 when they differ).
-    const int extra = static_cast<int>(tokens_.size() - 1 - static_cast<std::size_t>(n));
+    const int extra = keep_ ? static_cast<int>(tokens_.size() - 1 - static_cast<std::size_t>(n)) : 0;
     const int size = extra == 3 || extra == 4 ? extra : 0;
     if (soup_.num_polygons() == 0) face_colour_size_ = size;
     if (face_colour_size_ != size) face_colour_size_ = face_colour_size_ == 0 && size == 0 ? 0 : -1;
@@ -239,7 +240,8 @@ class OffParser {
   std::uint64_t num_vertices_ = 0;
   std::uint64_t num_faces_ = 0;
   bool has_normals_ = false, has_colours_ = false, has_texcoords_ = false;
-  bool extras_ok_ = true;  // every vertex so far had the announced columns
+  bool extras_ok_;  // every vertex so far had the announced columns (false: not asked for)
+  bool keep_;       // keep the attributes
   std::size_t colour_size_ = 3;
   bool colours_integer_ = true, face_colours_integer_ = true;
   int face_colour_size_ = 0;
@@ -249,10 +251,10 @@ class OffParser {
 
 }  // namespace
 
-PolygonSoup parse_off(const std::string& path, const std::string& bytes) {
+PolygonSoup parse_off(const std::string& path, const std::string& bytes, bool attributes) {
   const std::string_view text = skip_bom(bytes);
   require_text(path, text);
-  return OffParser(path, text).parse();
+  return OffParser(path, text, attributes).parse();
 }
 
 }  // namespace mrfmesh::io

@@ -369,17 +369,17 @@ void reserve(const Header& header, PolygonSoup& soup) {
 template <class Source>
 class BodyReader {
  public:
-  BodyReader(const std::string& path, const Header& header, Source& source)
-      : path_(path), header_(header), source_(source) {}
+  BodyReader(const std::string& path, const Header& header, Source& source, bool attributes)
+      : path_(path), header_(header), source_(source), keep_(attributes) {}
 
   PolygonSoup read() {
     const Roles& roles = header_.roles;
     if (roles.vertex_element >= 0) num_vertices_ = header_.elements[roles.vertex_element].count;
     reserve(header_, soup_);
-    if (roles.vertex_element >= 0)
+    if (roles.vertex_element >= 0 && keep_)
       vertex_slot_ = declare(header_.elements[roles.vertex_element], {roles.xyz[0], roles.xyz[1], roles.xyz[2]},
                              soup_.attributes.vertex);
-    if (roles.face_element >= 0)
+    if (roles.face_element >= 0 && keep_)
       face_slot_ = declare(header_.elements[roles.face_element], {roles.face_list}, soup_.attributes.face);
     for (std::size_t e = 0; e < header_.elements.size(); ++e) read_element(static_cast<int>(e));
     return std::move(soup_);
@@ -468,7 +468,8 @@ class BodyReader {
       const Property& p = element.properties[i];
       const int axis = i == roles.xyz[0] ? 0 : i == roles.xyz[1] ? 1 : i == roles.xyz[2] ? 2 : -1;
       if (axis < 0) {
-        read_into(p, soup_.attributes.vertex[vertex_slot_[i]]);
+        if (keep_) read_into(p, soup_.attributes.vertex[vertex_slot_[i]]);
+        else skip(p);
       } else {
         point[axis] = source_.real(p.type);
       }
@@ -481,7 +482,8 @@ class BodyReader {
     for (int i = 0; i < static_cast<int>(element.properties.size()); ++i) {
       const Property& p = element.properties[i];
       if (i != header_.roles.face_list) {
-        read_into(p, soup_.attributes.face[face_slot_[i]]);
+        if (keep_) read_into(p, soup_.attributes.face[face_slot_[i]]);
+        else skip(p);
         continue;
       }
       const std::uint64_t n = list_length(p, "face index list");
@@ -506,6 +508,7 @@ class BodyReader {
   std::uint64_t num_vertices_ = 0;
   std::vector<int> corners_;
   std::vector<int> vertex_slot_, face_slot_;  // property -> attribute (-1: position or indices)
+  bool keep_;                                 // keep the attributes
   PolygonSoup soup_;
 };
 
@@ -535,7 +538,7 @@ void check_counts_fit(const std::string& path, const Header& header, std::uint64
 
 }  // namespace
 
-PolygonSoup parse_ply(const std::string& path, const std::string& bytes) {
+PolygonSoup parse_ply(const std::string& path, const std::string& bytes, bool attributes) {
   const Header header = HeaderParser(path, bytes).parse();
   const std::string_view data = std::string_view(bytes).substr(header.data_offset);
   check_counts_fit(path, header, data.size());
@@ -547,12 +550,12 @@ PolygonSoup parse_ply(const std::string& path, const std::string& bytes) {
   if (header.encoding == Encoding::Ascii) {
     require_text(path, data, header.data_line);
     AsciiSource source(path, data, header.data_line);
-    soup = BodyReader<AsciiSource>(path, header, source).read();
+    soup = BodyReader<AsciiSource>(path, header, source, attributes).read();
   } else {
     const std::endian file_order =
         header.encoding == Encoding::BinaryLittleEndian ? std::endian::little : std::endian::big;
     BinarySource source(path, data, header.data_offset, file_order != std::endian::native);
-    soup = BodyReader<BinarySource>(path, header, source).read();
+    soup = BodyReader<BinarySource>(path, header, source, attributes).read();
   }
   return soup;
 }

@@ -154,9 +154,7 @@ const char* weights_name(UmbrellaWeights weights) {
   return weights == UmbrellaWeights::Uniform ? "uniform" : "inverse-distance";
 }
 
-namespace {
-
-void validate(const LowPassOptions& o, int num_vertices) {
+void solve::validate_low_pass(const LowPassOptions& o, int num_vertices) {
   require(std::isfinite(o.sigma) && o.sigma >= 0, "the low-pass noise sigma must be >= 0 (0 = estimated)");
   require(std::isfinite(o.lambda) && o.lambda > 0 && o.lambda < 1, "the low-pass lambda must be in (0, 1)");
   require(!o.pass_bands.empty() && !o.weightings.empty(), "give at least one pass band and one weighting");
@@ -167,6 +165,8 @@ void validate(const LowPassOptions& o, int num_vertices) {
   for (int v : o.pinned)
     require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
+
+namespace {
 
 // The filter bank on a mesh whose vertices are in a cache-friendly order (low_pass below):
 // options validated, sigma > 0, pins in this mesh's numbering.
@@ -228,8 +228,6 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
 
 namespace solve {
 
-void validate_low_pass(const LowPassOptions& o, int num_vertices) { validate(o, num_vertices); }
-
 LowPassResult low_pass_reordered(const Mesh& mesh, const reorder::Reordered& m, const LowPassOptions& o) {
   LowPassOptions po = o;
   po.pinned = m.pinned();
@@ -251,7 +249,7 @@ LowPassResult low_pass_reordered(const Mesh& mesh, const reorder::Reordered& m, 
 // is put back in the caller's order. The noise is measured on the caller's mesh.
 LowPassResult low_pass(const Mesh& mesh, const Topology& t, const LowPassOptions& o) {
   const util::AdaptiveThreads adaptive(o.threads);
-  validate(o, mesh.num_vertices());
+  solve::validate_low_pass(o, mesh.num_vertices());
   solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
   LowPassOptions po = o;
   if (po.sigma == 0) po.sigma = estimate_noise(mesh, t, o.threads).sigma;  // on the caller's mesh

@@ -19,11 +19,8 @@
 #include "solve/ordered.h"
 
 namespace mrfmesh {
-namespace {
 
-using solve::require;
-
-void validate(const NormalMrfOptions& o, int num_vertices) {
+void solve::validate_normal_mrf(const NormalMrfOptions& o, int num_vertices) {
   require(o.rounds >= 1 && o.label_updates >= 1 && o.normal_iterations >= 1 && o.vertex_iterations >= 1,
           "iteration counts must be at least 1");
   require(std::isfinite(o.lambda) && o.lambda >= 0, "lambda must be a finite number >= 0");
@@ -43,7 +40,6 @@ void validate(const NormalMrfOptions& o, int num_vertices) {
   for (int v : o.pinned) require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");
 }
 
-}  // namespace
 
 using normal_field::NormalField;
 using vertex_fit::clamp_moves;
@@ -129,8 +125,6 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
 
 namespace solve {
 
-void validate_normal_mrf(const NormalMrfOptions& o, int num_vertices) { validate(o, num_vertices); }
-
 NormalMrfResult normal_mrf_reordered(const reorder::Reordered& m, const NormalMrfOptions& o) {
   NormalMrfOptions po = o;
   po.pinned = m.pinned();
@@ -146,7 +140,7 @@ NormalMrfResult normal_mrf_reordered(const reorder::Reordered& m, const NormalMr
 
 NormalMrfResult smooth_normal_mrf(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
   const util::AdaptiveThreads adaptive(o.threads);
-  validate(o, mesh.num_vertices());
+  solve::validate_normal_mrf(o, mesh.num_vertices());
   solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
   const reorder::Reordered ordered(mesh, t, o.pinned);
   return solve::normal_mrf_reordered(ordered, o);

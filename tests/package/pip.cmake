@@ -3,12 +3,7 @@
 # with the system's numpy), then `import mrfmesh; mrfmesh.smooth(...)` from it (issue 15
 # item 3). The configured build directory is reused, so nothing is compiled twice.
 file(REMOVE_RECURSE ${WORK_DIR})
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "failed (${rc}): ${ARGN}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/../script_helpers.cmake)
 run(${PYTHON} -m venv --system-site-packages ${WORK_DIR}/venv)
 run(${CMAKE_COMMAND} -E env MRFMESH_CMAKE_BUILD_DIR=${BUILD_DIR} PIP_NO_INDEX=1
     ${WORK_DIR}/venv/bin/python -m pip install --no-build-isolation ${SOURCE_DIR})
