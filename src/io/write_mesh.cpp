@@ -139,7 +139,31 @@ void write_obj(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
   statements_before(INT_MAX);
 }
 
-void attribute_value(Out& out, const std::string& type, double x, bool binary);
+// An attribute's PLY type, resolved once per attribute rather than per value.
+enum class ValueType { Bits8, Bits16, Bits32, Float, Double };
+
+ValueType value_type(const std::string& type) {
+  if (type == "double") return ValueType::Double;
+  if (type == "float") return ValueType::Float;
+  if (type == "char" || type == "uchar") return ValueType::Bits8;
+  if (type == "short" || type == "ushort") return ValueType::Bits16;
+  return ValueType::Bits32;  // int, uint
+}
+
+// An attribute with its value types resolved (the writers' unit of output).
+struct Column {
+  const Attribute* attribute;
+  ValueType type, count_type;
+};
+
+std::vector<Column> columns_of(const std::vector<const Attribute*>& attributes) {
+  std::vector<Column> out;
+  for (const Attribute* a : attributes)
+    out.push_back({a, value_type(a->type), a->is_list() ? value_type(a->count_type) : ValueType::Bits8});
+  return out;
+}
+
+void attribute_value(Out& out, ValueType type, double x, bool binary);
 
 // The scalar attribute `name` of `list`, or nullptr.
 const Attribute* scalar_attribute(const std::vector<Attribute>& list, const char* name) {
@@ -171,10 +195,10 @@ OffColumns off_columns(const MeshAttributes& attributes) {
   return c;
 }
 
-void off_values(Out& out, const std::vector<const Attribute*>& columns, int i) {
-  for (const Attribute* a : columns) {
+void off_values(Out& out, const std::vector<Column>& columns, int i) {
+  for (const Column& c : columns) {
     out.text(" ");
-    attribute_value(out, a->type, a->values[i], false);
+    attribute_value(out, c.type, c.attribute->values[i], false);
   }
 }
 
@@ -200,20 +224,22 @@ std::vector<const Attribute*> held(MeshFormat format, const MeshAttributes& attr
 
 void write_off(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
   const OffColumns c = off_columns(attributes);
+  const std::vector<Column> normals = columns_of(c.normals), colours = columns_of(c.colours),
+                            texcoords = columns_of(c.texcoords), face_colours = columns_of(c.face_colours);
   out.text(!c.texcoords.empty() ? "ST" : "").text(!c.colours.empty() ? "C" : "").text(!c.normals.empty() ? "N" : "");
   out.text("OFF\n").number(std::int64_t{mesh.num_vertices()}).text(" ").number(std::int64_t{mesh.num_faces()}).text(" 0\n");
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     out.point(mesh.vertex(v));
-    off_values(out, c.normals, v);
-    off_values(out, c.colours, v);
-    off_values(out, c.texcoords, v);
+    off_values(out, normals, v);
+    off_values(out, colours, v);
+    off_values(out, texcoords, v);
     out.text("\n");
     out.end_record();
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
     out.text("3");
     for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
-    off_values(out, c.face_colours, f);
+    off_values(out, face_colours, f);
     out.text("\n");
     out.end_record();
   }
@@ -221,10 +247,10 @@ void write_off(Out& out, const Mesh& mesh, const MeshAttributes& attributes) {
 
 // One attribute value in its PLY type: binary little endian, or its shortest text (floats
 // as float, so that a float attribute reads back bit for bit).
-void attribute_value(Out& out, const std::string& type, double x, bool binary) {
-  if (type == "double") {
+void attribute_value(Out& out, ValueType type, double x, bool binary) {
+  if (type == ValueType::Double) {
     binary ? out.f64(x) : out.number(x);
-  } else if (type == "float") {
+  } else if (type == ValueType::Float) {
     if (binary) {
       out.f32(static_cast<float>(x));
     } else {
@@ -233,9 +259,9 @@ void attribute_value(Out& out, const std::string& type, double x, bool binary) {
     }
   } else if (!binary) {
     out.number(static_cast<std::int64_t>(x));
-  } else if (type == "char" || type == "uchar") {
+  } else if (type == ValueType::Bits8) {
     out.little_endian(static_cast<std::uint8_t>(static_cast<std::int64_t>(x)));
-  } else if (type == "short" || type == "ushort") {
+  } else if (type == ValueType::Bits16) {
     out.little_endian(static_cast<std::uint16_t>(static_cast<std::int64_t>(x)));
   } else {  // int, uint
     out.little_endian(static_cast<std::uint32_t>(static_cast<std::int64_t>(x)));
@@ -247,22 +273,29 @@ void attribute_header(Out& out, const Attribute& a) {
   else out.text("property ").text(a.type).text(" ").text(a.name).text("\n");
 }
 
-// Element i of every attribute, in header order.
-void attribute_record(Out& out, const std::vector<Attribute>& attributes, int i, bool binary) {
-  for (const Attribute& a : attributes) {
+// Element i of every column, in header order.
+void attribute_record(Out& out, const std::vector<Column>& columns, int i, bool binary) {
+  for (const Column& c : columns) {
+    const Attribute& a = *c.attribute;
     if (a.is_list()) {
       const int n = a.offsets[i + 1] - a.offsets[i];
       if (!binary) out.text(" ");
-      attribute_value(out, a.count_type, n, binary);
+      attribute_value(out, c.count_type, n, binary);
       for (int k = a.offsets[i]; k < a.offsets[i + 1]; ++k) {
         if (!binary) out.text(" ");
-        attribute_value(out, a.type, a.values[k], binary);
+        attribute_value(out, c.type, a.values[k], binary);
       }
     } else {
       if (!binary) out.text(" ");
-      attribute_value(out, a.type, a.values[i], binary);
+      attribute_value(out, c.type, a.values[i], binary);
     }
   }
+}
+
+std::vector<Column> all_columns(const std::vector<Attribute>& attributes) {
+  std::vector<const Attribute*> all;
+  for (const Attribute& a : attributes) all.push_back(&a);
+  return columns_of(all);
 }
 
 void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& attributes) {
@@ -276,13 +309,14 @@ void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& at
   out.text("element face ").number(std::int64_t{mesh.num_faces()}).text("\nproperty list uchar int vertex_indices\n");
   for (const Attribute& a : attributes.face) attribute_header(out, a);
   out.text("end_header\n");
+  const std::vector<Column> vertex_columns = all_columns(attributes.vertex), face_columns = all_columns(attributes.face);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     if (binary) {
       for (int k = 0; k < 3; ++k) out.f64(mesh.V(v, k));
     } else {
       out.point(mesh.vertex(v));
     }
-    attribute_record(out, attributes.vertex, v, binary);
+    attribute_record(out, vertex_columns, v, binary);
     if (!binary) out.text("\n");
     out.end_record();
   }
@@ -294,7 +328,7 @@ void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& at
       out.text("3");
       for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
     }
-    attribute_record(out, attributes.face, f, binary);
+    attribute_record(out, face_columns, f, binary);
     if (!binary) out.text("\n");
     out.end_record();
   }
