@@ -45,7 +45,7 @@ TEST(Topology, CubeCountsAndRidgeAngles) {
   }
   EXPECT_EQ(ridges, 120);
   EXPECT_EQ(edges_sharper_than(t, cube.mesh.V, kPi / 4).size(), 120u);
-  for (auto b : t.edge_boundary) EXPECT_EQ(b, 0);
+  for (int e = 0; e < t.num_edges; ++e) EXPECT_FALSE(t.is_boundary_edge(e));
 }
 
 TEST(Topology, CubeStencilSizes) {
@@ -78,7 +78,7 @@ TEST(Topology, FourCliqueOrientationMatchesFaces) {
   const Topology t = build_topology(cube.mesh.F, cube.mesh.num_vertices());
   for (int e = 0; e < t.num_edges; ++e) {
     const auto [v2, v3] = t.edge_vertices[e];
-    const auto [v1, v4] = t.edge_opposite[e];
+    const auto [v1, v4] = t.opposite_corners(e);
     const auto [f0, f1] = t.edge_faces[e];
     // face 0 is (v1, v2, v3) up to rotation, face 1 is (v2, v4, v3) up to rotation
     auto is_rotation = [&](int f, int a, int b, int c) {
@@ -99,10 +99,10 @@ TEST(Topology, DiscWithBoundaryHandCounts) {
   EXPECT_EQ(t.num_edges, 12);
   int boundary = 0;
   for (int e = 0; e < t.num_edges; ++e) {
-    boundary += t.edge_boundary[e];
-    if (t.edge_boundary[e]) {
+    boundary += t.is_boundary_edge(e);
+    if (t.is_boundary_edge(e)) {
       EXPECT_EQ(t.edge_faces[e][1], -1);
-      EXPECT_EQ(t.edge_opposite[e][1], -1);
+      EXPECT_EQ(t.opposite_corners(e)[1], -1);
     }
   }
   EXPECT_EQ(boundary, 6);
@@ -116,7 +116,7 @@ TEST(Topology, DiscWithBoundaryHandCounts) {
   // A spoke (0, i): 5 other spokes + 2 rim edges at i -> 7 neighbours. A rim edge: 2 + 2 = 4... 
   // rim edge (i, i+1): at i: 1 spoke + 1 rim; at i+1: the same -> 4.
   const Csr neighbors = build_edge_neighbors(t);
-  for (int e = 0; e < t.num_edges; ++e) EXPECT_EQ(neighbors.row_size(e), t.edge_boundary[e] ? 4 : 7);
+  for (int e = 0; e < t.num_edges; ++e) EXPECT_EQ(neighbors.row_size(e), t.is_boundary_edge(e) ? 4 : 7);
   // Flat disc: every dihedral angle is 0 (boundary edges by convention).
   for (double p : dihedral_angles(t, m.V)) EXPECT_EQ(p, 0.0);
 }

@@ -50,8 +50,6 @@ struct Topology {
 
   std::vector<std::array<int, 2>> edge_vertices;  ///< (v2, v3), oriented as in face 0
   std::vector<std::array<int, 2>> edge_faces;     ///< (face 0, face 1 or -1)
-  std::vector<std::array<int, 2>> edge_opposite;  ///< (v1, v4 or -1): corners facing the edge
-  std::vector<std::uint8_t> edge_boundary;        ///< 1 when the edge has one face
   std::vector<std::array<int, 3>> face_edges;     ///< edge of corner pair (0,1), (1,2), (2,0)
   std::vector<std::uint8_t> vertex_boundary;      ///< 1 when the vertex lies on a boundary edge
 
@@ -61,9 +59,32 @@ struct Topology {
   // together they took 184 of the 310 bytes per vertex of a closed mesh, and only the
   // vertex process (stencils, while it builds its own arrays) and the edge process
   // (neighbours) need them. See for_each_stencil_edge and build_edge_neighbors below.
+  // The corners facing each edge and a per-edge boundary flag are derived, not stored
+  // (27 bytes per vertex of the default's peak, docs/limits.md).
 
-  bool is_boundary_edge(int e) const { return edge_boundary[e] != 0; }
+  /// 1 when the edge has one face.
+  bool is_boundary_edge(int e) const { return edge_faces[e][1] < 0; }
+
+  /// (v1, v4 or -1): the corners of face 0 and face 1 facing edge e (Fig. 6.3).
+  std::array<int, 2> opposite_corners(int e) const {
+    const auto [v2, v3] = edge_vertices[e];
+    std::array<int, 2> out{-1, -1};
+    for (int side = 0; side < 2; ++side) {
+      const int f = edge_faces[e][side];
+      if (f < 0) continue;
+      // Of f's two other edges, the first has an end that is neither v2 nor v3.
+      for (int k = 0; k < 3 && out[side] < 0; ++k) {
+        const auto [a, b] = edge_vertices[face_edges[f][k]];
+        if (a != v2 && a != v3) out[side] = a;
+        else if (b != v2 && b != v3) out[side] = b;
+      }
+    }
+    return out;
+  }
 };
+
+/// opposite_corners of every edge, for the solvers that read them in every sweep.
+std::vector<std::array<int, 2>> all_opposite_corners(const Topology& t);
 
 /// \brief Builds the connectivity of F over `num_vertices` vertices.
 /// Requires what read_mesh guarantees (edge-manifold, consistently oriented, indices in

@@ -39,7 +39,7 @@ std::vector<double> dihedral_angles(const Topology& topo, const Positions& V) {
   for (int e = 0; e < topo.num_edges; ++e) {
     if (topo.is_boundary_edge(e)) continue;  // phi_e = 0 on the border (6.3)
     const auto [v2, v3] = topo.edge_vertices[e];
-    const auto [v1, v4] = topo.edge_opposite[e];
+    const auto [v1, v4] = topo.opposite_corners(e);
     phi[e] = dihedral_angle(V.row(v1), V.row(v2), V.row(v3), V.row(v4));
   }
   return phi;

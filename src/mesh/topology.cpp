@@ -62,6 +62,12 @@ Topology build_topology(const Triangles& F, int num_vertices) {
     return x.key != y.key ? x.key < y.key : x.face < y.face;
   });
 
+  // Exact sizes (push_back's doubling left up to half of each edge array unused: 40 bytes
+  // per vertex of the 1M-vertex cube).
+  size_t edges = 0;
+  for (size_t i = 0; i < half.size(); ++i) edges += i == 0 || half[i].key != half[i - 1].key;
+  t.edge_vertices.reserve(edges);
+  t.edge_faces.reserve(edges);
   t.face_edges.assign(t.num_faces, {-1, -1, -1});
   auto corner = [&](int f, int k) { return F(f, k % 3); };
   for (size_t i = 0; i < half.size();) {
@@ -88,20 +94,17 @@ Topology build_topology(const Triangles& F, int num_vertices) {
     if (j - i == 2) {
       const HalfEdge& h1 = half[i + 1];
       t.edge_faces.push_back({h0.face, h1.face});
-      t.edge_opposite.push_back({corner(h0.face, h0.corner + 2), corner(h1.face, h1.corner + 2)});
-      t.edge_boundary.push_back(0);
       t.face_edges[h1.face][h1.corner] = e;
     } else {
       t.edge_faces.push_back({h0.face, -1});
-      t.edge_opposite.push_back({corner(h0.face, h0.corner + 2), -1});
-      t.edge_boundary.push_back(1);
     }
     i = j;
   }
 
+  half = std::vector<HalfEdge>();  // 16 bytes per corner, not needed by the rest
   t.vertex_boundary.assign(num_vertices, 0);
   for (int e = 0; e < t.num_edges; ++e)
-    if (t.edge_boundary[e]) t.vertex_boundary[t.edge_vertices[e][0]] = t.vertex_boundary[t.edge_vertices[e][1]] = 1;
+    if (t.is_boundary_edge(e)) t.vertex_boundary[t.edge_vertices[e][0]] = t.vertex_boundary[t.edge_vertices[e][1]] = 1;
 
   t.vertex_faces = build_csr(num_vertices, [&](auto&& emit) {
     for (int f = 0; f < t.num_faces; ++f)
@@ -114,6 +117,12 @@ Topology build_topology(const Triangles& F, int num_vertices) {
     }
   });
   return t;
+}
+
+std::vector<std::array<int, 2>> all_opposite_corners(const Topology& t) {
+  std::vector<std::array<int, 2>> out(t.num_edges);
+  for (int e = 0; e < t.num_edges; ++e) out[e] = t.opposite_corners(e);
+  return out;
 }
 
 Csr build_vertex_stencils(const Topology& t, const Triangles& F) {

@@ -9,8 +9,9 @@ Csr color_vertices(const Topology& topo, const Triangles& F) {
     for_each_stencil_edge(topo, F, v, [&](int e) {
       visit(topo.edge_vertices[e][0]);
       visit(topo.edge_vertices[e][1]);
-      visit(topo.edge_opposite[e][0]);
-      visit(topo.edge_opposite[e][1]);
+      const auto [v1, v4] = topo.opposite_corners(e);
+      visit(v1);
+      visit(v4);
     });
   });
 }

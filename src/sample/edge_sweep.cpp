@@ -42,6 +42,7 @@ PairCorners pair_corners(const Topology& topo, int e, int n) {
 EdgeField::EdgeField(const Topology& topo, const EdgeModel& model, int threads)
     : eps(topo.num_edges, 1.0),
       topo_(topo),
+      opposite_(all_opposite_corners(topo)),
       model_(model),
       neighbors_(build_edge_neighbors(topo)),
       threads_(threads),
@@ -88,7 +89,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
 #pragma omp for schedule(static)
     for (int e = 0; e < topo_.num_edges; ++e) {
       const auto [a, b] = topo_.edge_vertices[e];
-      const auto [v1, v4] = topo_.edge_opposite[e];
+      const auto [v1, v4] = opposite_[e];
       const bool ends = moved_[a] || moved_[b];
       ends_moved_[e] = ends;
       phi_moved_[e] = ends || (!topo_.is_boundary_edge(e) && (moved_[v1] || moved_[v4]));
@@ -124,7 +125,7 @@ EdgeEnergy EdgeField::set_geometry(const Positions& V) {
       for (int j = 0; j < size; ++j) {
         const int e = moved_edges_[begin + j];
         const auto [a, b] = topo_.edge_vertices[e];
-        const auto [v1, v4] = topo_.edge_opposite[e];
+        const auto [v1, v4] = opposite_[e];
         // Boundary edges are flat (thesis 6.3): (0, 1) has the angle 0.
         args[j] = topo_.is_boundary_edge(e) ? AngleArgs{0.0, 1.0}
                                             : dihedral_angle_args(V.row(v1), V.row(a), V.row(b), V.row(v4));

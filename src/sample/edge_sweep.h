@@ -71,6 +71,7 @@ class EdgeField {
   EdgeEnergy full_energy_for() const;
 
   const Topology& topo_;
+  std::vector<std::array<int, 2>> opposite_;  ///< Topology::opposite_corners per edge, read in every sweep
   EdgeModel model_;
   Csr neighbors_;
   int threads_;

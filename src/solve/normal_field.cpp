@@ -10,23 +10,6 @@
 
 namespace mrfmesh::normal_field {
 
-void NormalField::build_across() {
-  across.resize(t.num_faces);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f)
-    for (int k = 0; k < 3; ++k) {
-      const auto [f0, f1] = t.edge_faces[t.face_edges[f][k]];
-      across[f][k] = f0 == f ? f1 : f0;
-    }
-}
-
-void NormalField::refresh_face_eps() {
-  face_eps.resize(t.num_faces);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f)
-    for (int k = 0; k < 3; ++k) face_eps[f][k] = eps[t.face_edges[f][k]];
-}
-
 void NormalField::compute_angles() {
   phi.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -40,40 +23,46 @@ void NormalField::compute_angles() {
 }
 
 void NormalField::restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work) {
-  d = m - n;
-  x = d;
-  y.resize(t.num_faces, 3);
+  // The residual d = m - n is formed where it is read (n does not change until the end):
+  // the same bits as a stored copy, 48 bytes per vertex less at the peak. `next` is the
+  // sweeps' second buffer, as in sweep().
+  const auto residual = [&](int f) -> Vec3 { return Vec3(m.row(f)) - Vec3(n.row(f)); };
+  x.resize(t.num_faces, 3);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int f = 0; f < t.num_faces; ++f) x.row(f) = residual(f).transpose();
+  next.resize(t.num_faces, 3);
   for (int it = 0; it < sweeps; ++it) {
     // Linear Jacobi sweep of (w + sum eps) x_f = w d_f + sum_g eps x_g: the smoothing of
     // the normal field without the unit-length constraint (a residual is not a direction).
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
-      Vec3 acc = w[f] * Vec3(d.row(f));
+      Vec3 acc = w[f] * residual(f);
       double weight = w[f];
       for (int k = 0; k < 3; ++k) {
-        const int g = across[f][k];
+        const int g = across(f, k);
         if (g < 0) continue;
-        acc += face_eps[f][k] * Vec3(x.row(g));
-        weight += face_eps[f][k];
+        const double eps_g = label(f, k);
+        acc += eps_g * Vec3(x.row(g));
+        weight += eps_g;
       }
       if (weight > 0) {
-        y.row(f) = (acc / weight).transpose();
+        next.row(f) = (acc / weight).transpose();
       } else {
-        y.row(f) = x.row(f);
+        next.row(f) = x.row(f);
       }
     }
-    x.swap(y);
+    x.swap(next);
   }
-  work.resize(t.num_faces);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f) work[f] = x.row(f).norm();
-  const double floor = gate * median_of_nonnegative(work, [](int) { return true; }, threads, sorted);
+  // Each face's |x_f| where it is read (the same expression, the same bits), not stored.
+  const auto size = [this](int f) { return x.row(f).norm(); };
+  const double floor = gate * median_of_nonnegative(t.num_faces, size, [](int) { return true; }, threads, work);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f) {
-    if (!(work[f] > floor)) continue;
-    double gain = scale * (1 - (floor / work[f]) * (floor / work[f]));
+    const double size_f = size(f);
+    if (!(size_f > floor)) continue;
+    double gain = scale * (1 - (floor / size_f) * (floor / size_f));
     double smallest = 1;
-    for (double e : face_eps[f]) smallest = std::min(smallest, e);
+    for (int k = 0; k < 3; ++k) smallest = std::min(smallest, label(f, k));
     const Vec3 corrected = Vec3(n.row(f)) + gain * smallest * Vec3(x.row(f));
     if (corrected.norm() > 0) n.row(f) = corrected.normalized().transpose();
   }
@@ -84,8 +73,8 @@ void NormalField::sweep() {
   for (int f = 0; f < t.num_faces; ++f) {
     Vec3 acc = w[f] * Vec3(m.row(f));
     for (int k = 0; k < 3; ++k) {
-      const int g = across[f][k];
-      if (g >= 0) acc += face_eps[f][k] * Vec3(n.row(g));
+      const int g = across(f, k);
+      if (g >= 0) acc += label(f, k) * Vec3(n.row(g));
     }
     const double len = acc.norm();
     if (len > 0) {
@@ -105,8 +94,8 @@ int NormalField::unfold_data_normals() {
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : count)
   for (int f = 0; f < t.num_faces; ++f) {
     Vec3 around = Vec3::Zero();
-    for (int g : across[f])
-      if (g >= 0) around += Vec3(m.row(g));
+    for (int k = 0; k < 3; ++k)
+      if (const int g = across(f, k); g >= 0) around += Vec3(m.row(g));
     if (Vec3(m.row(f)).dot(around) < 0) {
       next.row(f) = -m.row(f);
       unfolded[f] = 1;
@@ -120,16 +109,30 @@ int NormalField::unfold_data_normals() {
 }
 
 double NormalField::energy(std::vector<double>& terms) const {
-  terms.resize(static_cast<size_t>(t.num_faces) + t.num_edges);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f) terms[f] = model::normal_data_term(w[f], n.row(f), m.row(f));
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int e = 0; e < t.num_edges; ++e)
-    terms[t.num_faces + e] = t.edge_faces[e][1] >= 0
-                                 ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
-                                 : 0.0;
+  // In chunks: the terms of one chunk in parallel, then their sum serially, chunk after
+  // chunk: the order the sum always had, with a buffer of kChunk terms instead of F + E
+  // (40 bytes per vertex of the peak).
+  constexpr int kChunk = 1 << 16;
+  const long long count = static_cast<long long>(t.num_faces) + t.num_edges;
+  terms.resize(static_cast<size_t>(std::min<long long>(count, kChunk)));
   double u = 0;  // boundary terms are +0.0: adding them leaves u's bits unchanged
-  for (double term : terms) u += term;
+  for (long long begin = 0; begin < count; begin += kChunk) {
+    const int size = static_cast<int>(std::min<long long>(kChunk, count - begin));
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (int i = 0; i < size; ++i) {
+      const long long item = begin + i;
+      if (item < t.num_faces) {
+        const int f = static_cast<int>(item);
+        terms[i] = model::normal_data_term(w[f], n.row(f), m.row(f));
+      } else {
+        const int e = static_cast<int>(item - t.num_faces);
+        terms[i] = t.edge_faces[e][1] >= 0
+                       ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
+                       : 0.0;
+      }
+    }
+    for (int i = 0; i < size; ++i) u += terms[i];
+  }
   return u;
 }
 

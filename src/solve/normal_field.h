@@ -21,11 +21,10 @@ double median_angle(const Topology& t, const std::vector<double>& phi, int threa
 // The edges continuing each edge along a line: at each end vertex a, the other edge of a
 // most nearly opposite to e, if the two make at least `straightness` there (else -1).
 // Boundary edges are never continuations (their angle is 0 by convention, not measured).
-// Each edge writes only its own entry: parallel, and the same for any thread count. Into
-// `cont`, with `unit` as scratch: both are kept across rounds (fresh 100 MB a round were
-// page faults, 3% of the 1M-vertex run).
+// Into `cont`, kept across rounds (fresh 100 MB a round were page faults, 3% of the
+// 1M-vertex run).
 void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
-                        std::vector<std::array<int, 2>>& cont, std::vector<Vec3>& unit);
+                        std::vector<std::array<int, 2>>& cont);
 
 /// The field n of unit face normals with its data normals m, weights w and edge labels eps.
 struct NormalField {
@@ -40,20 +39,18 @@ struct NormalField {
   std::vector<std::uint8_t> unfolded{};            // faces whose data normal this round's unfold turned over
   bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
 
-  // Per-face copies of the edge structure, for the sweeps (50 per round): the face across
-  // each edge of f (-1 on the border) once per call, and the labels of f's edges after each
-  // label update. The sweeps then read two contiguous rows per face instead of chasing
-  // face_edges -> edge_faces -> eps. Same values, same order of summation: same result.
-  std::vector<std::array<int, 3>> across{};
-  std::vector<std::array<double, 3>> face_eps{};
   // Scratch reused across rounds (fresh 50 MB buffers each round cost page faults).
-  Positions d{}, x{}, y{};
-  std::vector<double> sorted{};
+  Positions x{};  // the bias correction's residual field
   std::vector<std::uint8_t> candidate{};
 
-  void build_across();
-
-  void refresh_face_eps();
+  // The face across edge k of f (-1 on the border) and that edge's label, read through the
+  // topology. Per-face copies of both (36 bytes per face) made the sweeps 10% faster but
+  // were 72 of the bytes per vertex at the peak (docs/limits.md).
+  int across(int f, int k) const {
+    const auto [f0, f1] = t.edge_faces[t.face_edges[f][k]];
+    return f0 == f ? f1 : f0;
+  }
+  double label(int f, int k) const { return eps[t.face_edges[f][k]]; }
 
   // The dihedral angles phi of the field n (used by the median and by the labels).
   void compute_angles();

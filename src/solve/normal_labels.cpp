@@ -13,37 +13,44 @@
 namespace mrfmesh::normal_field {
 
 double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work) {
-  return median_of_nonnegative(phi, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
+  return median_of_nonnegative(t.num_edges, [&phi](int e) { return phi[e]; }, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
 }
 
 void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
-                        std::vector<std::array<int, 2>>& cont, std::vector<Vec3>& unit) {
+                        std::vector<std::array<int, 2>>& cont) {
   const double max_cos = std::cos(straightness);
-  // The unit vector of each edge once, instead of once per edge end it is compared at (a
-  // dozen times). Seen from the other end it is the exact negation: q - p = -(p - q) and
-  // the norm and the division are symmetric in sign, so the cosines are the same bits.
-  unit.resize(t.num_edges);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int e = 0; e < t.num_edges; ++e) {
-    const auto [x, y] = t.edge_vertices[e];
-    unit[e] = (Vec3(V.row(y)) - Vec3(V.row(x))).normalized();
-  }
   cont.resize(t.num_edges);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (int e = 0; e < t.num_edges; ++e) {
-    cont[e] = {-1, -1};
-    for (int k = 0; k < 2; ++k) {
-      const int a = t.edge_vertices[e][k];
-      const Vec3 along = k == 0 ? unit[e] : Vec3(-unit[e]);
-      double best = max_cos;
-      for (int c : t.vertex_edges.row(a)) {
-        if (c == e || t.is_boundary_edge(c)) continue;
-        const int x = t.edge_vertices[c][0];
-        const double cos_c = along.dot(x == a ? unit[c] : Vec3(-unit[c]));
-        if (cos_c < best) {
-          best = cos_c;
-          cont[e][k] = c;
+  // Per vertex a, the unit vectors of its edges pointing away from a, then for each edge at
+  // a the continuation at that end: every (edge, end) entry is written by one vertex, so the
+  // loop is parallel and the same for any thread count. An edge's vector is computed at both
+  // ends (no E-sized cache: 72 bytes per vertex of the peak). Seen from the other end it is
+  // the exact negation: q - p = -(p - q), and the norm and the division are symmetric in
+  // sign, so the cosines are the bits one cached vector per edge gave.
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<Vec3> away;
+#pragma omp for schedule(static)
+    for (int a = 0; a < t.num_vertices; ++a) {
+      const auto row = t.vertex_edges.row(a);
+      away.resize(row.size());
+      for (size_t i = 0; i < row.size(); ++i) {
+        const auto [x, y] = t.edge_vertices[row[i]];
+        away[i] = (Vec3(V.row(x == a ? y : x)) - Vec3(V.row(a))).normalized();
+      }
+      for (size_t i = 0; i < row.size(); ++i) {
+        const int e = row[i];
+        int best_edge = -1;
+        double best = max_cos;
+        for (size_t j = 0; j < row.size(); ++j) {
+          const int c = row[j];
+          if (c == e || t.is_boundary_edge(c)) continue;
+          const double cos_c = away[i].dot(away[j]);
+          if (cos_c < best) {
+            best = cos_c;
+            best_edge = c;
+          }
         }
+        cont[e][t.edge_vertices[e][0] == a ? 0 : 1] = best_edge;
       }
     }
   }
@@ -61,7 +68,6 @@ void NormalField::update_labels(double phi0, double s, bool binary, bool connect
     }
   }
   if (connect_isolated && !binary) join_isolated_faces();
-  refresh_face_eps();
 }
 
 double NormalField::line_average(int e) const {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -63,11 +64,9 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
                     .next = Positions(t.num_faces, 3),
                     .eps = std::vector<double>(t.num_edges, 1.0),
                     .threads = threads};
-  field.build_across();
   std::vector<double> work;
   std::vector<std::uint8_t> folded, face_folded;
-  Positions centroid, before_untangle, round_start;
-  std::vector<Vec3> unit_edges;
+  Positions round_start;
   for (int round = 1; round <= o.rounds; ++round) {
     // The data normals as face_normals(V, F) computes them, and the areas; parallel per face,
     // the mean summed serially in face order as before.
@@ -78,7 +77,7 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
       field.m.row(f) = triangle_unit_normal(a, b, c).transpose();
       field.w[f] = triangle_area_normal(a, b, c).norm();
     }
-    if (o.line_support) normal_field::line_continuations(t, V, o.line_straightness, threads, field.continuation, unit_edges);
+    if (o.line_support) normal_field::line_continuations(t, V, o.line_straightness, threads, field.continuation);
     double mean_area = 0;
     for (int f = 0; f < t.num_faces; ++f) mean_area += field.w[f];
     mean_area /= std::max(1, t.num_faces);
@@ -103,8 +102,11 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
     if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.bias_gain, o.label_updates * o.normal_iterations, work);
     round_start = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
-      untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, before_untangle);
-      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, centroid);
+      // Scratch shared with the steps that are done by now: `next` holds V's rows for the
+      // untangling, then the fit's iterate; the field's `next` (free until the next round's
+      // sweeps) holds the face centroids. 72 bytes per vertex less at the peak.
+      untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, next);
+      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, field.next);
       if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
     NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l,
@@ -116,8 +118,8 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
       break;
     }
   }
-  r.V = V;
-  r.labels = field.eps;
+  r.V = std::move(V);
+  r.labels = std::move(field.eps);
   return r;
 }
 
