@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "mrfmesh/geometry.h"
 #include "model/normal_energy.h"
@@ -10,8 +11,35 @@
 
 namespace mrfmesh::normal_field {
 
+// Sized for the largest view: 2E doubles' worth for the angles and the continuations (an
+// int pair is 8 bytes), 3F for the residual field, 6V for the vertex step. For a closed
+// mesh these are 6V - 12, 6V - 12 and 6V; 2E >= 3F on every mesh. The storage is bytes:
+// each step's view implicitly begins the lifetime of its own objects there (C++20).
+RoundBuffer::RoundBuffer(const Topology& t) : t_(t) {
+  const size_t doubles = std::max({2 * static_cast<size_t>(t.num_edges), 3 * static_cast<size_t>(t.num_faces),
+                                   6 * static_cast<size_t>(t.num_vertices), size_t{1}});
+  bytes_ = std::make_unique_for_overwrite<std::byte[]>(doubles * sizeof(double));
+}
+
+std::span<double> RoundBuffer::angles() const {
+  return {reinterpret_cast<double*>(bytes_.get()), static_cast<size_t>(t_.num_edges)};
+}
+
+std::span<std::array<int, 2>> RoundBuffer::continuations() const {
+  static_assert(sizeof(std::array<int, 2>) == sizeof(double) && alignof(std::array<int, 2>) <= alignof(double));
+  return {reinterpret_cast<std::array<int, 2>*>(bytes_.get() + t_.num_edges * sizeof(double)),
+          static_cast<size_t>(t_.num_edges)};
+}
+
+Eigen::Map<Positions> RoundBuffer::face_rows() const {
+  return {reinterpret_cast<double*>(bytes_.get()), t_.num_faces, 3};
+}
+
+Eigen::Map<Positions> RoundBuffer::vertex_rows(int which) const {
+  return {reinterpret_cast<double*>(bytes_.get()) + 3 * static_cast<size_t>(which) * t_.num_vertices, t_.num_vertices, 3};
+}
+
 void NormalField::compute_angles() {
-  phi.resize(t.num_edges);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int e = 0; e < t.num_edges; ++e) {
     const auto [f0, f1] = t.edge_faces[e];
@@ -24,16 +52,22 @@ void NormalField::compute_angles() {
 
 void NormalField::restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work) {
   // The residual d = m - n is formed where it is read (n does not change until the end):
-  // the same bits as a stored copy, 48 bytes per vertex less at the peak. `next` is the
-  // sweeps' second buffer, as in sweep().
+  // the same bits as a stored copy, 48 bytes per vertex less at the peak. The sweeps go back
+  // and forth between the round buffer's face rows and `next`, as sweep() does with n.
   const auto residual = [&](int f) -> Vec3 { return Vec3(m.row(f)) - Vec3(n.row(f)); };
-  x.resize(t.num_faces, 3);
+  const auto rows = [&](double* data) { return Eigen::Map<Positions>(data, t.num_faces, 3); };
+  double* from = buffer->face_rows().data();
+  double* to = next.data();
+  {
+    auto x = rows(from);
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (int f = 0; f < t.num_faces; ++f) x.row(f) = residual(f).transpose();
-  next.resize(t.num_faces, 3);
+    for (int f = 0; f < t.num_faces; ++f) x.row(f) = residual(f).transpose();
+  }
   for (int it = 0; it < sweeps; ++it) {
     // Linear Jacobi sweep of (w + sum eps) x_f = w d_f + sum_g eps x_g: the smoothing of
     // the normal field without the unit-length constraint (a residual is not a direction).
+    const auto x = rows(from);
+    auto y = rows(to);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
       Vec3 acc = w[f] * residual(f);
@@ -46,15 +80,16 @@ void NormalField::restore_smoothing_bias(double gate, double scale, int sweeps, 
         weight += eps_g;
       }
       if (weight > 0) {
-        next.row(f) = (acc / weight).transpose();
+        y.row(f) = (acc / weight).transpose();
       } else {
-        next.row(f) = x.row(f);
+        y.row(f) = x.row(f);
       }
     }
-    x.swap(next);
+    std::swap(from, to);
   }
+  const auto x = rows(from);
   // Each face's |x_f| where it is read (the same expression, the same bits), not stored.
-  const auto size = [this](int f) { return x.row(f).norm(); };
+  const auto size = [&x](int f) { return x.row(f).norm(); };
   const double floor = gate * median_of_nonnegative(t.num_faces, size, [](int) { return true; }, threads, work);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f) {

@@ -5,7 +5,10 @@
 // labels on line-averaged angles, isolated faces) in normal_labels.cpp.
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
@@ -16,15 +19,33 @@ namespace mrfmesh::normal_field {
 // Median dihedral angle of the interior edges, phi the angles of the normal field
 // (NormalField::compute_angles; they were computed twice before, once here): most edges
 // lie in smooth parts, so this measures the noise left in the normals.
-double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work);
+double median_angle(const Topology& t, std::span<const double> phi, int threads, std::vector<double>& work);
 
 // The edges continuing each edge along a line: at each end vertex a, the other edge of a
 // most nearly opposite to e, if the two make at least `straightness` there (else -1).
 // Boundary edges are never continuations (their angle is 0 by convention, not measured).
-// Into `cont`, kept across rounds (fresh 100 MB a round were page faults, 3% of the
-// 1M-vertex run).
+// Into `cont` (one entry per edge).
 void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
-                        std::vector<std::array<int, 2>>& cont);
+                        std::span<std::array<int, 2>> cont);
+
+/// One buffer for the arrays that the steps of a round use one after another and that none
+/// of them keeps: the field's angles and line continuations (label step), the residual
+/// field (bias correction), the vertex iterate and the round's start (vertex step). They
+/// share it: 96 bytes per vertex less at the peak (docs/limits.md). Allocated once and kept
+/// across rounds: fresh buffers every round were page faults (3% of the 1M-vertex run).
+/// Each view is valid for the buffer's life; a step overwrites what the step before left.
+class RoundBuffer {
+ public:
+  explicit RoundBuffer(const Topology& t);
+  std::span<double> angles() const;                      ///< label step: one per edge
+  std::span<std::array<int, 2>> continuations() const;   ///< label step: one per edge, after the angles
+  Eigen::Map<Positions> face_rows() const;               ///< bias correction: 3 per face
+  Eigen::Map<Positions> vertex_rows(int which) const;    ///< vertex step: 3 per vertex, which = 0 or 1
+
+ private:
+  const Topology& t_;
+  std::unique_ptr<std::byte[]> bytes_;
+};
 
 /// The field n of unit face normals with its data normals m, weights w and edge labels eps.
 struct NormalField {
@@ -34,14 +55,13 @@ struct NormalField {
   Positions n{}, next{};
   std::vector<double> eps{};
   int threads = 1;
-  std::vector<std::array<int, 2>> continuation{};  // line_continuations of this round, or empty
-  std::vector<double> phi{};                       // dihedral angles of the field n
+  const RoundBuffer* buffer = nullptr;             // holds phi, continuation and the bias correction's residual field
+  std::span<std::array<int, 2>> continuation{};    // line_continuations of this round, or empty
+  std::span<double> phi{};                         // dihedral angles of the field n
   std::vector<std::uint8_t> unfolded{};            // faces whose data normal this round's unfold turned over
   bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
 
-  // Scratch reused across rounds (fresh 50 MB buffers each round cost page faults).
-  Positions x{};  // the bias correction's residual field
-  std::vector<std::uint8_t> candidate{};
+  std::vector<std::uint8_t> candidate{};  // scratch of join_isolated_faces, kept across rounds
 
   // The face across edge k of f (-1 on the border) and that edge's label, read through the
   // topology. Per-face copies of both (36 bytes per face) made the sweeps 10% faster but

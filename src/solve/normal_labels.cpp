@@ -12,14 +12,13 @@
 
 namespace mrfmesh::normal_field {
 
-double median_angle(const Topology& t, const std::vector<double>& phi, int threads, std::vector<double>& work) {
+double median_angle(const Topology& t, std::span<const double> phi, int threads, std::vector<double>& work) {
   return median_of_nonnegative(t.num_edges, [&phi](int e) { return phi[e]; }, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
 }
 
 void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
-                        std::vector<std::array<int, 2>>& cont) {
+                        std::span<std::array<int, 2>> cont) {
   const double max_cos = std::cos(straightness);
-  cont.resize(t.num_edges);
   // Per vertex a, the unit vectors of its edges pointing away from a, then for each edge at
   // a the continuation at that end: every (edge, end) entry is written by one vertex, so the
   // loop is parallel and the same for any thread count. An edge's vector is computed at both

@@ -58,15 +58,19 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
   for (int v : o.pinned) movable[v] = 0;
 
   NormalMrfResult r;
-  Positions V = mesh.V, next;
+  Positions V = mesh.V;
+  const normal_field::RoundBuffer buffer(t);
   NormalField field{.t = t,
                     .w = std::vector<double>(t.num_faces),
                     .next = Positions(t.num_faces, 3),
                     .eps = std::vector<double>(t.num_edges, 1.0),
-                    .threads = threads};
+                    .threads = threads,
+                    .buffer = &buffer,
+                    .continuation = o.line_support ? buffer.continuations() : std::span<std::array<int, 2>>(),
+                    .phi = buffer.angles()};
+  Eigen::Map<Positions> iterate = buffer.vertex_rows(0), round_start = buffer.vertex_rows(1);
   std::vector<double> work;
   std::vector<std::uint8_t> folded, face_folded;
-  Positions round_start;
   for (int round = 1; round <= o.rounds; ++round) {
     // The data normals as face_normals(V, F) computes them, and the areas; parallel per face,
     // the mean summed serially in face order as before.
@@ -102,11 +106,11 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
     if (o.bias_correction && t.num_faces > 0) field.restore_smoothing_bias(o.bias_gate, o.bias_gain, o.label_updates * o.normal_iterations, work);
     round_start = V;
     for (int i = 0; i < o.vertex_iterations; ++i) {
-      // Scratch shared with the steps that are done by now: `next` holds V's rows for the
-      // untangling, then the fit's iterate; the field's `next` (free until the next round's
-      // sweeps) holds the face centroids. 72 bytes per vertex less at the peak.
-      untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, next);
-      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, next, field.next);
+      // Scratch shared with the steps that are done by now: the round buffer holds V's rows
+      // for the untangling, then the fit's iterate; the field's `next` (free until the next
+      // round's sweeps) holds the face centroids.
+      untangle_folds(t, mesh.F, field.n, movable, threads, V, folded, face_folded, iterate);
+      fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, iterate, field.next);
       if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
     NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l,

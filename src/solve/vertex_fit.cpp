@@ -8,8 +8,7 @@
 namespace mrfmesh::vertex_fit {
 
 void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
-                  const Positions& V0, double alpha, int threads, Positions& V, Positions& next, Positions& centroid) {
-  next.resize(V.rows(), 3);
+                  const Positions& V0, double alpha, int threads, Positions& V, Eigen::Map<Positions> next, Positions& centroid) {
   centroid.resize(F.rows(), 3);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f)
@@ -31,12 +30,12 @@ void fit_vertices(const Topology& t, const Triangles& F, const Positions& N, con
     // With the likelihood of thesis 6.5: a gradient step on alpha |v0 - v|^2 as well.
     next.row(v) = (p + d / static_cast<double>(faces.size()) + alpha * (Vec3(V0.row(v)) - p)).transpose();
   }
-  V.swap(next);
+  V = next;
 }
 
 int untangle_folds(const Topology& t, const Triangles& F, const Positions& N, const std::vector<std::uint8_t>& movable,
                    int threads, Positions& V, std::vector<std::uint8_t>& folded, std::vector<std::uint8_t>& face_folded,
-                   Positions& before) {
+                   Eigen::Map<Positions> before) {
   face_folded.resize(t.num_faces);
   int faces = 0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : faces)
