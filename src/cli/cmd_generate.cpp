@@ -21,7 +21,7 @@ void add_generate(CLI::App& root, Globals& g) {
       ->check(CLI::IsMember({"cube", "ridge", "edgy", "zigzag", "sphere"}));
   cmd->add_option("-o,--output", o->output, "Output mesh (.obj .off .ply .stl)")->required();
   cmd->add_option("--n", o->n, "Cube: cells per side (10 gives the thesis's 602-vertex cube)")
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(1, 2000));  // 2000: 24M vertices, for the scale benchmarks (docs/limits.md)
   cmd->add_option("--angle", o->angle, "Ridge model: dihedral angle of the ridge in degrees (0 = flat)")
       ->check(finite_at_least(0))
       ->check(CLI::Range(0.0, 179.0));

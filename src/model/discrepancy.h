@@ -17,7 +17,7 @@ namespace mrfmesh::model {
 /// X may be a view of the first three columns of a wider row-major array (the low-pass keeps
 /// positions and probe side by side).
 using PositionsView = Eigen::Ref<const Positions, 0, Eigen::OuterStride<>>;
-double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, const Positions& X0, int threads,
+double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
                            Positions& face_scratch);
 
 }  // namespace mrfmesh::model

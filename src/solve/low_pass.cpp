@@ -37,7 +37,7 @@ double rademacher(std::uint64_t i) {
 
 // The neighbour weights of one weighting, aligned with neighbours.indices, normalised to sum
 // 1 over each vertex's neighbours (once here rather than on every step).
-std::vector<double> umbrella_weights(const Csr& neighbours, const Positions& X0, UmbrellaWeights kind) {
+std::vector<double> umbrella_weights(const Csr& neighbours, model::PositionsView X0, UmbrellaWeights kind) {
   std::vector<double> w(neighbours.indices.size(), 1.0);
   for (int v = 0; v < neighbours.rows(); ++v) {
     const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
@@ -103,7 +103,7 @@ struct ChainInput {
   const Csr& neighbours;
   const std::vector<std::uint8_t>& movable;
   const Pair& start;  // positions (l = 1) and probes
-  const Positions& X0;
+  model::PositionsView X0;  // the positions (l = 1): start's first three columns
   const Topology& t;
   const Triangles& F;
   double s2;          // sigma^2
@@ -175,24 +175,29 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   const double l = solve::unit_length(t, mesh.V);
 
   LowPassResult r;
-  r.V = mesh.V;  // bit for bit the input when no iterate is taken
   r.sigma = o.sigma;
+  // r.V is the input bit for bit when no iterate is taken: set on the way out, not held
+  // meanwhile (24 bytes per vertex of the peak).
   const double s2 = r.sigma * r.sigma;
 
   std::vector<std::uint8_t> movable(mesh.num_vertices(), 1);
   for (int v : o.pinned) movable[v] = 0;
   int free_vertices = 0;
   for (std::uint8_t m : movable) free_vertices += m;
-  if (free_vertices == 0) return r;
+  if (free_vertices == 0) {
+    r.V = mesh.V;
+    return r;
+  }
 
-  const Positions X0 = mesh.V / l;  // on the mesh scaled to l = 1: the risk is scale-free
   // The trace. The filter acts on each coordinate alike, S_k = s_k(W) (x) I_3, so for unit
   // normals tr(N^T S_k N) = sum_v n_v^T s_k(W)_vv n_v = tr s_k(W): the normals drop out, and
   // the three columns carry three independent Rademacher probes of the scalar filter (their
   // mean has a third of the variance of one probe, at no extra cost).
-  Pair start(X0.rows(), 6);
-  for (Eigen::Index v = 0; v < X0.rows(); ++v) {
-    start.block<1, 3>(v, 0) = X0.row(v);
+  // The positions on the mesh scaled to l = 1 (the risk is scale-free) are stored once, as
+  // start's first three columns, next to the probes.
+  Pair start(mesh.V.rows(), 6);
+  for (Eigen::Index v = 0; v < mesh.V.rows(); ++v) {
+    start.block<1, 3>(v, 0) = mesh.V.row(v) / l;
     for (int k = 0; k < 3; ++k)
       start(v, 3 + k) = movable[v] ? rademacher(3 * static_cast<std::uint64_t>(v) + static_cast<std::uint64_t>(k)) : 0.0;
   }
@@ -202,20 +207,25 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
     for (int v = 0; v < t.num_vertices; ++v)
       for (int e : t.vertex_edges.row(v)) emit(v, t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
   });
-  std::vector<std::vector<double>> weights;
-  for (UmbrellaWeights kind : o.weightings) weights.push_back(umbrella_weights(neighbours, X0, kind));
+  const model::PositionsView X0 = start.leftCols<3>();
   // The bank: one chain per weighting and pass band, each run to its own stop, one after the
   // other: one chain's iterate stays in cache, and only the best result so far is kept (not
   // every chain's), for the same choice as stepping them together.
   const ChainInput in{neighbours, movable, start, X0, t, mesh.F, s2, free_vertices, o, threads};
   std::optional<LowPassResult> kept;  // the chain of lowest risk (the first on a tie)
-  for (size_t i = 0; i < o.weightings.size(); ++i)
+  for (size_t i = 0; i < o.weightings.size(); ++i) {
+    // One weighting's weights at a time (6 doubles per vertex each).
+    const std::vector<double> weights = umbrella_weights(neighbours, X0, o.weightings[i]);
     for (double band : o.pass_bands) {
-      LowPassResult best = run_chain(in, weights[i], band);
+      LowPassResult best = run_chain(in, weights, band);
       best.weights = o.weightings[i];
       if (best.iterations > 0 && (!kept || best.risk < kept->risk)) kept = std::move(best);
     }
-  if (!kept) return r;  // no chain took an iterate
+  }
+  if (!kept) {  // no chain took an iterate
+    r.V = mesh.V;
+    return r;
+  }
   const double sigma = r.sigma;
   r = std::move(*kept);
   r.sigma = sigma;
