@@ -44,7 +44,7 @@ def main():
     if a.big:
         cube = os.path.join(work, "cube.ply")
         subprocess.run([a.mrfmesh, "generate", "cube", "--n", "408", "-o", cube, "-q"], check=True)
-        subprocess.run([a.mrfmesh, "noise", cube, "-o", cube, "--sigma", "0.2", "--seed", "1", "-q"], check=True)
+        subprocess.run([a.mrfmesh, "noise", cube, "-o", cube, "--in-place", "--sigma", "0.2", "--seed", "1", "-q"], check=True)
         cases.append(("cube 1M 0.2", cube, max(1, min(a.runs, 3))))
     exes = [("default", a.mrfmesh)] + ([("baseline", a.baseline)] if a.baseline else [])
     print("| case | binary | wall s (median) | smooth s (median) | peak RSS MB | wall ratio to baseline |")
