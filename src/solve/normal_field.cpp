@@ -8,6 +8,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/normal_energy.h"
 #include "solve/median.h"
+#include "util/ordered_sum.h"
 
 namespace mrfmesh::normal_field {
 
@@ -144,31 +145,19 @@ int NormalField::unfold_data_normals() {
 }
 
 double NormalField::energy(std::vector<double>& terms) const {
-  // In chunks: the terms of one chunk in parallel, then their sum serially, chunk after
-  // chunk: the order the sum always had, with a buffer of kChunk terms instead of F + E
-  // (40 bytes per vertex of the peak).
-  constexpr int kChunk = 1 << 16;
-  const long long count = static_cast<long long>(t.num_faces) + t.num_edges;
-  terms.resize(static_cast<size_t>(std::min<long long>(count, kChunk)));
-  double u = 0;  // boundary terms are +0.0: adding them leaves u's bits unchanged
-  for (long long begin = 0; begin < count; begin += kChunk) {
-    const int size = static_cast<int>(std::min<long long>(kChunk, count - begin));
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (int i = 0; i < size; ++i) {
-      const long long item = begin + i;
-      if (item < t.num_faces) {
-        const int f = static_cast<int>(item);
-        terms[i] = model::normal_data_term(w[f], n.row(f), m.row(f));
-      } else {
-        const int e = static_cast<int>(item - t.num_faces);
-        terms[i] = t.edge_faces[e][1] >= 0
-                       ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
-                       : 0.0;
-      }
+  // Faces, then edges, summed in that order (util::ordered_sum). Boundary terms are +0.0:
+  // adding them leaves the sum's bits unchanged.
+  const auto term = [this](long long item) {
+    if (item < t.num_faces) {
+      const int f = static_cast<int>(item);
+      return model::normal_data_term(w[f], n.row(f), m.row(f));
     }
-    for (int i = 0; i < size; ++i) u += terms[i];
-  }
-  return u;
+    const int e = static_cast<int>(item - t.num_faces);
+    return t.edge_faces[e][1] >= 0
+               ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
+               : 0.0;
+  };
+  return util::ordered_sum(static_cast<long long>(t.num_faces) + t.num_edges, term, threads, terms);
 }
 
 }  // namespace mrfmesh::normal_field
