@@ -1,6 +1,8 @@
 // Geometric quantities of a mesh (thesis 6.3.1 and 6.7.1).
 #include "mrfmesh/geometry.h"
 
+#include "util/exact_sum.h"
+
 #include <cmath>
 
 #include "mesh/fast_angle.h"
@@ -56,8 +58,14 @@ std::vector<double> edge_lengths(const Topology& topo, const Positions& V) {
 
 double mean_edge_length(const Topology& topo, const Positions& V) {
   if (topo.num_edges == 0) return 0.0;
-  double sum = 0;
-  for (double l : edge_lengths(topo, V)) sum += l;
+  // Exact (util::exact_sum): the same bits when a mesh is split into blocks (issue 16).
+  const double sum = util::exact_sum(
+      topo.num_edges,
+      [&](long long e) {
+        const auto [a, b] = topo.edge_vertices[e];
+        return (V.row(a) - V.row(b)).norm();
+      },
+      1);
   return sum / topo.num_edges;
 }
 

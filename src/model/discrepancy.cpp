@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "mrfmesh/geometry.h"
-#include "util/ordered_sum.h"
+#include "util/exact_sum.h"
 
 namespace mrfmesh::model {
 
@@ -19,10 +19,9 @@ double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView 
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f)
     face.row(f) = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))).transpose();
-  // Added in vertex order (util::ordered_sum): the same bits for any thread count, without
-  // an array of one term per vertex.
-  std::vector<double> buffer;
-  const double sum = util::ordered_sum(
+  // Summed exactly (util::exact_sum): the same bits for any thread count and any split of
+  // the mesh into blocks, without an array of one term per vertex.
+  const double sum = util::exact_sum(
       t.num_vertices,
       [&](long long i) {
         const int v = static_cast<int>(i);
@@ -33,7 +32,7 @@ double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView 
         const double along = len > 0 ? d.dot(n / len) : 0;
         return len > 0 ? along * along : d.squaredNorm();
       },
-      threads, buffer);
+      threads);
   return std::sqrt(sum / t.num_vertices);
 }
 

@@ -8,7 +8,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/normal_energy.h"
 #include "solve/median.h"
-#include "util/ordered_sum.h"
+#include "util/exact_sum.h"
 
 namespace mrfmesh::normal_field {
 
@@ -144,9 +144,8 @@ int NormalField::unfold_data_normals() {
   return count;
 }
 
-double NormalField::energy(std::vector<double>& terms) const {
-  // Faces, then edges, summed in that order (util::ordered_sum). Boundary terms are +0.0:
-  // adding them leaves the sum's bits unchanged.
+double NormalField::energy() const {
+  // Faces, then edges, summed exactly (util::exact_sum); boundary edges add +0.0.
   const auto term = [this](long long item) {
     if (item < t.num_faces) {
       const int f = static_cast<int>(item);
@@ -157,7 +156,7 @@ double NormalField::energy(std::vector<double>& terms) const {
                ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
                : 0.0;
   };
-  return util::ordered_sum(static_cast<long long>(t.num_faces) + t.num_edges, term, threads, terms);
+  return util::exact_sum(static_cast<long long>(t.num_faces) + t.num_edges, term, threads);
 }
 
 }  // namespace mrfmesh::normal_field

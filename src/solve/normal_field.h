@@ -118,9 +118,9 @@ struct NormalField {
   // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
   int unfold_data_normals();
 
-  // The terms are computed in parallel into `terms`, the sum is taken serially in the order
-  // it always had (faces, then interior edges), so that it does not depend on the threads.
-  double energy(std::vector<double>& terms) const;
+  // U_N of the field: data terms of the faces plus smoothness terms of the interior edges,
+  // summed exactly (util::exact_sum), so that it does not depend on threads or blocks.
+  double energy() const;
 };
 
 }  // namespace mrfmesh::normal_field

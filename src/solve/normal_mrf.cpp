@@ -13,6 +13,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
 #include "model/edge_potentials.h"
+#include "util/exact_sum.h"
 #include "util/threads.h"
 #include "solve/normal_field.h"
 #include "solve/vertex_fit.h"
@@ -49,6 +50,12 @@ using vertex_fit::untangle_folds;
 
 namespace {
 
+// Mean distance between the rows of A and B, summed exactly (util::exact_sum).
+double mean_move(const Positions& A, const Eigen::Map<Positions>& B, int threads) {
+  if (A.rows() == 0) return 0;
+  return util::exact_sum(A.rows(), [&](long long v) { return (A.row(v) - B.row(v)).norm(); }, threads) / A.rows();
+}
+
 // The rounds on a mesh in cache-friendly order (solve/ordered.h), options validated, pins in
 // this mesh's numbering.
 NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const NormalMrfOptions& o) {
@@ -73,7 +80,7 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
   std::vector<std::uint8_t> folded, face_folded;
   for (int round = 1; round <= o.rounds; ++round) {
     // The data normals as face_normals(V, F) computes them, and the areas; parallel per face,
-    // the mean summed serially in face order as before.
+    // the mean summed exactly (util::exact_sum: the same bits for any split into blocks).
     field.m.resize(t.num_faces, 3);
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (int f = 0; f < t.num_faces; ++f) {
@@ -82,9 +89,8 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
       field.w[f] = triangle_area_normal(a, b, c).norm();
     }
     if (o.line_support) normal_field::line_continuations(t, V, o.line_straightness, threads, field.continuation);
-    double mean_area = 0;
-    for (int f = 0; f < t.num_faces; ++f) mean_area += field.w[f];
-    mean_area /= std::max(1, t.num_faces);
+    const double mean_area =
+        util::exact_sum(t.num_faces, [&](long long f) { return field.w[f]; }, threads) / std::max(1, t.num_faces);
     for (double& w : field.w) w = mean_area > 0 ? o.lambda * w / mean_area : o.lambda;
     field.unfold_data_normals();
     // Only in the first round, on the raw noisy normals: undoing in later rounds as well
@@ -113,7 +119,7 @@ NormalMrfResult normal_mrf_in_order(const Mesh& mesh, const Topology& t, const N
       fit_vertices(t, mesh.F, field.n, movable, mesh.V, o.alpha, threads, V, iterate, field.next);
       if (std::isfinite(o.max_vertex_move)) clamp_moves(mesh.V, o.max_vertex_move * l, threads, V);
     }
-    NormalMrfRound rec{round, phi0, field.energy(work), 0, (V - round_start).rowwise().norm().mean() / l,
+    NormalMrfRound rec{round, phi0, field.energy(), 0, mean_move(V, round_start, threads) / l,
                        model::normal_residual_rms(t, mesh.F, V, mesh.V, threads, field.next) / l};
     for (double e : field.eps) rec.ridge_edges += model::is_detected(e);
     r.trace.push_back(rec);
