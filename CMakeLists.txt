@@ -49,6 +49,7 @@ add_library(mrfmesh_lib
   src/solve/smooth.cpp
   src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
+  src/solve/normal_rounds.cpp
   src/solve/normal_field.cpp
   src/solve/normal_labels.cpp
   src/solve/vertex_fit.cpp

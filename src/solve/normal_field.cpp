@@ -7,7 +7,6 @@
 
 #include "mrfmesh/geometry.h"
 #include "model/normal_energy.h"
-#include "solve/median.h"
 #include "util/exact_sum.h"
 
 namespace mrfmesh::normal_field {
@@ -51,7 +50,7 @@ void NormalField::compute_angles() {
   }
 }
 
-void NormalField::restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work) {
+void NormalField::smooth_residual(int sweeps) {
   // The residual d = m - n is formed where it is read (n does not change until the end):
   // the same bits as a stored copy, 48 bytes per vertex less at the peak. The sweeps go back
   // and forth between the round buffer's face rows and `next`, as sweep() does with n.
@@ -88,13 +87,19 @@ void NormalField::restore_smoothing_bias(double gate, double scale, int sweeps, 
     }
     std::swap(from, to);
   }
-  const auto x = rows(from);
-  // Each face's |x_f| where it is read (the same expression, the same bits), not stored.
-  const auto size = [&x](int f) { return x.row(f).norm(); };
-  const double floor = gate * median_of_nonnegative(t.num_faces, size, [](int) { return true; }, threads, work);
+  smoothed_residual = from;
+}
+
+// Each face's |x_f| where it is read (the same expression, the same bits), not stored.
+double NormalField::residual_size(int f) const {
+  return Eigen::Map<const Positions>(smoothed_residual, t.num_faces, 3).row(f).norm();
+}
+
+void NormalField::correct_bias(double floor, double scale) {
+  const Eigen::Map<const Positions> x(smoothed_residual, t.num_faces, 3);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f) {
-    const double size_f = size(f);
+    const double size_f = residual_size(f);
     if (!(size_f > floor)) continue;
     double gain = scale * (1 - (floor / size_f) * (floor / size_f));
     double smallest = 1;
@@ -144,19 +149,19 @@ int NormalField::unfold_data_normals() {
   return count;
 }
 
-double NormalField::energy() const {
-  // Faces, then edges, summed exactly (util::exact_sum); boundary edges add +0.0.
-  const auto term = [this](long long item) {
+util::ExactSum NormalField::energy(const Ownership& owned) const {
+  // Faces, then edges; boundary edges and elements of other parts add +0.0.
+  const auto term = [&](long long item) {
     if (item < t.num_faces) {
       const int f = static_cast<int>(item);
-      return model::normal_data_term(w[f], n.row(f), m.row(f));
+      return owned.face(f) ? model::normal_data_term(w[f], n.row(f), m.row(f)) : 0.0;
     }
     const int e = static_cast<int>(item - t.num_faces);
-    return t.edge_faces[e][1] >= 0
+    return t.edge_faces[e][1] >= 0 && owned.edge(e)
                ? model::normal_smoothness_term(eps[e], n.row(t.edge_faces[e][0]), n.row(t.edge_faces[e][1]))
                : 0.0;
   };
-  return util::exact_sum(static_cast<long long>(t.num_faces) + t.num_edges, term, threads);
+  return util::exact_sum_of(static_cast<long long>(t.num_faces) + t.num_edges, term, threads);
 }
 
 }  // namespace mrfmesh::normal_field

@@ -11,15 +11,12 @@
 #include <span>
 #include <vector>
 
+#include "mesh/ownership.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
+#include "util/exact_sum.h"
 
 namespace mrfmesh::normal_field {
-
-// Median dihedral angle of the interior edges, phi the angles of the normal field
-// (NormalField::compute_angles; they were computed twice before, once here): most edges
-// lie in smooth parts, so this measures the noise left in the normals.
-double median_angle(const Topology& t, std::span<const double> phi, int threads, std::vector<double>& work);
 
 // The edges continuing each edge along a line: at each end vertex a, the other edge of a
 // most nearly opposite to e, if the two make at least `straightness` there (else -1).
@@ -107,7 +104,11 @@ struct NormalField {
   // d = m - n that survives the same smoothing again is the signal the smoothing removed
   // (noise averages out, curvature does not); it is added back where it stands out from
   // the median face, which lies in a flat or evenly curved part where smoothing is unbiased.
-  void restore_smoothing_bias(double gate, double scale, int sweeps, std::vector<double>& work);
+  // In two steps around the median of |x_f| (a global statistic, solve/normal_rounds.h):
+  // smooth_residual leaves the smoothed residual x, correct_bias adds it back above `floor`.
+  void smooth_residual(int sweeps);
+  double residual_size(int f) const;  // |x_f| after smooth_residual
+  void correct_bias(double floor, double scale);
 
   // One Jacobi sweep: n_f <- normalise(w_f m_f + sum_g eps_fg n_g), the minimiser of U_N
   // in n_f with the neighbours fixed (up to the unit-length constraint).
@@ -118,9 +119,11 @@ struct NormalField {
   // across all three edges): its data normal is turned back, and the vertex fit unfolds it.
   int unfold_data_normals();
 
-  // U_N of the field: data terms of the faces plus smoothness terms of the interior edges,
-  // summed exactly (util::exact_sum), so that it does not depend on threads or blocks.
-  double energy() const;
+  // U_N of the field over the faces and interior edges `owned` reports: data terms plus
+  // smoothness terms, summed exactly, so that it does not depend on threads or blocks.
+  util::ExactSum energy(const Ownership& owned) const;
+
+  const double* smoothed_residual = nullptr;  // x of smooth_residual: the round buffer's face rows or `next`
 };
 
 }  // namespace mrfmesh::normal_field

@@ -8,13 +8,8 @@
 
 #include "mrfmesh/geometry.h"
 #include "model/edge_potentials.h"
-#include "solve/median.h"
 
 namespace mrfmesh::normal_field {
-
-double median_angle(const Topology& t, std::span<const double> phi, int threads, std::vector<double>& work) {
-  return median_of_nonnegative(t.num_edges, [&phi](int e) { return phi[e]; }, [&t](int e) { return !t.is_boundary_edge(e); }, threads, work);
-}
 
 void line_continuations(const Topology& t, const Positions& V, double straightness, int threads,
                         std::span<std::array<int, 2>> cont) {

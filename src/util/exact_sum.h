@@ -131,10 +131,10 @@ class ExactSum {
   bool nan_ = false, pos_inf_ = false, neg_inf_ = false;
 };
 
-/// sum over i in [0, count) of term(i), exact and then rounded once (ExactSum): the same bits
-/// for any thread count and any split of the range. term is called once per i, in parallel.
+/// sum over i in [0, count) of term(i), exact (ExactSum): the same for any thread count and
+/// any split of the range. term is called once per i, in parallel.
 template <class Term>
-double exact_sum(long long count, Term term, int threads) {
+ExactSum exact_sum_of(long long count, Term term, int threads) {
   ExactSum total;
 #pragma omp parallel num_threads(threads)
   {
@@ -144,7 +144,13 @@ double exact_sum(long long count, Term term, int threads) {
 #pragma omp critical
     total.add(local);
   }
-  return total.value();
+  return total;
+}
+
+/// The same sum rounded to the nearest double.
+template <class Term>
+double exact_sum(long long count, Term term, int threads) {
+  return exact_sum_of(count, term, threads).value();
 }
 
 }  // namespace mrfmesh::util
