@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "mesh/local_fit.h"
+#include "mesh/noise_samples.h"
 #include "mrfmesh/geometry.h"
 #include "util/threads.h"
 
@@ -41,15 +42,38 @@ double chi_ratio_quantile(int nu) {
 
 }  // namespace
 
+int noise_sample_stride(int num_vertices) { return std::max(1, (num_vertices + kMaxFits - 1) / kMaxFits); }
+
+NoiseEstimate noise_from_samples(const std::vector<double>& rms, const std::vector<int>& dofs, int num_vertices) {
+  NoiseEstimate out;
+  std::vector<double> s;
+  std::vector<int> nu;
+  for (size_t i = 0; i < rms.size(); ++i)
+    if (rms[i] >= 0) {
+      s.push_back(rms[i]);
+      nu.push_back(dofs[i]);
+    }
+  out.fits = static_cast<int>(s.size());
+  out.too_small = true;
+  if (out.fits == 0) return out;
+  std::nth_element(nu.begin(), nu.begin() + nu.size() / 2, nu.end());
+  out.dof = nu[nu.size() / 2];
+  if (num_vertices < kMinDisjointPatches * (out.dof + local_fit::kParams)) return out;
+  out.too_small = false;
+  const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
+  std::nth_element(s.begin(), s.begin() + q, s.end());
+  out.sigma = s[q] / chi_ratio_quantile(out.dof);
+  return out;
+}
+
 NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
   const util::AdaptiveThreads adaptive(threads);
   const Positions& V = mesh.V;
   threads = util::resolve_threads(threads);
-  NoiseEstimate out;
   const double l = mean_edge_length(t, V);
-  if (!(l > 0) || !std::isfinite(l)) return out;
-  const int stride = (t.num_vertices + kMaxFits - 1) / kMaxFits;
-  const int samples = (t.num_vertices + stride - 1) / std::max(1, stride);
+  if (!(l > 0) || !std::isfinite(l)) return NoiseEstimate{};
+  const int stride = noise_sample_stride(t.num_vertices);
+  const int samples = (t.num_vertices + stride - 1) / stride;
   std::vector<double> rms(samples, -1);
   std::vector<int> dofs(samples, 0);
 #pragma omp parallel num_threads(threads)
@@ -62,24 +86,7 @@ NoiseEstimate estimate_noise(const Mesh& mesh, const Topology& t, int threads) {
       dofs[i] = fit.dof;
     }
   }
-  std::vector<double> s;
-  std::vector<int> nu;
-  for (int i = 0; i < samples; ++i)
-    if (rms[i] >= 0) {
-      s.push_back(rms[i]);
-      nu.push_back(dofs[i]);
-    }
-  out.fits = static_cast<int>(s.size());
-  out.too_small = true;
-  if (out.fits == 0) return out;
-  std::nth_element(nu.begin(), nu.begin() + nu.size() / 2, nu.end());
-  out.dof = nu[nu.size() / 2];
-  if (t.num_vertices < kMinDisjointPatches * (out.dof + local_fit::kParams)) return out;
-  out.too_small = false;
-  const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
-  std::nth_element(s.begin(), s.begin() + q, s.end());
-  out.sigma = s[q] / chi_ratio_quantile(out.dof);
-  return out;
+  return noise_from_samples(rms, dofs, t.num_vertices);
 }
 
 }  // namespace mrfmesh

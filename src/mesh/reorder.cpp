@@ -9,27 +9,9 @@
 namespace mrfmesh::reorder {
 
 std::vector<int> breadth_first_order(const Topology& t) {
-  const int n = t.num_vertices;
-  std::vector<int> order;
-  order.reserve(n);
-  std::vector<std::uint8_t> seen(n, 0);
-  for (int root = 0; root < n; ++root) {
-    if (seen[root]) continue;
-    seen[root] = 1;
-    const size_t first = order.size();
-    order.push_back(root);
-    for (size_t head = first; head < order.size(); ++head) {
-      const int v = order[head];
-      for (int e : t.vertex_edges.row(v)) {
-        const int u = t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0];
-        if (!seen[u]) {
-          seen[u] = 1;
-          order.push_back(u);
-        }
-      }
-    }
-  }
-  return order;
+  return breadth_first_order(t.num_vertices, [&t](int v, auto&& visit) {
+    for (int e : t.vertex_edges.row(v)) visit(t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
+  });
 }
 
 std::vector<int> inverse(const std::vector<int>& order) {
@@ -53,21 +35,18 @@ Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector
 }
 
 double median_edge_span(const Topology& t, const std::vector<int>& rank) {
-  if (t.num_edges == 0) return 0;
-  std::vector<int> span(t.num_edges);
-  for (int e = 0; e < t.num_edges; ++e) {
-    const int a = t.edge_vertices[e][0], b = t.edge_vertices[e][1];
-    span[e] = rank.empty() ? std::abs(a - b) : std::abs(rank[a] - rank[b]);
-  }
-  std::nth_element(span.begin(), span.begin() + span.size() / 2, span.end());
-  return span[span.size() / 2];
+  return median_edge_span(
+      [&t](auto&& visit) {
+        for (const auto& [a, b] : t.edge_vertices) visit(a, b);
+      },
+      rank);
 }
 
 Reordered::Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned)
     : caller_mesh_(&mesh), caller_topology_(&t), pinned_(pinned) {
   std::vector<int> order = breadth_first_order(t);
   std::vector<int> rank = inverse(order);
-  if (2 * median_edge_span(t, rank) >= median_edge_span(t)) return;  // already local enough
+  if (!worth_reordering(median_edge_span(t), median_edge_span(t, rank))) return;  // already local enough
   order_ = std::move(order);
   rank_ = std::move(rank);
   mesh_ = permuted(mesh, order_, rank_);

@@ -5,6 +5,9 @@
 // neighbours are a few rows away. Used inside solvers whose cost is such gathers; results
 // are returned in the caller's order.
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
@@ -17,6 +20,29 @@ namespace mrfmesh::reorder {
 /// vertices keep their place in the sequence. Deterministic.
 std::vector<int> breadth_first_order(const Topology& t);
 
+/// The same order from any adjacency of n vertices: neighbours(v, visit) calls visit(u) for
+/// every neighbour u of v in increasing u (the order of a topology's vertex_edges rows).
+template <class Neighbours>
+std::vector<int> breadth_first_order(int n, Neighbours&& neighbours) {
+  std::vector<int> order;
+  order.reserve(n);
+  std::vector<std::uint8_t> seen(n, 0);
+  for (int root = 0; root < n; ++root) {
+    if (seen[root]) continue;
+    seen[root] = 1;
+    const size_t first = order.size();
+    order.push_back(root);
+    for (size_t head = first; head < order.size(); ++head)
+      neighbours(order[head], [&](int u) {
+        if (!seen[u]) {
+          seen[u] = 1;
+          order.push_back(u);
+        }
+      });
+  }
+  return order;
+}
+
 /// rank[old] = new, the inverse of order.
 std::vector<int> inverse(const std::vector<int>& order);
 
@@ -28,6 +54,21 @@ Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector
 /// The median over the edges of |a - b|, the index distance of their two vertices in
 /// `rank` (rank[v] = v's position; empty: the identity).
 double median_edge_span(const Topology& t, const std::vector<int>& rank = {});
+
+/// The same from any list of edges: for_each_edge(visit) calls visit(a, b) once per edge.
+template <class ForEachEdge>
+double median_edge_span(ForEachEdge&& for_each_edge, const std::vector<int>& rank) {
+  std::vector<int> span;
+  for_each_edge([&](int a, int b) { span.push_back(rank.empty() ? std::abs(a - b) : std::abs(rank[a] - rank[b])); });
+  if (span.empty()) return 0;
+  std::nth_element(span.begin(), span.begin() + span.size() / 2, span.end());
+  return span[span.size() / 2];
+}
+
+/// Whether breadth-first order is worth a copy: it must at least halve the median edge span.
+inline bool worth_reordering(double span_in_file_order, double span_in_bfs_order) {
+  return 2 * span_in_bfs_order < span_in_file_order;
+}
 
 /// The caller's mesh in breadth_first_order, with everything a solver needs to run on it and
 /// hand its results back in the caller's numbering. The order is kept (nothing is copied) when

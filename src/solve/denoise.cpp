@@ -38,14 +38,61 @@ const char* model_name(DenoiseModel model) {
   return "?";
 }
 
-DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
-  const util::AdaptiveThreads adaptive(o.threads);
+namespace solve {
+
+int validate_denoise(const DenoiseOptions& o, int num_vertices) {
   if (!(std::isfinite(o.max_discrepancy) && o.max_discrepancy > 0))
     throw UsageError("the discrepancy bound must be a finite number > 0");
   if (o.threads < 0) throw UsageError("threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
-    if (v < 0 || v >= mesh.num_vertices()) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
-  const int threads = util::resolve_threads(o.threads);
+    if (v < 0 || v >= num_vertices) throw UsageError("pinned vertex " + std::to_string(v) + " does not exist");
+  return util::resolve_threads(o.threads);
+}
+
+NormalMrfOptions default_normal_field(const DenoiseOptions& o, const DenoiseResult& r, int threads, int num_vertices) {
+  NormalMrfOptions nf = o.normal_field;
+  nf.pinned = o.pinned;
+  nf.threads = threads;
+  nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
+  nf.stop_above_move = o.max_discrepancy * r.noise.sigma;  // rejected anyway once it crosses: the move grows with the rounds
+  validate_normal_mrf(nf, num_vertices);
+  return nf;
+}
+
+bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
+  const double move = r.normal_field.trace.back().normal_move;
+  r.normal_field_move = move / r.noise.sigma;
+  if (move > o.max_discrepancy * r.noise.sigma) return false;
+  // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
+  r.model = DenoiseModel::NormalField;
+  r.V = std::move(r.normal_field.V);
+  r.labels = std::move(r.normal_field.labels);
+  return true;
+}
+
+void finish_with_low_pass(const Mesh& mesh, const Topology& t, const reorder::Reordered& m, const DenoiseOptions& o,
+                          int threads, DenoiseResult& r) {
+  LowPassOptions lp = o.low_pass;
+  lp.sigma = r.noise.sigma;
+  // No move bound here: SURE with the measured sigma already stops where the filter starts
+  // removing shape, and an RMS bound of sigma stopped it after one step on impulsive noise
+  // (5% of the vertices thrown 1 l), where the RMS move of a good result is far above sigma.
+  lp.pinned = o.pinned;
+  lp.threads = threads;
+  validate_low_pass(lp, mesh.num_vertices());
+  r.normal_field.V = Positions();  // rejected: its memory is not needed any more
+  r.normal_field.labels = std::vector<double>();
+  r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
+  r.low_pass = low_pass_reordered(mesh, m, lp);
+  r.V = std::move(r.low_pass.V);
+  r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
+}
+
+}  // namespace solve
+
+DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  const int threads = solve::validate_denoise(o, mesh.num_vertices());
   solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
 
   DenoiseResult r;
@@ -55,41 +102,11 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
     r.labels.assign(t.num_edges, 1.0);
     return r;
   }
-  const double bound = o.max_discrepancy * r.noise.sigma;
-
   // Both models gather neighbours on every step: they run on the mesh in breadth-first order
   // (solve/ordered.h), and hand back in the caller's numbering.
   const reorder::Reordered m(mesh, t, o.pinned);
-  NormalMrfOptions nf = o.normal_field;
-  nf.pinned = o.pinned;
-  nf.threads = threads;
-  nf.max_vertex_move = std::min(nf.max_vertex_move, kNoiseBall * r.noise.sigma);
-  nf.stop_above_move = bound;  // rejected anyway once it crosses: the move grows with the rounds
-  solve::validate_normal_mrf(nf, mesh.num_vertices());
-  r.normal_field = solve::normal_mrf_reordered(m, nf);
-  const double move = r.normal_field.trace.back().normal_move;
-  r.normal_field_move = move / r.noise.sigma;
-  if (move <= bound) {
-    // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
-    r.model = DenoiseModel::NormalField;
-    r.V = std::move(r.normal_field.V);
-    r.labels = std::move(r.normal_field.labels);
-    return r;
-  }
-  LowPassOptions lp = o.low_pass;
-  lp.sigma = r.noise.sigma;
-  // No move bound here: SURE with the measured sigma already stops where the filter starts
-  // removing shape, and an RMS bound of sigma stopped it after one step on impulsive noise
-  // (5% of the vertices thrown 1 l), where the RMS move of a good result is far above sigma.
-  lp.pinned = o.pinned;
-  lp.threads = threads;
-  solve::validate_low_pass(lp, mesh.num_vertices());
-  r.normal_field.V = Positions();  // rejected: its memory is not needed any more
-  r.normal_field.labels = std::vector<double>();
-  r.labels.assign(t.num_edges, 1.0);  // the smooth model reports no ridge
-  r.low_pass = solve::low_pass_reordered(mesh, m, lp);
-  r.V = std::move(r.low_pass.V);
-  r.model = r.low_pass.iterations > 0 ? DenoiseModel::LowPass : DenoiseModel::Unchanged;
+  r.normal_field = solve::normal_mrf_reordered(m, solve::default_normal_field(o, r, threads, mesh.num_vertices()));
+  if (!solve::accept_normal_field(o, r)) solve::finish_with_low_pass(mesh, t, m, o, threads, r);
   return r;
 }
 

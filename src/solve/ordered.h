@@ -6,6 +6,7 @@
 // both. Results come back in the caller's numbering. Internal to src/.
 
 #include "mesh/reorder.h"
+#include "mrfmesh/denoise.h"
 #include "mrfmesh/low_pass.h"
 #include "mrfmesh/normal_mrf.h"
 
@@ -27,5 +28,18 @@ void validate_normal_mrf(const NormalMrfOptions& options, int num_vertices);
 /// options.pinned). V and labels in the caller's numbering (labels per edge of the caller's
 /// topology).
 NormalMrfResult normal_mrf_reordered(const reorder::Reordered& ordered, const NormalMrfOptions& options);
+
+/// The steps of denoise (denoise.h) that its out-of-core and MPI versions share (block/).
+/// Throws UsageError for options outside their domain; returns the resolved thread count.
+int validate_denoise(const DenoiseOptions& options, int num_vertices);
+/// The default's normal-field options for the measured noise r.noise, validated.
+NormalMrfOptions default_normal_field(const DenoiseOptions& options, const DenoiseResult& r, int threads, int num_vertices);
+/// Takes r.normal_field as the result (model, V, labels) when its move is within the
+/// discrepancy bound; records the move either way. False: rejected.
+bool accept_normal_field(const DenoiseOptions& options, DenoiseResult& r);
+/// The smooth model on the caller's mesh (ordered: its cache-friendly order): r's low-pass
+/// run, V, labels (all 1) and model.
+void finish_with_low_pass(const Mesh& mesh, const Topology& t, const reorder::Reordered& ordered,
+                          const DenoiseOptions& options, int threads, DenoiseResult& r);
 
 }  // namespace mrfmesh::solve

@@ -1,0 +1,122 @@
+// Blocks of a mesh with halos (blocks.h).
+#include "block/blocks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace mrfmesh::block {
+namespace {
+
+// The 21 low bits of x spread to every third bit (the Morton interleave of one axis).
+std::uint64_t spread_bits(std::uint64_t x) {
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffULL;
+  x = (x | x << 16) & 0x1f0000ff0000ffULL;
+  x = (x | x << 8) & 0x100f00f00f00f00fULL;
+  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+  x = (x | x << 2) & 0x1249249249249249ULL;
+  return x;
+}
+
+}  // namespace
+
+std::vector<int> morton_blocks(const Positions& V, int blocks) {
+  const int n = static_cast<int>(V.rows());
+  std::vector<int> owner(n, 0);
+  if (n == 0 || blocks <= 1) return owner;
+  const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
+  constexpr double kCells = (1 << 21) - 1;
+  std::vector<std::uint64_t> code(n);
+  for (int v = 0; v < n; ++v) {
+    std::uint64_t c = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double extent = hi[k] - lo[k];
+      const double q = extent > 0 ? std::floor((V(v, k) - lo[k]) / extent * kCells) : 0.0;
+      c |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, kCells))) << k;
+    }
+    code[v] = c;
+  }
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+  for (long long i = 0; i < n; ++i) owner[order[i]] = static_cast<int>(i * blocks / n);
+  return owner;
+}
+
+Csr vertex_faces(const Triangles& F, int num_vertices) {
+  return build_csr(num_vertices, [&](auto&& emit) {
+    for (int f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) emit(F(f, k), f);
+  });
+}
+
+Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int b, int halo,
+                    ExtractScratch& scratch) {
+  const int n = mesh.num_vertices();
+  std::vector<int>& local = scratch.local;
+  if (static_cast<int>(local.size()) != n) local.assign(n, -1);
+  Block out;
+  out.id = b;
+  // Rings around the block's own vertices: local[] = 0 marks a vertex as taken.
+  std::vector<int>& ids = out.vertex_ids;
+  for (int v = 0; v < n; ++v)
+    if (owner[v] == b) {
+      local[v] = 0;
+      ids.push_back(v);
+    }
+  size_t ring_begin = 0;
+  for (int ring = 0; ring < halo; ++ring) {
+    const size_t ring_end = ids.size();
+    for (size_t i = ring_begin; i < ring_end; ++i)
+      for (int f : vf.row(ids[i]))
+        for (int k = 0; k < 3; ++k)
+          if (const int u = mesh.F(f, k); local[u] < 0) {
+            local[u] = 0;
+            ids.push_back(u);
+          }
+    ring_begin = ring_end;
+  }
+  std::sort(ids.begin(), ids.end());
+  for (size_t i = 0; i < ids.size(); ++i) local[ids[i]] = static_cast<int>(i);
+  // The faces among them, each found from its lowest corner.
+  for (int v : ids)
+    for (int f : vf.row(v)) {
+      const int a = mesh.F(f, 0), c1 = mesh.F(f, 1), c2 = mesh.F(f, 2);
+      if (std::min({a, c1, c2}) == v && local[a] >= 0 && local[c1] >= 0 && local[c2] >= 0) out.face_ids.push_back(f);
+    }
+  std::sort(out.face_ids.begin(), out.face_ids.end());
+  out.mesh.V.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) out.mesh.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(ids[i]);
+  out.mesh.F.resize(static_cast<Eigen::Index>(out.face_ids.size()), 3);
+  for (size_t i = 0; i < out.face_ids.size(); ++i)
+    for (int k = 0; k < 3; ++k) out.mesh.F(static_cast<Eigen::Index>(i), k) = local[mesh.F(out.face_ids[i], k)];
+  out.owned_vertices.resize(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) out.owned_vertices[i] = owner[ids[i]] == b;
+  for (int v : ids) local[v] = -1;
+
+  out.t = build_topology(out.mesh.F, out.mesh.num_vertices());
+  // Local order is global order, so the lowest local corner is the lowest global one.
+  out.owned_faces.resize(out.face_ids.size());
+  for (size_t f = 0; f < out.face_ids.size(); ++f) {
+    const auto row = out.mesh.F.row(static_cast<Eigen::Index>(f));
+    out.owned_faces[f] = out.owned_vertices[row.minCoeff()];
+  }
+  out.owned_edges.resize(static_cast<size_t>(out.t.num_edges));
+  for (int e = 0; e < out.t.num_edges; ++e) {
+    const auto [a, c] = out.t.edge_vertices[e];
+    out.owned_edges[e] = out.owned_vertices[std::min(a, c)];
+  }
+  return out;
+}
+
+int halo_rings(const NormalMrfOptions& o) {
+  // begin_round: line continuations (1). weigh_and_unfold: the unfold and the angles (2).
+  // Each label update: line averages, isolated faces, the sweeps, the angles (n + 3).
+  // Bias correction: label_updates * n sweeps of the residual. Each vertex iteration: the
+  // untangling and the fit (2). The record's vertex normals (1), and one ring to spare.
+  const int n = o.normal_iterations;
+  return 1 + 2 + o.label_updates * (n + 3) + (o.bias_correction ? o.label_updates * n : 0) + 2 * o.vertex_iterations + 1 + 1;
+}
+
+}  // namespace mrfmesh::block

@@ -1,0 +1,57 @@
+#pragma once
+// Spatially coherent blocks of a mesh with halos (issue 16; docs/scale.md). Every vertex is
+// owned by one block; a block's part of the mesh is its own vertices plus every vertex within
+// `halo` rings of them, with the faces among those vertices. Local numbers keep the global
+// order (vertices and faces sorted by their global index), so the block's topology lists
+// every neighbourhood that lies inside it in the same order as the whole mesh's topology, and
+// every step of the default computes the same bits on a block's own elements as on the whole
+// mesh, as long as the halo is wider than the steps reach (halo_rings).
+
+#include <cstdint>
+#include <vector>
+
+#include "mesh/ownership.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/normal_mrf.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh::block {
+
+/// The block of every vertex: the vertices sorted along a Morton (Z-order) curve of their
+/// positions in the bounding box (ties by index), cut into `blocks` runs of equal length.
+/// Deterministic; blocks >= 1 (more blocks than vertices leaves the last ones empty).
+std::vector<int> morton_blocks(const Positions& V, int blocks);
+
+/// The faces of every vertex (#V rows), in face order: the adjacency the halos grow on.
+Csr vertex_faces(const Triangles& F, int num_vertices);
+
+/// One block's part of the mesh, in local numbers.
+struct Block {
+  int id = 0;
+  Mesh mesh;                     ///< positions and faces of the part, in local numbers
+  std::vector<int> vertex_ids;   ///< global index of every local vertex, increasing
+  std::vector<int> face_ids;     ///< global index of every local face, increasing
+  Topology t;                    ///< of mesh.F
+  std::vector<std::uint8_t> owned_vertices, owned_faces, owned_edges;  ///< 1 = this block's
+  Ownership ownership() const { return {owned_vertices, owned_faces, owned_edges}; }
+};
+
+/// Reused between extractions: one entry per global vertex.
+struct ExtractScratch {
+  std::vector<int> local;  ///< local index of a global vertex in the block being built, else -1
+};
+
+/// Block b of `owner` (morton_blocks) with every vertex within `halo` rings (paths along
+/// edges) of its own vertices, and every face whose three corners are among them. A vertex is
+/// owned by its block; a face by the block of its lowest-numbered corner; an edge by the
+/// block of its lower-numbered end. Throws InputError when the part is not a valid mesh
+/// (the whole mesh's topology would have failed the same way).
+Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int b, int halo,
+                    ExtractScratch& scratch);
+
+/// Rings a block's halo needs so that one round of the normal field (normal_rounds.h)
+/// computes the block's own elements exactly: the number of steps of the round that read a
+/// neighbour (each reaches one ring further), plus one for the round's record.
+int halo_rings(const NormalMrfOptions& o);
+
+}  // namespace mrfmesh::block
