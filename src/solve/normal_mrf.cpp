@@ -48,6 +48,7 @@ struct WholeMesh {
   void each(Step&& step) {
     step(part);
   }
+  void collect(const normal_field::MedianBucket& where, std::vector<double>& out) { part.collect(where, out); }
   void end_round() {}
 };
 

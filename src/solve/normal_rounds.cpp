@@ -34,62 +34,81 @@ NormalRoundsPart::NormalRoundsPart(const Mesh& mesh, const Topology& t, Ownershi
              .continuation = options.line_support ? buffer_.continuations() : std::span<std::array<int, 2>>(),
              .phi = buffer_.angles()} {}
 
-util::ExactSum NormalRoundsPart::begin_round() {
+void NormalRoundsPart::data_normals_and_weights(double mean_area) {
   // The data normals as face_normals(V, F) computes them, and the areas; parallel per face.
   field_.m.resize(t_.num_faces, 3);
 #pragma omp parallel for schedule(static) num_threads(threads_)
   for (int f = 0; f < t_.num_faces; ++f) {
     const auto a = V_.row(mesh_.F(f, 0)), b = V_.row(mesh_.F(f, 1)), c = V_.row(mesh_.F(f, 2));
     field_.m.row(f) = triangle_unit_normal(a, b, c).transpose();
-    field_.w[f] = triangle_area_normal(a, b, c).norm();
+    const double area = triangle_area_normal(a, b, c).norm();
+    field_.w[f] = mean_area > 0 ? o_.lambda * area / mean_area : o_.lambda;
   }
-  if (o_.line_support) normal_field::line_continuations(t_, V_, o_.line_straightness, threads_, field_.continuation);
-  return util::exact_sum_of(t_.num_faces, [&](long long f) { return owned_.face(static_cast<int>(f)) ? field_.w[f] : 0.0; }, threads_);
+  mean_area_ = mean_area;
 }
 
-void NormalRoundsPart::weigh_and_unfold(double mean_area, int round) {
-  for (double& w : field_.w) w = mean_area > 0 ? o_.lambda * w / mean_area : o_.lambda;
+util::ExactSum NormalRoundsPart::area() const {
+  return util::exact_sum_of(
+      t_.num_faces,
+      [&](long long i) {
+        const int f = static_cast<int>(i);
+        if (!owned_.face(f)) return 0.0;
+        return triangle_area_normal(V_.row(mesh_.F(f, 0)), V_.row(mesh_.F(f, 1)), V_.row(mesh_.F(f, 2))).norm();
+      },
+      threads_);
+}
+
+void NormalRoundsPart::start_round(int round, double mean_area, MedianHistogram* hist) {
+  round_ = round;
+  data_normals_and_weights(mean_area);
+  if (o_.line_support) normal_field::line_continuations(t_, V_, o_.line_straightness, threads_, field_.continuation);
   field_.unfold_data_normals();
   // Only in the first round, on the raw noisy normals: undoing in later rounds as well
   // added flipped faces (27 against 22 on the 36 benchmark runs) for the same quality.
   field_.undo_isolated_unfolds = o_.undo_isolated_unfolds && round == 1;
   field_.n = field_.m;
   field_.compute_angles();
+  counted_ = hist ? Counted::Angles : Counted::Nothing;
+  if (hist) normal_field::count_for_median(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, threads_, *hist);
 }
 
-void NormalRoundsPart::count_angles(MedianHistogram& hist) const {
-  normal_field::count_for_median(
-      t_.num_edges, [this](int e) { return field_.phi[e]; },
-      [this](int e) { return !t_.is_boundary_edge(e) && owned_.edge(e); }, threads_, hist);
+int NormalRoundsPart::counted_size() const { return counted_ == Counted::Angles ? t_.num_edges : t_.num_faces; }
+
+// The median's values: the angles of the owned interior edges, or the sizes of the smoothed
+// residual of the owned faces.
+bool NormalRoundsPart::keep_for_median(int i) const {
+  return counted_ == Counted::Angles ? !t_.is_boundary_edge(i) && owned_.edge(i) : owned_.face(i);
 }
 
-void NormalRoundsPart::collect_angles(const MedianBucket& where, std::vector<double>& out) const {
-  normal_field::collect_median_bucket(
-      t_.num_edges, [this](int e) { return field_.phi[e]; },
-      [this](int e) { return !t_.is_boundary_edge(e) && owned_.edge(e); }, where, out);
+double NormalRoundsPart::counted_value(int i) const {
+  return counted_ == Counted::Angles ? field_.phi[i] : field_.residual_size(i);
 }
 
-void NormalRoundsPart::label_and_smooth(double phi0, bool fixed, bool then_angles) {
+void NormalRoundsPart::collect(const MedianBucket& where, std::vector<double>& out) const {
+  if (counted_ == Counted::Nothing) return;
+  normal_field::collect_median_bucket(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, where, out);
+}
+
+std::vector<double> NormalRoundsPart::counted_values() const {
+  std::vector<double> out;
+  if (counted_ == Counted::Nothing) return out;
+  for (int i = 0; i < counted_size(); ++i)
+    if (keep_for_median(i)) out.push_back(counted_value(i));
+  return out;
+}
+
+void NormalRoundsPart::label_and_smooth(double phi0, bool fixed, Counted then, MedianHistogram* hist) {
   field_.update_labels(phi0, o_.s, fixed, o_.connect_isolated_faces);
   for (int i = 0; i < o_.normal_iterations; ++i) field_.sweep();
-  if (then_angles) field_.compute_angles();
-}
-
-void NormalRoundsPart::smooth_residual() { field_.smooth_residual(o_.label_updates * o_.normal_iterations); }
-
-void NormalRoundsPart::count_residuals(MedianHistogram& hist) const {
-  normal_field::count_for_median(
-      t_.num_faces, [this](int f) { return field_.residual_size(f); }, [this](int f) { return owned_.face(f); }, threads_,
-      hist);
-}
-
-void NormalRoundsPart::collect_residuals(const MedianBucket& where, std::vector<double>& out) const {
-  normal_field::collect_median_bucket(
-      t_.num_faces, [this](int f) { return field_.residual_size(f); }, [this](int f) { return owned_.face(f); }, where,
-      out);
+  if (then == Counted::Angles) field_.compute_angles();
+  if (then == Counted::Residuals) field_.smooth_residual(o_.label_updates * o_.normal_iterations);
+  counted_ = then;
+  if (then != Counted::Nothing)
+    normal_field::count_for_median(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, threads_, *hist);
 }
 
 RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct) {
+  counted_ = Counted::Nothing;
   if (correct) field_.correct_bias(bias_floor, o_.bias_gain);
   Eigen::Map<Positions> iterate = buffer_.vertex_rows(0), round_start = buffer_.vertex_rows(1);
   round_start = V_;
@@ -109,7 +128,48 @@ RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct) {
       threads_);
   s.residual = model::normal_residual_sum(t_, mesh_.F, V_, mesh_.V, threads_, field_.next, owned_);
   for (int e = 0; e < t_.num_edges; ++e) s.ridge_edges += owned_.edge(e) && model::is_detected(field_.eps[e]);
+  s.area = area();
   return s;
+}
+
+NormalRoundsPart::Live NormalRoundsPart::suspend() {
+  Live live;
+  live.round = round_;
+  live.mean_area = mean_area_;
+  live.counted = counted_;
+  live.V = std::move(V_);
+  live.n = std::move(field_.n);
+  live.unfolded = std::move(field_.unfolded);
+  if (counted_ == Counted::Residuals) {
+    live.eps = std::move(field_.eps);
+    live.residual = Eigen::Map<const Positions>(field_.smoothed_residual, t_.num_faces, 3);
+  }
+  return live;
+}
+
+void NormalRoundsPart::resume(Live live) {
+  round_ = live.round;
+  counted_ = live.counted;
+  V_ = std::move(live.V);
+  field_.n = std::move(live.n);
+  field_.unfolded = std::move(live.unfolded);
+  field_.undo_isolated_unfolds = o_.undo_isolated_unfolds && round_ == 1;
+  // The data normals as the round's start made them: the unfold turned the flagged faces
+  // over, and an isolated face turned back had its flag cleared (join_isolated_faces).
+  data_normals_and_weights(live.mean_area);
+  for (int f = 0; f < t_.num_faces; ++f)
+    if (field_.unfolded[f]) field_.m.row(f) = -field_.m.row(f);
+  if (counted_ == Counted::Residuals) {
+    // Before the bias correction: the labels and the residual (into `next`, which the
+    // vertex step overwrites only after the correction has read it).
+    field_.eps = std::move(live.eps);
+    field_.next = std::move(live.residual);
+    field_.smoothed_residual = field_.next.data();
+    return;
+  }
+  // Before a label step: its continuations and the angles of n.
+  if (o_.line_support) normal_field::line_continuations(t_, V_, o_.line_straightness, threads_, field_.continuation);
+  field_.compute_angles();
 }
 
 }  // namespace mrfmesh::solve

@@ -9,6 +9,7 @@
 // Internal to src/.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "mesh/ownership.h"
@@ -24,36 +25,62 @@ struct MeshTotals {
   long long vertices = 0, faces = 0;
 };
 
-/// A part's share of a round's record (NormalMrfRound): sums over the elements it owns.
+/// A part's share of a round's record (NormalMrfRound): sums over the elements it owns, and
+/// the area of its own faces at the round's end (the next round's weights).
 struct RoundSums {
-  util::ExactSum energy, move, residual;
+  util::ExactSum energy, move, residual, area;
   long long ridge_edges = 0;
   void add(const RoundSums& o) {
     energy.add(o.energy);
     move.add(o.move);
     residual.add(o.residual);
+    area.add(o.area);
     ridge_edges += o.ridge_edges;
   }
 };
 
+/// The statistic a step of the rounds counts for the next median.
+enum class Counted { Nothing, Angles, Residuals };
+
 /// The state of the rounds on one part of the mesh: positions, the normal field, scratch.
 /// `mesh` holds the data positions (V0 of the likelihood and of the move bound) and the
 /// faces, `t` its topology, `movable` one flag per vertex (0 = pinned), `l` the mean edge
-/// length of the whole mesh. The steps are called in the order of run_normal_rounds.
+/// length of the whole mesh. The steps are called in the order of run_normal_rounds; each
+/// step that counts a median's values keeps them until the next step (collect).
 class NormalRoundsPart {
  public:
   NormalRoundsPart(const Mesh& mesh, const Topology& t, Ownership owned, std::vector<std::uint8_t> movable,
                    const NormalMrfOptions& options, int threads, double l);
 
-  util::ExactSum begin_round();                        ///< data normals and areas; the owned faces' area
-  void weigh_and_unfold(double mean_area, int round);   ///< data weights, unfold, n = m, angles
-  void count_angles(normal_field::MedianHistogram& hist) const;
-  void collect_angles(const normal_field::MedianBucket& where, std::vector<double>& out) const;
-  void label_and_smooth(double phi0, bool fixed, bool then_angles);  ///< label step, normal sweeps
-  void smooth_residual();                              ///< bias correction, first half
-  void count_residuals(normal_field::MedianHistogram& hist) const;
-  void collect_residuals(const normal_field::MedianBucket& where, std::vector<double>& out) const;
-  RoundSums correct_and_fit(double bias_floor, bool correct);  ///< bias correction, vertex step, record
+  /// The owned faces' area at the current positions: the first round's weights.
+  util::ExactSum area() const;
+  /// Data normals and weights, line continuations, unfold, n = m, angles (counted into `hist`
+  /// unless it is null).
+  void start_round(int round, double mean_area, normal_field::MedianHistogram* hist);
+  /// The label step with threshold phi0 and the normal sweeps; then the angles or the bias
+  /// correction's smoothed residual, counted into `hist`, as `then` says.
+  void label_and_smooth(double phi0, bool fixed, Counted then, normal_field::MedianHistogram* hist);
+  /// The bias correction above `bias_floor` (when `correct`), the vertex step, the record.
+  RoundSums correct_and_fit(double bias_floor, bool correct);
+  /// Appends the values of the last step's count that fall into `where`.
+  void collect(const normal_field::MedianBucket& where, std::vector<double>& out) const;
+  /// The owned values of the last step's count, in element order (a block swapped out keeps
+  /// these instead of its state; collect_values filters them).
+  std::vector<double> counted_values() const;
+
+  /// What a part keeps between two steps when it is swapped out (block/): positions, normals
+  /// and unfold flags, after the residual step the labels and the smoothed residual as well.
+  /// resume() recomputes the rest (data normals, weights, continuations, angles) from them.
+  struct Live {
+    int round = 0;
+    double mean_area = 0;
+    Counted counted = Counted::Nothing;
+    Positions V, n, residual;
+    std::vector<std::uint8_t> unfolded;
+    std::vector<double> eps;
+  };
+  Live suspend();
+  void resume(Live live);
 
   /// Positions of the part: the current iterate (a block's halo rows are rewritten from
   /// their owners between rounds).
@@ -62,6 +89,11 @@ class NormalRoundsPart {
   std::vector<double>& labels() { return field_.eps; }
 
  private:
+  void data_normals_and_weights(double mean_area);
+  bool keep_for_median(int i) const;
+  double counted_value(int i) const;
+  int counted_size() const;
+
   const Mesh& mesh_;
   const Topology& t_;
   Ownership owned_;
@@ -73,59 +105,64 @@ class NormalRoundsPart {
   normal_field::RoundBuffer buffer_;
   normal_field::NormalField field_;
   std::vector<std::uint8_t> folded_, face_folded_;
+  int round_ = 0;
+  double mean_area_ = 0;
+  Counted counted_ = Counted::Nothing;
 };
 
-/// The median over all parts of `value` as counted by `count` and collected by `collect`.
-template <class Parts, class Count, class Collect>
-double median_over_parts(Parts& parts, Count count, Collect collect) {
-  normal_field::MedianHistogram hist;
-  parts.each([&](NormalRoundsPart& p) { count(p, hist); });
+/// Appends the values of `values` (a part's counted_values) that fall into `where`.
+inline void collect_values(const std::vector<double>& values, const normal_field::MedianBucket& where,
+                           std::vector<double>& out) {
+  for (double x : values)
+    if (normal_field::median_bucket(x) == where.bucket) out.push_back(x);
+}
+
+/// The median of the values counted into `hist` by the last step on all parts.
+template <class Parts>
+double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist) {
   const normal_field::MedianBucket where = normal_field::locate_median(hist);
   std::vector<double> values;
-  if (where.count > 0) parts.each([&](NormalRoundsPart& p) { collect(p, where, values); });
+  if (where.count > 0) parts.collect(where, values);
   return normal_field::select_median(where, values);
 }
 
 /// \brief The rounds of smooth_normal_mrf on `parts`, options validated: the trace and
 /// whether it stopped above the move bound (positions and labels stay in the parts).
-/// `Parts` has each(f), calling f(NormalRoundsPart&) on every part, and end_round(), called
-/// between rounds, which makes every part's positions those of the round's result.
+/// `Parts` has each(f), calling f(NormalRoundsPart&) on every part; collect(where, out),
+/// appending every part's values of the last count that fall into `where`; and
+/// end_round(), called between rounds, which makes every part's positions those of the
+/// round's result.
 template <class Parts>
 NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const MeshTotals& totals, double l) {
+  using normal_field::MedianHistogram;
   NormalMrfResult r;
+  const double faces = static_cast<double>(std::max(1LL, totals.faces));
+  util::ExactSum area;
+  parts.each([&](NormalRoundsPart& p) { area.add(p.area()); });
+  double mean_area = area.value() / faces;
   for (int round = 1; round <= o.rounds; ++round) {
-    util::ExactSum area;
-    parts.each([&](NormalRoundsPart& p) { area.add(p.begin_round()); });
-    const double mean_area = area.value() / static_cast<double>(std::max(1LL, totals.faces));
-    parts.each([&](NormalRoundsPart& p) { p.weigh_and_unfold(mean_area, round); });
     // A fixed threshold applies from the second half of the rounds on: the first half
     // denoises with the adaptive threshold, which keeps every feature, so that noise on a
     // ridge does not push some of its edges below phi_0 and unzip it (thesis 11.2: the order
     // of denoising and labeling matters on noisy input).
     const bool fixed = o.phi0 && 2 * round > o.rounds;
     const bool bias = o.bias_correction && totals.faces > 0;
+    auto hist = std::make_unique<MedianHistogram>();
+    parts.each([&, round, mean_area](NormalRoundsPart& p) { p.start_round(round, mean_area, fixed ? nullptr : hist.get()); });
     double phi0 = 0;
     for (int k = 0; k < o.label_updates; ++k) {
       // The median dihedral angle of the interior edges: most edges lie in smooth parts, so
       // it measures the noise left in the normals.
-      phi0 = fixed ? *o.phi0
-                   : std::max(o.min_phi0,
-                              o.threshold_factor * median_over_parts(
-                                                       parts, [](auto& p, auto& h) { p.count_angles(h); },
-                                                       [](auto& p, auto& w, auto& out) { p.collect_angles(w, out); }));
+      phi0 = fixed ? *o.phi0 : std::max(o.min_phi0, o.threshold_factor * median_over_parts(parts, *hist));
       const bool last = k + 1 == o.label_updates;
-      parts.each([&](NormalRoundsPart& p) {
-        p.label_and_smooth(phi0, fixed, !last);
-        if (last && bias) p.smooth_residual();
-      });
+      const Counted then = !last ? (fixed ? Counted::Nothing : Counted::Angles) : (bias ? Counted::Residuals : Counted::Nothing);
+      hist = std::make_unique<MedianHistogram>();
+      parts.each([&, phi0, then](NormalRoundsPart& p) { p.label_and_smooth(phi0, fixed, then, hist.get()); });
     }
-    const double floor =
-        bias ? o.bias_gate * median_over_parts(
-                                 parts, [](auto& p, auto& h) { p.count_residuals(h); },
-                                 [](auto& p, auto& w, auto& out) { p.collect_residuals(w, out); })
-             : 0.0;
+    const double floor = bias ? o.bias_gate * median_over_parts(parts, *hist) : 0.0;
     RoundSums sums;
-    parts.each([&](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias)); });
+    parts.each([&, floor](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias)); });
+    mean_area = sums.area.value() / faces;
     const double vertices = static_cast<double>(std::max(1LL, totals.vertices));
     const NormalMrfRound rec{round,
                              phi0,
