@@ -50,6 +50,9 @@ add_library(mrfmesh_lib
   src/solve/coupled.cpp
   src/solve/normal_mrf.cpp
   src/solve/normal_rounds.cpp
+  src/block/blocks.cpp
+  src/block/block_store.cpp
+  src/block/blocked_denoise.cpp
   src/solve/normal_field.cpp
   src/solve/normal_labels.cpp
   src/solve/vertex_fit.cpp

@@ -38,6 +38,11 @@ struct MedianBucket {
 /// where it is read).
 template <class Value, class Keep>
 void count_for_median(int size, Value value, Keep keep, int threads, MedianHistogram& hist) {
+  if (threads <= 1 || size < MedianHistogram::kBuckets) {  // a small part: thread-local counts would cost more
+    for (int i = 0; i < size; ++i)
+      if (keep(i)) ++hist.counts[median_bucket(value(i))];
+    return;
+  }
 #pragma omp parallel num_threads(threads)
   {
     std::vector<long long> local(MedianHistogram::kBuckets, 0);

@@ -140,8 +140,8 @@ NormalRoundsPart::Live NormalRoundsPart::suspend() {
   live.V = std::move(V_);
   live.n = std::move(field_.n);
   live.unfolded = std::move(field_.unfolded);
+  live.eps = std::move(field_.eps);  // the labels: read by the bias correction and at the end
   if (counted_ == Counted::Residuals) {
-    live.eps = std::move(field_.eps);
     live.residual = Eigen::Map<const Positions>(field_.smoothed_residual, t_.num_faces, 3);
   }
   return live;
@@ -153,7 +153,9 @@ void NormalRoundsPart::resume(Live live) {
   V_ = std::move(live.V);
   field_.n = std::move(live.n);
   field_.unfolded = std::move(live.unfolded);
+  field_.eps = std::move(live.eps);
   field_.undo_isolated_unfolds = o_.undo_isolated_unfolds && round_ == 1;
+  if (round_ == 0) return;  // suspended before the first round: only the positions
   // The data normals as the round's start made them: the unfold turned the flagged faces
   // over, and an isolated face turned back had its flag cleared (join_isolated_faces).
   data_normals_and_weights(live.mean_area);
@@ -162,7 +164,6 @@ void NormalRoundsPart::resume(Live live) {
   if (counted_ == Counted::Residuals) {
     // Before the bias correction: the labels and the residual (into `next`, which the
     // vertex step overwrites only after the correction has read it).
-    field_.eps = std::move(live.eps);
     field_.next = std::move(live.residual);
     field_.smoothed_residual = field_.next.data();
     return;

@@ -68,8 +68,8 @@ class NormalRoundsPart {
   /// these instead of its state; collect_values filters them).
   std::vector<double> counted_values() const;
 
-  /// What a part keeps between two steps when it is swapped out (block/): positions, normals
-  /// and unfold flags, after the residual step the labels and the smoothed residual as well.
+  /// What a part keeps between two steps when it is swapped out (block/): positions, normals,
+  /// unfold flags and labels, after the residual step the smoothed residual as well.
   /// resume() recomputes the rest (data normals, weights, continuations, angles) from them.
   struct Live {
     int round = 0;

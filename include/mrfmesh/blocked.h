@@ -1,0 +1,51 @@
+#pragma once
+// The default denoiser (denoise.h) on a mesh split into spatially coherent blocks with
+// halos, for meshes larger than memory (issue 16; docs/scale.md). The result is the one
+// denoise() gives, bit for bit: every block computes its own vertices, faces and edges
+// exactly as the whole mesh would, because its halo reaches further than one round of the
+// model does and every global statistic (sums, medians) is combined exactly over the blocks.
+// With a scratch directory only one block is in memory at a time; the others wait on disk
+// between the steps of a round.
+//
+// Scales: the noise estimate, the reorder decision, the normal field. Not yet: a mesh the
+// normal field does not explain (the smooth low-pass model) is smoothed by the in-core
+// low-pass on the whole mesh (BlockedReport::in_core_low_pass); the input mesh itself is
+// held in memory (V and F, 36 bytes per vertex).
+
+#include <cstdint>
+#include <string>
+
+#include "mrfmesh/denoise.h"
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh {
+
+struct BlockedOptions {
+  int blocks = 0;              ///< number of blocks; 0 = from `memory` (1 without a budget)
+  std::uint64_t memory = 0;    ///< bytes one block may take; 0 = no budget
+  int halo = 0;                ///< rings around each block; 0 = what the rounds need (docs/scale.md)
+  std::string scratch;         ///< directory for blocks waiting on disk ("" = all blocks stay in memory)
+};
+
+struct BlockedReport {
+  int blocks = 0;                     ///< blocks of the normal field
+  int halo = 0;                       ///< rings of their halos
+  long long part_vertices = 0;        ///< vertices of all blocks with their halos (each vertex once per block holding it)
+  long long largest_part = 0;         ///< vertices of the largest block with its halo
+  std::uint64_t bytes_written = 0;    ///< to the scratch directory
+  std::uint64_t bytes_read = 0;       ///< from the scratch directory
+  bool in_core_low_pass = false;      ///< the low-pass ran on the whole mesh in memory
+};
+
+/// \brief denoise(mesh, build_topology(mesh.F), options), computed in blocks. Throws what
+/// denoise throws (UsageError for bad options, InputError for a mesh without an edge of
+/// positive length or with a non-manifold edge), and InputError naming the scratch directory
+/// when it cannot be written. `report`, when given, is filled in.
+DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& options, const BlockedOptions& blocks,
+                                BlockedReport* report = nullptr);
+
+/// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
+/// the estimate behind BlockedOptions::memory (docs/scale.md).
+inline constexpr std::uint64_t kBlockBytesPerVertex = 600;
+
+}  // namespace mrfmesh

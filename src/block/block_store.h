@@ -1,0 +1,43 @@
+#pragma once
+// Where the blocks of an out-of-core run wait between the steps of a round (issue 16;
+// docs/scale.md): one directory per run, removed when the store is destroyed (also when the
+// run fails). Per block a static file (its part of the mesh, its topology and ownership,
+// written once), a live file (NormalRoundsPart::Live, rewritten after every step) and the
+// values of the last median count. Raw native-endian arrays: the files live only as long
+// as the run that wrote them, on the machine that wrote them.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "block/blocks.h"
+#include "solve/normal_rounds.h"
+
+namespace mrfmesh::block {
+
+class BlockStore {
+ public:
+  /// Creates a fresh directory under `parent` (InputError naming it if that fails).
+  explicit BlockStore(const std::string& parent);
+  ~BlockStore();
+  BlockStore(const BlockStore&) = delete;
+  BlockStore& operator=(const BlockStore&) = delete;
+
+  void save_static(const Block& block, const std::vector<std::uint8_t>& movable);
+  void load_static(int id, Block& block, std::vector<std::uint8_t>& movable);
+  void save_live(int id, const solve::NormalRoundsPart::Live& live);
+  solve::NormalRoundsPart::Live load_live(int id);
+  void save_values(int id, const std::vector<double>& values);
+  std::vector<double> load_values(int id);
+
+  std::uint64_t bytes_written() const { return written_; }
+  std::uint64_t bytes_read() const { return read_; }
+  const std::string& directory() const { return dir_; }
+
+ private:
+  std::string path(int id, const char* kind) const;
+  std::string dir_;
+  std::uint64_t written_ = 0, read_ = 0;
+};
+
+}  // namespace mrfmesh::block

@@ -1,0 +1,328 @@
+// The default denoiser in blocks with halos (mrfmesh/blocked.h).
+#include "mrfmesh/blocked.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "block/block_store.h"
+#include "block/blocks.h"
+#include "mesh/local_fit.h"
+#include "mesh/noise_samples.h"
+#include "mesh/reorder.h"
+#include "mrfmesh/errors.h"
+#include "solve/normal_rounds.h"
+#include "solve/ordered.h"
+#include "util/exact_sum.h"
+#include "util/threads.h"
+
+namespace mrfmesh {
+namespace {
+
+using block::Block;
+using solve::NormalRoundsPart;
+
+// More blocks than this is no request a mesh of 2^31 vertices could need.
+constexpr int kMaxBlocks = 1 << 20;
+
+// Rings of the noise estimate's halo: a fit reads the closed two-ring and its faces.
+constexpr int kNoiseHalo = 3;
+
+// The neighbours of v in increasing order, from the faces around it.
+void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out) {
+  out.clear();
+  for (int f : vf.row(v))
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) != v) out.push_back(F(f, k));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+// Every edge once, as (lower, higher) in increasing order: the order of build_topology's
+// edges, so the running count is the edge's index there.
+template <class Visit>
+void for_each_edge(const Csr& vf, const Triangles& F, int num_vertices, Visit&& visit) {
+  std::vector<int> around;
+  for (int v = 0; v < num_vertices; ++v) {
+    sorted_neighbours(vf, F, v, around);
+    for (int u : around)
+      if (u > v) visit(v, u);
+  }
+}
+
+std::uint64_t edge_key(int a, int b) {
+  return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) | static_cast<std::uint32_t>(std::max(a, b));
+}
+
+// The blocks of the normal field, all in memory or one at a time with the rest on disk
+// (block_store.h): the Parts of solve::run_normal_rounds.
+class BlockParts {
+ public:
+  BlockParts(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int count, int halo,
+             const std::vector<int>& pinned, const NormalMrfOptions& o, int threads, double l, const std::string& scratch,
+             BlockedReport& report)
+      : o_(o), threads_(threads), l_(l), V_(mesh.V), report_(report) {
+    if (!scratch.empty()) store_.emplace(scratch);
+    block::ExtractScratch ex;
+    slots_.resize(count);
+    for (int b = 0; b < count; ++b) {
+      auto block = std::make_unique<Block>(block::extract_block(mesh, vf, owner, b, halo, ex));
+      std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
+      for (size_t i = 0; i < block->vertex_ids.size(); ++i)
+        movable[i] = !std::binary_search(pinned.begin(), pinned.end(), block->vertex_ids[i]);
+      report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
+      report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
+      Slot& s = slots_[b];
+      if (store_) {
+        store_->save_static(*block, movable);
+      } else {
+        s.block = std::move(block);
+        s.part = std::make_unique<NormalRoundsPart>(s.block->mesh, s.block->t, s.block->ownership(), std::move(movable), o_,
+                                                    threads_, l_);
+      }
+    }
+  }
+
+  template <class Step>
+  void each(Step&& step) {
+    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+      NormalRoundsPart& p = acquire(b);
+      step(p);
+      release(b);
+    }
+  }
+
+  void collect(const normal_field::MedianBucket& where, std::vector<double>& out) {
+    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+      if (store_) solve::collect_values(store_->load_values(b), where, out);
+      else slots_[b].part->collect(where, out);
+    }
+  }
+
+  // The round's result: every block's own rows into the whole mesh's positions; every block
+  // takes its halo's rows from their owners when it is next visited.
+  void end_round() { publish(); }
+
+  void publish() {
+    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+      if (store_) {
+        Block block;
+        std::vector<std::uint8_t> movable;
+        store_->load_static(b, block, movable);
+        const NormalRoundsPart::Live live = store_->load_live(b);
+        publish_rows(block, live.V);
+      } else {
+        publish_rows(*slots_[b].block, slots_[b].part->positions());
+      }
+    }
+    for (Slot& s : slots_) s.refreshed = false;
+  }
+
+  // The labels of every block's own edges, by the key of their ends' global indices.
+  template <class Visit>
+  void owned_labels(Visit&& visit) {
+    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+      NormalRoundsPart& p = acquire(b);
+      const Block& block = *slots_[b].block;
+      for (int e = 0; e < block.t.num_edges; ++e)
+        if (block.owned_edges[e])
+          visit(block.vertex_ids[block.t.edge_vertices[e][0]], block.vertex_ids[block.t.edge_vertices[e][1]], p.labels()[e]);
+      release(b);
+    }
+  }
+
+  Positions& positions() { return V_; }
+  std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
+  std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
+
+ private:
+  struct Slot {
+    std::unique_ptr<Block> block;
+    std::unique_ptr<NormalRoundsPart> part;
+    bool started = false;    // has live state on disk
+    bool refreshed = true;   // its halo rows are those of the last published round
+  };
+
+  void publish_rows(const Block& block, const Positions& P) {
+    for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+      if (block.owned_vertices[i]) V_.row(block.vertex_ids[i]) = P.row(static_cast<Eigen::Index>(i));
+  }
+
+  NormalRoundsPart& acquire(int b) {
+    Slot& s = slots_[b];
+    if (store_) {
+      s.block = std::make_unique<Block>();
+      std::vector<std::uint8_t> movable;
+      store_->load_static(b, *s.block, movable);
+      s.part = std::make_unique<NormalRoundsPart>(s.block->mesh, s.block->t, s.block->ownership(), std::move(movable), o_,
+                                                  threads_, l_);
+      if (s.started) s.part->resume(store_->load_live(b));
+    }
+    if (!s.refreshed) {
+      Positions& P = s.part->positions();
+      for (size_t i = 0; i < s.block->vertex_ids.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = V_.row(s.block->vertex_ids[i]);
+      s.refreshed = true;
+    }
+    return *s.part;
+  }
+
+  void release(int b) {
+    Slot& s = slots_[b];
+    if (!store_) return;
+    store_->save_values(b, s.part->counted_values());
+    store_->save_live(b, s.part->suspend());
+    s.started = true;
+    s.part.reset();
+    s.block.reset();
+  }
+
+  const NormalMrfOptions& o_;
+  int threads_;
+  double l_;
+  Positions V_;  // the whole mesh's positions as of the last published round
+  BlockedReport& report_;
+  std::optional<block::BlockStore> store_;
+  std::vector<Slot> slots_;
+};
+
+// Blocks for a budget of `memory` bytes per block (with its halo, estimated at a quarter of
+// the block): 1 without a budget.
+int block_count(const BlockedOptions& b, int num_vertices) {
+  if (b.blocks > 0) return b.blocks;
+  if (b.memory == 0) return 1;
+  const double per_block = static_cast<double>(b.memory) / kBlockBytesPerVertex / 1.25;
+  return std::max(1, static_cast<int>(std::ceil(num_vertices / std::max(1.0, per_block))));
+}
+
+// The noise estimate and the mean edge length (estimate_noise, solve::unit_length), in
+// blocks of the caller's mesh.
+NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, double& l) {
+  const int n = mesh.num_vertices();
+  util::ExactSum length;
+  long long edges = 0;
+  for_each_edge(vf, mesh.F, n, [&](int a, int b) {
+    length.add((mesh.V.row(a) - mesh.V.row(b)).norm());
+    ++edges;
+  });
+  l = edges > 0 ? length.value() / static_cast<double>(edges) : 0.0;
+  if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  const int stride = noise_sample_stride(n);
+  const int samples = (n + stride - 1) / stride;
+  std::vector<double> rms(samples, -1);
+  std::vector<int> dofs(samples, 0);
+  const std::vector<int> owner = block::morton_blocks(mesh.V, count);
+  block::ExtractScratch ex;
+  for (int b = 0; b < count; ++b) {
+    const Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
+    std::vector<int> mine;
+    for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+      if (block.owned_vertices[i] && block.vertex_ids[i] % stride == 0) mine.push_back(static_cast<int>(i));
+#pragma omp parallel num_threads(threads)
+    {
+      std::vector<int> ring;
+#pragma omp for schedule(dynamic, 64)
+      for (size_t j = 0; j < mine.size(); ++j) {
+        const int v = mine[j];
+        const local_fit::PatchFit fit = local_fit::fit_two_ring(block.t, block.mesh.V, block.mesh.F, v, 1.0 / l, false, ring);
+        const int i = block.vertex_ids[v] / stride;
+        rms[i] = fit.ok ? fit.rms : -1;
+        dofs[i] = fit.dof;
+      }
+    }
+  }
+  return noise_from_samples(rms, dofs, n);
+}
+
+}  // namespace
+
+DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const BlockedOptions& bo, BlockedReport* out) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  const int threads = solve::validate_denoise(o, mesh.num_vertices());
+  if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
+  if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
+  if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
+  BlockedReport report;
+  const int n = mesh.num_vertices();
+  const int count = std::min(block_count(bo, n), kMaxBlocks);
+  const Csr vf = block::vertex_faces(mesh.F, n);
+  // A non-manifold or inconsistently oriented mesh fails in the first block that holds the
+  // offending edge with the message build_topology gives for the whole mesh.
+  DenoiseResult r;
+  double l = 0;
+  r.noise = blocked_noise(mesh, vf, count, threads, l);
+  long long num_edges = 0;
+  for_each_edge(vf, mesh.F, n, [&](int, int) { ++num_edges; });
+  if (!(r.noise.sigma > 0)) {
+    r.V = mesh.V;
+    r.labels.assign(num_edges, 1.0);
+    if (out) *out = report;
+    return r;
+  }
+
+  // The order the rounds run in: breadth-first when the file's order is scattered (as
+  // reorder::Reordered decides for denoise).
+  std::vector<int> order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
+    std::vector<int> around;
+    sorted_neighbours(vf, mesh.F, v, around);
+    for (int u : around) visit(u);
+  });
+  std::vector<int> rank = reorder::inverse(order);
+  const auto edges = [&](auto&& visit) { for_each_edge(vf, mesh.F, n, visit); };
+  const bool reordered = reorder::worth_reordering(reorder::median_edge_span(edges, {}), reorder::median_edge_span(edges, rank));
+  if (!reordered) order.clear(), rank.clear();
+  std::optional<Mesh> permuted;
+  std::optional<Csr> permuted_vf;
+  if (reordered) {
+    permuted = reorder::permuted(mesh, order, rank);
+    permuted_vf = block::vertex_faces(permuted->F, n);
+  }
+  const Mesh& P = reordered ? *permuted : mesh;
+  const Csr& pvf = reordered ? *permuted_vf : vf;
+  std::vector<int> pinned;
+  for (int v : o.pinned) pinned.push_back(reordered ? rank[v] : v);
+  std::sort(pinned.begin(), pinned.end());
+
+  NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
+  nf.pinned.clear();
+  report.blocks = count;
+  report.halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  {
+    BlockParts parts(P, pvf, block::morton_blocks(P.V, count), count, report.halo, pinned, nf, threads, l, bo.scratch, report);
+    r.normal_field = solve::run_normal_rounds(parts, nf, {n, static_cast<long long>(P.F.rows())}, l);
+    parts.publish();
+    // Labels per edge of the caller's topology: its edges in key order.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(static_cast<size_t>(num_edges));
+    for_each_edge(vf, mesh.F, n, [&](int a, int b) { keys.push_back(edge_key(a, b)); });
+    r.normal_field.labels.assign(keys.size(), 1.0);
+    parts.owned_labels([&](int a, int b, double label) {
+      const int ca = reordered ? order[a] : a, cb = reordered ? order[b] : b;
+      const auto it = std::lower_bound(keys.begin(), keys.end(), edge_key(ca, cb));
+      r.normal_field.labels[it - keys.begin()] = label;
+    });
+    Positions& V = parts.positions();
+    if (reordered) {
+      r.normal_field.V.resize(n, 3);
+      for (int i = 0; i < n; ++i) r.normal_field.V.row(order[i]) = V.row(i);
+    } else {
+      r.normal_field.V = std::move(V);
+    }
+    report.bytes_written = parts.bytes_written();
+    report.bytes_read = parts.bytes_read();
+  }
+  if (!solve::accept_normal_field(o, r)) {
+    // The smooth model, in core (not yet in blocks).
+    permuted.reset();
+    const Topology t = build_topology(mesh.F, n);
+    const reorder::Reordered m(mesh, t, o.pinned);
+    solve::finish_with_low_pass(mesh, t, m, o, threads, r);
+    report.in_core_low_pass = true;
+  }
+  if (out) *out = report;
+  return r;
+}
+
+}  // namespace mrfmesh

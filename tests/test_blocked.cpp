@@ -1,0 +1,142 @@
+// The default denoiser in blocks with halos (mrfmesh/blocked.h, issue 16): the same bits as
+// in core, with the blocks in memory or on disk, on a noisy fandisk, on a mesh with
+// boundaries and several components, with pins, with blocks that own nothing; and a halo
+// narrower than the rounds reach does change the result (so the comparison can fail).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "mrfmesh/blocked.h"
+#include "mrfmesh/denoise.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/shapes.h"
+#include "mrfmesh/topology.h"
+
+using namespace mrfmesh;
+
+namespace {
+
+bool same_bits(const Positions& a, const Positions& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
+  EXPECT_EQ(in_core.model, blocked.model);
+  EXPECT_EQ(in_core.noise.sigma, blocked.noise.sigma);
+  EXPECT_TRUE(same_bits(in_core.V, blocked.V)) << "positions differ";
+  EXPECT_EQ(in_core.labels, blocked.labels);
+  ASSERT_EQ(in_core.normal_field.trace.size(), blocked.normal_field.trace.size());
+  for (size_t i = 0; i < in_core.normal_field.trace.size(); ++i) {
+    const NormalMrfRound &a = in_core.normal_field.trace[i], &b = blocked.normal_field.trace[i];
+    EXPECT_EQ(a.phi0, b.phi0) << "round " << a.round;
+    EXPECT_EQ(a.normal_energy, b.normal_energy) << "round " << a.round;
+    EXPECT_EQ(a.ridge_edges, b.ridge_edges) << "round " << a.round;
+    EXPECT_EQ(a.normal_move, b.normal_move) << "round " << a.round;
+    EXPECT_EQ(a.mean_displacement, b.mean_displacement) << "round " << a.round;
+  }
+}
+
+DenoiseResult in_core(const Mesh& m, const DenoiseOptions& o = {}) { return denoise(m, build_topology(m.F, m.num_vertices()), o); }
+
+Mesh noisy(Mesh m, double sigma, std::uint64_t seed) {
+  m.V = add_gaussian_noise(m, sigma, seed);
+  return m;
+}
+
+// Two shapes side by side in one mesh: a closed sphere and an open ridge (with a boundary).
+Mesh two_components(double sigma) {
+  const Mesh a = make_sphere(4).mesh;
+  Mesh b = make_ridge(60.0, 8, 16).mesh;
+  Mesh m;
+  m.V.resize(a.V.rows() + b.V.rows(), 3);
+  m.V << a.V, (b.V.rowwise() + Vec3(30, 0, 0).transpose());
+  m.F.resize(a.F.rows() + b.F.rows(), 3);
+  m.F << a.F, (b.F.array() + static_cast<int>(a.V.rows())).matrix();
+  return noisy(m, sigma, 5);
+}
+
+std::string scratch_dir() {
+  const auto dir = std::filesystem::temp_directory_path() / ("mrfmesh-test-blocks-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+}  // namespace
+
+TEST(Blocked, NoisyFandiskInMemoryAndOnDiskIsBitIdentical) {
+  const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/fandisk.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
+  const Mesh m = noisy(read_mesh(path), 0.2, 3);
+  const DenoiseResult want = in_core(m);
+  ASSERT_EQ(want.model, DenoiseModel::NormalField);
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, {}, {.blocks = 6}, &report));
+  EXPECT_EQ(report.blocks, 6);
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, {}, {.blocks = 6, .scratch = dir}, &report));
+  EXPECT_GT(report.bytes_written, 0u);
+  EXPECT_GT(report.bytes_read, 0u);
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "the blocks' files must be removed";
+  std::filesystem::remove_all(dir);
+}
+
+// With fewer, shorter rounds the halo is narrow enough that the blocks really cut the mesh:
+// each holds a part of the cube, and the cut runs through the faces, edges and ridges.
+TEST(Blocked, CutsThroughTheMeshAndTheHaloMatters) {
+  const Mesh m = noisy(make_cube(60).mesh, 0.2, 1);
+  DenoiseOptions o;
+  o.normal_field.rounds = 3;
+  o.normal_field.label_updates = 2;
+  o.normal_field.normal_iterations = 1;
+  o.normal_field.vertex_iterations = 1;
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_EQ(want.model, DenoiseModel::NormalField);
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 8}, &report));
+  EXPECT_LT(report.largest_part, m.num_vertices() / 2) << "the blocks should not each hold most of the mesh";
+  EXPECT_GT(report.largest_part, m.num_vertices() / 8) << "a block holds its eighth and a halo";
+  // A halo of 3 rings is far less than the rounds reach: the blocks' own vertices see
+  // different neighbours than in core, and the result changes.
+  const DenoiseResult narrow = denoise_in_blocks(m, o, {.blocks = 8, .halo = 3});
+  EXPECT_FALSE(same_bits(want.V, narrow.V));
+}
+
+TEST(Blocked, BoundariesComponentsAndPinsAreBitIdentical) {
+  const Mesh m = two_components(0.2);
+  DenoiseOptions o;
+  o.pinned = {0, 5, static_cast<int>(m.V.rows()) - 1};
+  const DenoiseResult want = in_core(m, o);
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 5, .scratch = dir}));
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 3}));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Blocked, BlocksThatOwnNothingChangeNothing) {
+  const Mesh m = noisy(make_cube(10).mesh, 0.2, 2);  // 602 vertices
+  DenoiseOptions o;
+  o.threads = 1;  // 650 tiny blocks, each holding most of the mesh: short rounds, no thread team
+  o.normal_field.rounds = 2;
+  o.normal_field.label_updates = 2;
+  const DenoiseResult want = in_core(m, o);
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 650}, &report));
+  EXPECT_EQ(report.blocks, 650);
+}
+
+TEST(Blocked, BadRequestsAreRefused) {
+  const Mesh m = noisy(make_cube(10).mesh, 0.2, 2);
+  EXPECT_THROW(denoise_in_blocks(m, {}, {.blocks = -1}), UsageError);
+  EXPECT_THROW(denoise_in_blocks(m, {}, {.halo = -2}), UsageError);
+  try {
+    denoise_in_blocks(m, {}, {.blocks = 2, .scratch = "/nonexistent/dir/for/blocks"});
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/for/blocks"), std::string::npos) << e.what();
+  }
+}
