@@ -2,6 +2,7 @@
 // Reading and writing meshes: OBJ, OFF, PLY (ASCII and binary), STL (ASCII and binary).
 // The format comes from the file extension (case-insensitive).
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,15 @@ namespace mrfmesh {
 struct ReadReport {
   std::vector<std::string> repairs;  ///< e.g. "reoriented 12 faces", "removed 3 unreferenced vertices"
   bool vertices_renumbered = false;  ///< true when a vertex was removed, merged or split
+};
+
+/// The memory a caller will need per vertex and per face of a mesh it reads, in bytes: the
+/// readers refuse a mesh whose need exceeds the memory available, with a message, instead of
+/// being killed half way (docs/limits.md). The default is the heaviest command's (the
+/// coupled model: 1200 + 2 x 575 bytes per vertex of a closed mesh, with a 20% margin).
+struct MemoryNeed {
+  std::uint64_t per_vertex = 1200;
+  std::uint64_t per_face = 575;
 };
 
 /// \brief Reads and validates a triangle mesh (polygons are triangulated).
@@ -31,7 +41,8 @@ struct MeshWithAttributes {
 /// \brief read_mesh, keeping the file's other vertex and face properties (attributes.h):
 /// PLY: every property besides x, y, z and the face index list. OBJ, OFF and STL carry none
 /// here yet. The attributes follow the repairs (split, merged, removed, triangulated).
-MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report = nullptr);
+MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report = nullptr,
+                                             const MemoryNeed& need = {});
 
 enum class Encoding { Default, Ascii, Binary };
 

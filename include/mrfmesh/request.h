@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/blocked.h"
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/normal_mrf.h"
@@ -62,6 +63,11 @@ struct SmoothOutcome {
 /// domain (unknown names, options of another method, absurd values), InputError for a mesh
 /// the method cannot use.
 SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topology, const SmoothRequest& request);
+
+/// \brief run_smooth for the default (method auto) in blocks (mrfmesh/blocked.h): the same
+/// outcome bit for bit, without the whole mesh's topology. UsageError for another method.
+SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& request, const BlockedOptions& blocks,
+                                   BlockedReport* report = nullptr);
 
 /// The pinned vertices of a request: `pin` (each checked to exist) and, with pin_boundary,
 /// every boundary vertex.

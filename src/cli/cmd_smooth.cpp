@@ -12,13 +12,17 @@
 #include <charconv>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "cli/commands.h"
 #include "cli/progress.h"
+#include "io/memory_limit.h"
+#include "mrfmesh/blocked.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/coupled.h"
 #include "mrfmesh/denoise.h"
@@ -35,7 +39,8 @@ namespace mrfmesh::cli {
 namespace {
 
 struct Opts {
-  std::string input, output, trace, labels, ridges, encoding, preset, method;
+  std::string input, output, trace, labels, ridges, encoding, preset, method, memory, scratch;
+  int blocks = 0;
   bool in_place = false;
   // The library's options (request_options.h) as typed, by their names there.
   std::map<std::string, std::string> text;
@@ -85,6 +90,24 @@ OptionValue parse_value(const SmoothOption& o, const std::string& s) {
     default: return s;
   }
 }
+
+// "2G", "500M", "64K" or a plain count of bytes (K, M, G, T: powers of 1024).
+std::uint64_t parse_bytes(const std::string& s) {
+  std::uint64_t x = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), x);
+  const std::string unit(r.ptr, s.data() + s.size());
+  static const std::map<std::string, int> shifts{{"", 0}, {"K", 10}, {"M", 20}, {"G", 30}, {"T", 40}};
+  const auto it = shifts.find(unit);
+  if (r.ec != std::errc() || r.ptr == s.data() || it == shifts.end() || x == 0 || x > (std::uint64_t{1} << (63 - it->second)))
+    throw UsageError(fmt::format("--memory: '{}' is not a size in bytes such as 2G, 500M or 1000000", s));
+  return x << it->second;
+}
+
+// The default in core needs about this much per vertex of a closed mesh, with its input
+// arrays (docs/limits.md: 450 bytes measured at 1M and 10M vertices, plus a 20% margin).
+constexpr std::uint64_t kInCoreBytesPerVertex = 550;
+// What the reader needs besides (the file's bytes and the polygon soup while it parses).
+const MemoryNeed kReaderNeed{200, 100};
 
 // One command-line option per row of the library's table.
 void add_request_options(CLI::App& cmd, Opts& o) {
@@ -156,6 +179,18 @@ void add_smooth(CLI::App& root, Globals& g) {
                                          "(0 = ridge)");
   cmd->add_option("--ridges", o->ridges, "auto, normal-field or --edges: write the smoothed mesh's detected ridges as OBJ "
                                          "'l' lines");
+  cmd->add_option("--memory", o->memory,
+                  "auto: the memory the run may use, e.g. 2G (K, M, G: powers of 1024). A mesh that needs more is "
+                  "smoothed in blocks with halos, one at a time, the others waiting on disk in --scratch: the same "
+                  "result bit for bit (docs/scale.md). Without it, a mesh too large for the memory available is "
+                  "smoothed in blocks as well")
+      ->type_name("SIZE");
+  cmd->add_option("--blocks", o->blocks, "auto: smooth in this many blocks (default: as few as --memory allows)")
+      ->type_name("INT")
+      ->check(CLI::Range(1, 1 << 20));
+  cmd->add_option("--scratch", o->scratch, "auto in blocks: directory for the blocks waiting on disk (default: $TMPDIR "
+                                           "or /tmp with --memory; in memory with --blocks alone)")
+      ->type_name("DIR");
   add_encoding_flags(*cmd, o->encoding);
   add_in_place_flag(*cmd, o->in_place);
   add_quiet_flag(*cmd, g);
@@ -172,11 +207,35 @@ void add_smooth(CLI::App& root, Globals& g) {
     Progress progress(g.quiet || q.method != "metropolis", q.vertex.iterations);
     if (q.method == "metropolis") q.vertex.on_sweep = [&progress](const SweepRecord& r) { progress(r); };
 
-    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g);
+    const bool by_request = !o->memory.empty() || o->blocks > 0;
+    if ((by_request || !o->scratch.empty()) && q.method != "auto")
+      throw UsageError(fmt::format("--memory, --blocks and --scratch apply to --method auto, not --method {}", q.method));
+    if (!o->scratch.empty() && !by_request) throw UsageError("--scratch needs --memory or --blocks");
+    const std::uint64_t budget = o->memory.empty() ? 0 : parse_bytes(o->memory);
+    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kReaderNeed : MemoryNeed{});
     const Mesh& mesh = input.mesh;
-    const Topology topo = build_topology(mesh.F, mesh.num_vertices());
+    // In blocks when asked for, or when the mesh would not fit in core (docs/scale.md).
+    const std::uint64_t in_core = static_cast<std::uint64_t>(mesh.num_vertices()) * kInCoreBytesPerVertex;
+    const std::uint64_t available = budget > 0 ? budget : io::available_memory_bytes();
+    const bool blocked = q.method == "auto" && (o->blocks > 0 || in_core > available);
     const auto start = std::chrono::steady_clock::now();
-    const SmoothOutcome r = run_smooth(mesh, topo, q);
+    std::optional<Topology> topo_storage;
+    SmoothOutcome r;
+    BlockedReport blocks_report;
+    if (blocked) {
+      BlockedOptions b;
+      b.blocks = o->blocks;
+      // A block with its halo takes kBlockBytesPerVertex; the input arrays stay in memory.
+      const std::uint64_t input_bytes = static_cast<std::uint64_t>(mesh.V.size()) * 8 + static_cast<std::uint64_t>(mesh.F.size()) * 4;
+      b.memory = available > 2 * input_bytes ? available - 2 * input_bytes : available / 2;
+      // On disk with --scratch or --memory, or when the mesh is too large; --blocks alone keeps them in memory.
+      const bool on_disk = !o->scratch.empty() || budget > 0 || o->blocks == 0;
+      if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;
+      r = run_smooth_in_blocks(mesh, q, b, &blocks_report);
+    } else {
+      topo_storage.emplace(build_topology(mesh.F, mesh.num_vertices()));
+      r = run_smooth(mesh, *topo_storage, q);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o->trace.empty()) {  // a metropolis option: the vertex or the coupled trace
       if (q.edges != "none") write_coupled_trace_csv(o->trace, r.coupled_trace);
@@ -184,11 +243,18 @@ void add_smooth(CLI::App& root, Globals& g) {
     }
     const Mesh out{r.V, mesh.F};
     save_mesh(o->output, out, o->encoding, input.attributes, g);
-    if (!r.labels.empty()) {
-      const EdgeLabels el = to_edge_labels(topo, r.labels);
+    if (!r.labels.empty() && (!o->labels.empty() || !o->ridges.empty())) {
+      const EdgeLabels el = topo_storage ? to_edge_labels(*topo_storage, r.labels) : EdgeLabels{unique_edges(mesh.F), r.labels};
       if (!o->labels.empty()) write_edge_labels(o->labels, el);
       if (!o->ridges.empty()) write_ridges_obj(o->ridges, out.V, el);
     }
+    if (blocked)
+      r.summary += fmt::format("; {} blocks with {}-ring halos ({:.2f} vertices per vertex, largest {}), {:.1f} MB "
+                               "written and {:.1f} MB read{}",
+                               blocks_report.blocks, blocks_report.halo,
+                               static_cast<double>(blocks_report.part_vertices) / std::max(1, mesh.num_vertices()),
+                               blocks_report.largest_part, blocks_report.bytes_written / 1e6, blocks_report.bytes_read / 1e6,
+                               blocks_report.in_core_low_pass ? "; low-pass in core" : "");
     info(g, fmt::format("{}: {} in {:.3f} s", o->output, r.summary, seconds));
   });
 }

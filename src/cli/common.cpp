@@ -37,9 +37,9 @@ Mesh load_mesh(const std::string& path, const Globals& g) {
   return mesh;
 }
 
-MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g) {
+MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g, const MemoryNeed& need) {
   ReadReport report;
-  MeshWithAttributes m = read_mesh_with_attributes(path, &report);
+  MeshWithAttributes m = read_mesh_with_attributes(path, &report, need);
   report_repairs(path, report, g);
   return m;
 }

@@ -26,7 +26,7 @@ Mesh load_mesh(const std::string& path, const Globals& g);
 
 /// Reads a mesh with its other vertex and face properties (read_mesh_with_attributes),
 /// repairs printed as load_mesh does.
-MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g);
+MeshWithAttributes load_mesh_with_attributes(const std::string& path, const Globals& g, const MemoryNeed& need = {});
 
 /// Writes a mesh atomically (see write_mesh).
 void save_mesh(const std::string& path, const Mesh& mesh, const std::string& encoding);

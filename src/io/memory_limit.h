@@ -20,7 +20,9 @@ inline constexpr std::uint64_t kBytesPerFace = 575;
 std::uint64_t available_memory_bytes();
 
 /// Throws InputError("<path>: ... would need about X GB of memory, Y GB available ...") when
-/// a mesh with these counts would not fit in available_memory_bytes().
-void check_fits_in_memory(const std::string& path, std::uint64_t num_vertices, std::uint64_t num_faces);
+/// a mesh with these counts would not fit in available_memory_bytes(), at the given bytes
+/// per vertex and per face (the command's need: mrfmesh::MemoryNeed, io.h).
+void check_fits_in_memory(const std::string& path, std::uint64_t num_vertices, std::uint64_t num_faces,
+                          std::uint64_t per_vertex = kBytesPerVertex, std::uint64_t per_face = kBytesPerFace);
 
 }  // namespace mrfmesh::io

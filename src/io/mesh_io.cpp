@@ -30,7 +30,7 @@ MeshFormat mesh_format_of(const std::string& path) {
 
 namespace {
 
-MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool keep_attributes) {
+MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool keep_attributes, const MemoryNeed& need) {
   using namespace io;
   // The extension is checked before touching the file: a typo fails without I/O.
   const MeshFormat format = mesh_format_of(path);
@@ -46,7 +46,7 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
   }
   // STL repeats each vertex in every triangle: welded, a closed mesh has about F/2 vertices.
   check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
-                       static_cast<std::uint64_t>(soup.num_polygons()));
+                       static_cast<std::uint64_t>(soup.num_polygons()), need.per_vertex, need.per_face);
   MeshAttributes raw = std::move(soup.attributes);
   if (report)
     for (const std::string& note : soup.dropped) report->repairs.push_back(note);
@@ -74,10 +74,10 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
 
 }  // namespace
 
-Mesh read_mesh(const std::string& path, ReadReport* report) { return read_any(path, report, false).mesh; }
+Mesh read_mesh(const std::string& path, ReadReport* report) { return read_any(path, report, false, {}).mesh; }
 
-MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report) {
-  return read_any(path, report, true);
+MeshWithAttributes read_mesh_with_attributes(const std::string& path, ReadReport* report, const MemoryNeed& need) {
+  return read_any(path, report, true, need);
 }
 
 }  // namespace mrfmesh

@@ -7,12 +7,17 @@
 
 #include <fmt/format.h>
 
+#include "mrfmesh/blocked.h"
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/low_pass.h"
 
 namespace mrfmesh {
+namespace {
+// The summary and the outputs of the default (auto) from its result.
+void finish_default(DenoiseResult&& r, SmoothOutcome& out);
+}  // namespace
 namespace {
 
 // Each name table once, in the order the help texts list it; names() derives the lists the
@@ -168,7 +173,48 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothReq
   d.normal_field = n;
   d.pinned = pinned;
   d.threads = q.threads;
-  DenoiseResult r = denoise(mesh, topo, d);
+  finish_default(denoise(mesh, topo, d), out);
+  return out;
+}
+
+SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& q, const BlockedOptions& blocks,
+                                   BlockedReport* report) {
+  if (q.method != "auto")
+    throw UsageError(fmt::format("only the default (method auto) runs in blocks, not method {}", q.method));
+  std::vector<int> pinned = q.pin;
+  for (int v : pinned)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw UsageError(fmt::format("pinned vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
+  if (q.pin_boundary) {
+    // The vertices of the edges that only one face has, without building the topology.
+    std::vector<std::uint64_t> keys;
+    keys.reserve(3 * static_cast<size_t>(mesh.F.rows()));
+    for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto a = static_cast<std::uint32_t>(mesh.F(f, k)), b = static_cast<std::uint32_t>(mesh.F(f, (k + 1) % 3));
+        keys.push_back(std::uint64_t{std::min(a, b)} << 32 | std::max(a, b));
+      }
+    std::sort(keys.begin(), keys.end());
+    for (size_t i = 0; i < keys.size(); ++i)
+      if ((i == 0 || keys[i] != keys[i - 1]) && (i + 1 == keys.size() || keys[i] != keys[i + 1])) {
+        pinned.push_back(static_cast<int>(keys[i] >> 32));
+        pinned.push_back(static_cast<int>(keys[i] & 0xffffffffu));
+      }
+  }
+  NormalMrfOptions n = q.normal_field;
+  if (q.phi0_deg) n.phi0 = *q.phi0_deg * kDeg;
+  DenoiseOptions d;
+  d.normal_field = n;
+  d.pinned = std::move(pinned);
+  d.threads = q.threads;
+  SmoothOutcome out;
+  finish_default(denoise_in_blocks(mesh, d, blocks, report), out);
+  return out;
+}
+
+namespace {
+
+void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
   out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
                                   : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
   if (!r.normal_field.trace.empty())
@@ -180,7 +226,8 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothReq
   out.V = std::move(r.V);
   out.labels = std::move(r.labels);
   out.normal_field_trace = std::move(r.normal_field.trace);
-  return out;
 }
+
+}  // namespace
 
 }  // namespace mrfmesh
