@@ -179,12 +179,17 @@ void BlockStore::load_static(int id, Block& b, std::vector<std::uint8_t>& movabl
   movable = f.get_vector<std::uint8_t>();
 }
 
-void BlockStore::save_live(int id, const NormalRoundsPart::Live& live) {
+void BlockStore::save_live(int id, const NormalRoundsPart::Live& live, bool positions) {
+  if (positions) {
+    RawFile p(path(id, "positions"), "wb", written_);
+    p.put_matrix(live.V);
+    p.close();
+  }
   RawFile f(path(id, "live"), "wb", written_);
   f.put_value(live.round);
   f.put_value(live.mean_area);
   f.put_value(live.counted);
-  f.put_matrix(live.V);
+  f.put_value(live.after_fit);
   f.put_matrix(live.n);
   f.put_matrix(live.residual);
   f.put_vector(live.unfolded);
@@ -193,12 +198,16 @@ void BlockStore::save_live(int id, const NormalRoundsPart::Live& live) {
 }
 
 NormalRoundsPart::Live BlockStore::load_live(int id) {
-  RawFile f(path(id, "live"), "rb", read_);
   NormalRoundsPart::Live live;
+  {
+    RawFile p(path(id, "positions"), "rb", read_);
+    p.get_matrix(live.V);
+  }
+  RawFile f(path(id, "live"), "rb", read_);
   live.round = f.get_value<int>();
   live.mean_area = f.get_value<double>();
   live.counted = f.get_value<solve::Counted>();
-  f.get_matrix(live.V);
+  live.after_fit = f.get_value<bool>();
   f.get_matrix(live.n);
   f.get_matrix(live.residual);
   live.unfolded = f.get_vector<std::uint8_t>();

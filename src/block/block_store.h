@@ -3,7 +3,7 @@
 // docs/scale.md): one directory per run, removed when the store is destroyed (also when the
 // run fails). Per block a static file (its part of the mesh, its topology and ownership,
 // written once), a live file (NormalRoundsPart::Live, rewritten after every step) and the
-// values of the last median count. Raw native-endian arrays: the files live only as long
+// values of the last median count; the positions apart, since most steps do not move them. Raw native-endian arrays: the files live only as long
 // as the run that wrote them, on the machine that wrote them.
 
 #include <cstdint>
@@ -25,7 +25,9 @@ class BlockStore {
 
   void save_static(const Block& block, const std::vector<std::uint8_t>& movable);
   void load_static(int id, Block& block, std::vector<std::uint8_t>& movable);
-  void save_live(int id, const solve::NormalRoundsPart::Live& live);
+  /// The live state; its positions only when `positions` (else the last saved ones stay:
+  /// the label steps do not move vertices).
+  void save_live(int id, const solve::NormalRoundsPart::Live& live, bool positions);
   solve::NormalRoundsPart::Live load_live(int id);
   void save_values(int id, const std::vector<double>& values);
   std::vector<double> load_values(int id);

@@ -102,22 +102,14 @@ class BlockParts {
     }
   }
 
-  // The round's result: every block's own rows into the whole mesh's positions; every block
+  // The round's result: every block's own rows into the whole mesh's positions (on disk
+  // each block published them when it was put away after the vertex step); every block
   // takes its halo's rows from their owners when it is next visited.
   void end_round() { publish(); }
 
   void publish() {
-    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
-      if (store_) {
-        Block block;
-        std::vector<std::uint8_t> movable;
-        store_->load_static(b, block, movable);
-        const NormalRoundsPart::Live live = store_->load_live(b);
-        publish_rows(block, live.V);
-      } else {
-        publish_rows(*slots_[b].block, slots_[b].part->positions());
-      }
-    }
+    if (!store_)
+      for (Slot& s : slots_) publish_rows(s, s.part->positions());
     for (Slot& s : slots_) s.refreshed = false;
   }
 
@@ -142,11 +134,13 @@ class BlockParts {
   struct Slot {
     std::unique_ptr<Block> block;
     std::unique_ptr<NormalRoundsPart> part;
-    bool started = false;    // has live state on disk
-    bool refreshed = true;   // its halo rows are those of the last published round
+    bool started = false;         // has live state on disk
+    bool refreshed = true;        // its halo rows are those of the last published round
+    bool moved = true;            // its positions changed since they were last saved
   };
 
-  void publish_rows(const Block& block, const Positions& P) {
+  void publish_rows(const Slot& s, const Positions& P) {
+    const Block& block = *s.block;
     for (size_t i = 0; i < block.vertex_ids.size(); ++i)
       if (block.owned_vertices[i]) V_.row(block.vertex_ids[i]) = P.row(static_cast<Eigen::Index>(i));
   }
@@ -165,6 +159,7 @@ class BlockParts {
       Positions& P = s.part->positions();
       for (size_t i = 0; i < s.block->vertex_ids.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = V_.row(s.block->vertex_ids[i]);
       s.refreshed = true;
+      s.moved = true;
     }
     return *s.part;
   }
@@ -172,8 +167,13 @@ class BlockParts {
   void release(int b) {
     Slot& s = slots_[b];
     if (!store_) return;
+    if (s.part->after_fit()) {
+      publish_rows(s, s.part->positions());
+      s.moved = true;
+    }
     store_->save_values(b, s.part->counted_values());
-    store_->save_live(b, s.part->suspend());
+    store_->save_live(b, s.part->suspend(), s.moved || !s.started);
+    s.moved = false;
     s.started = true;
     s.part.reset();
     s.block.reset();

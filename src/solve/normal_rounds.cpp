@@ -60,6 +60,7 @@ util::ExactSum NormalRoundsPart::area() const {
 
 void NormalRoundsPart::start_round(int round, double mean_area, MedianHistogram* hist) {
   round_ = round;
+  after_fit_ = false;
   data_normals_and_weights(mean_area);
   if (o_.line_support) normal_field::line_continuations(t_, V_, o_.line_straightness, threads_, field_.continuation);
   field_.unfold_data_normals();
@@ -109,6 +110,7 @@ void NormalRoundsPart::label_and_smooth(double phi0, bool fixed, Counted then, M
 
 RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct) {
   counted_ = Counted::Nothing;
+  after_fit_ = true;
   if (correct) field_.correct_bias(bias_floor, o_.bias_gain);
   Eigen::Map<Positions> iterate = buffer_.vertex_rows(0), round_start = buffer_.vertex_rows(1);
   round_start = V_;
@@ -137,10 +139,14 @@ NormalRoundsPart::Live NormalRoundsPart::suspend() {
   live.round = round_;
   live.mean_area = mean_area_;
   live.counted = counted_;
+  live.after_fit = after_fit_;
   live.V = std::move(V_);
+  // The labels are read by the bias correction and, after the last round, by the caller;
+  // a label step computes them afresh.
+  if (after_fit_ || counted_ == Counted::Residuals) live.eps = std::move(field_.eps);
+  if (after_fit_) return live;  // the next round starts from the positions alone
   live.n = std::move(field_.n);
   live.unfolded = std::move(field_.unfolded);
-  live.eps = std::move(field_.eps);  // the labels: read by the bias correction and at the end
   if (counted_ == Counted::Residuals) {
     live.residual = Eigen::Map<const Positions>(field_.smoothed_residual, t_.num_faces, 3);
   }
@@ -150,12 +156,13 @@ NormalRoundsPart::Live NormalRoundsPart::suspend() {
 void NormalRoundsPart::resume(Live live) {
   round_ = live.round;
   counted_ = live.counted;
+  after_fit_ = live.after_fit;
   V_ = std::move(live.V);
+  if (!live.eps.empty()) field_.eps = std::move(live.eps);
+  if (round_ == 0 || after_fit_) return;  // before a round: the positions (and labels) are all it reads
   field_.n = std::move(live.n);
   field_.unfolded = std::move(live.unfolded);
-  field_.eps = std::move(live.eps);
   field_.undo_isolated_unfolds = o_.undo_isolated_unfolds && round_ == 1;
-  if (round_ == 0) return;  // suspended before the first round: only the positions
   // The data normals as the round's start made them: the unfold turned the flagged faces
   // over, and an isolated face turned back had its flag cleared (join_isolated_faces).
   data_normals_and_weights(live.mean_area);

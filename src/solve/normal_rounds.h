@@ -75,12 +75,15 @@ class NormalRoundsPart {
     int round = 0;
     double mean_area = 0;
     Counted counted = Counted::Nothing;
+    bool after_fit = false;  // then only V and eps: the next round starts from the positions
     Positions V, n, residual;
     std::vector<std::uint8_t> unfolded;
     std::vector<double> eps;
   };
   Live suspend();
   void resume(Live live);
+  /// Whether the last step was the vertex step (its positions are the round's result).
+  bool after_fit() const { return after_fit_; }
 
   /// Positions of the part: the current iterate (a block's halo rows are rewritten from
   /// their owners between rounds).
@@ -108,6 +111,7 @@ class NormalRoundsPart {
   int round_ = 0;
   double mean_area_ = 0;
   Counted counted_ = Counted::Nothing;
+  bool after_fit_ = false;
 };
 
 /// Appends the values of `values` (a part's counted_values) that fall into `where`.
