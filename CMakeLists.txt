@@ -114,6 +114,18 @@ target_link_libraries(mrfmesh PRIVATE mrfmesh_lib CLI11::CLI11 fmt::fmt nlohmann
 target_compile_definitions(mrfmesh PRIVATE MRFMESH_VERSION="${PROJECT_VERSION}")
 target_compile_options(mrfmesh PRIVATE -Wall -Wextra)
 
+# mrfmesh-mpi: the default's blocks on MPI ranks (issue 16, docs/scale.md), built when an MPI
+# is installed (Debian's libopenmpi-dev); the library and `mrfmesh` never need one.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_executable(mrfmesh-mpi src/mpi/main_mpi.cpp src/mpi/mpi_communicator.cpp src/cli/common.cpp)
+  target_include_directories(mrfmesh-mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(mrfmesh-mpi PRIVATE mrfmesh_lib MPI::MPI_CXX CLI11::CLI11 fmt::fmt)
+  target_compile_options(mrfmesh-mpi PRIVATE -Wall -Wextra)
+else()
+  message(STATUS "MPI not found: mrfmesh-mpi is not built (install libopenmpi-dev)")
+endif()
+
 if(MRFMESH_BUILD_TESTS)
   enable_testing()
   # `mrfmesh view` in headless Chromium (Debian's chromium; skipped when it is missing).

@@ -9,6 +9,8 @@
 #include <utility>
 
 #include "block/block_store.h"
+#include "block/blocked_denoise.h"
+#include "block/communicator.h"
 #include "block/blocks.h"
 #include "mesh/local_fit.h"
 #include "mesh/noise_samples.h"
@@ -63,16 +65,20 @@ class BlockParts {
  public:
   BlockParts(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int count, int halo,
              const std::vector<int>& pinned, const NormalMrfOptions& o, int threads, double l, const std::string& scratch,
-             BlockedReport& report)
-      : o_(o), threads_(threads), l_(l), V_(mesh.V), report_(report) {
+             BlockedReport& report, block::Communicator& comm)
+      : o_(o), threads_(threads), l_(l), V_(mesh.V), report_(report), comm_(comm) {
     if (!scratch.empty()) store_.emplace(scratch);
     block::ExtractScratch ex;
     slots_.resize(count);
     for (int b = 0; b < count; ++b) {
+      if (block::rank_of_block(b, count, comm_.size()) != comm_.rank()) continue;
+      mine_.push_back(b);
       auto block = std::make_unique<Block>(block::extract_block(mesh, vf, owner, b, halo, ex));
       std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
       for (size_t i = 0; i < block->vertex_ids.size(); ++i)
         movable[i] = !std::binary_search(pinned.begin(), pinned.end(), block->vertex_ids[i]);
+      for (size_t i = 0; i < block->vertex_ids.size(); ++i)
+        if (block->owned_vertices[i]) my_vertices_.push_back(block->vertex_ids[i]);
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
       report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
       Slot& s = slots_[b];
@@ -88,18 +94,30 @@ class BlockParts {
 
   template <class Step>
   void each(Step&& step) {
-    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+    for (int b : mine_) {
       NormalRoundsPart& p = acquire(b);
       step(p);
       release(b);
     }
   }
 
+  void combine(util::ExactSum& x) { comm_.sum(x); }
+  void combine(normal_field::MedianHistogram& h) { comm_.sum(h.counts); }
+  void combine(solve::RoundSums& s) {
+    for (util::ExactSum* x : {&s.energy, &s.move, &s.residual, &s.area}) comm_.sum(*x);
+    std::vector<long long> ridges{s.ridge_edges};
+    comm_.sum(ridges);
+    s.ridge_edges = ridges[0];
+  }
+
   void collect(const normal_field::MedianBucket& where, std::vector<double>& out) {
-    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
-      if (store_) solve::collect_values(store_->load_values(b), where, out);
-      else slots_[b].part->collect(where, out);
+    std::vector<double> mine;
+    for (int b : mine_) {
+      if (store_) solve::collect_values(store_->load_values(b), where, mine);
+      else slots_[b].part->collect(where, mine);
     }
+    comm_.gather(mine);
+    out.insert(out.end(), mine.begin(), mine.end());
   }
 
   // The round's result: every block's own rows into the whole mesh's positions (on disk
@@ -109,21 +127,36 @@ class BlockParts {
 
   void publish() {
     if (!store_)
-      for (Slot& s : slots_) publish_rows(s, s.part->positions());
-    for (Slot& s : slots_) s.refreshed = false;
+      for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
+    if (comm_.size() > 1) {
+      // The other ranks' vertices: every rank sends the rows it owns.
+      std::vector<int> ids = my_vertices_;
+      std::vector<double> rows(3 * ids.size());
+      for (size_t i = 0; i < ids.size(); ++i)
+        for (int k = 0; k < 3; ++k) rows[3 * i + k] = V_(ids[i], k);
+      comm_.share_rows(ids, rows);
+      for (size_t i = 0; i < ids.size(); ++i)
+        for (int k = 0; k < 3; ++k) V_(ids[i], k) = rows[3 * i + k];
+    }
+    for (int b : mine_) slots_[b].refreshed = false;
   }
 
-  // The labels of every block's own edges, by the key of their ends' global indices.
+  // The labels of every block's own edges (of all ranks), by their ends' global indices.
   template <class Visit>
   void owned_labels(Visit&& visit) {
-    for (int b = 0; b < static_cast<int>(slots_.size()); ++b) {
+    std::vector<double> triples;  // (a, b, label): indices below 2^31 are exact in a double
+    for (int b : mine_) {
       NormalRoundsPart& p = acquire(b);
       const Block& block = *slots_[b].block;
       for (int e = 0; e < block.t.num_edges; ++e)
         if (block.owned_edges[e])
-          visit(block.vertex_ids[block.t.edge_vertices[e][0]], block.vertex_ids[block.t.edge_vertices[e][1]], p.labels()[e]);
+          triples.insert(triples.end(), {static_cast<double>(block.vertex_ids[block.t.edge_vertices[e][0]]),
+                                         static_cast<double>(block.vertex_ids[block.t.edge_vertices[e][1]]), p.labels()[e]});
       release(b);
     }
+    comm_.gather(triples);
+    for (size_t i = 0; i + 2 < triples.size(); i += 3)
+      visit(static_cast<int>(triples[i]), static_cast<int>(triples[i + 1]), triples[i + 2]);
   }
 
   Positions& positions() { return V_; }
@@ -184,8 +217,11 @@ class BlockParts {
   double l_;
   Positions V_;  // the whole mesh's positions as of the last published round
   BlockedReport& report_;
+  block::Communicator& comm_;
   std::optional<block::BlockStore> store_;
   std::vector<Slot> slots_;
+  std::vector<int> mine_;         // the blocks this process holds
+  std::vector<int> my_vertices_;  // the vertices they own
 };
 
 // Blocks for a budget of `memory` bytes per block (with its halo, estimated at a quarter of
@@ -199,7 +235,7 @@ int block_count(const BlockedOptions& b, int num_vertices) {
 
 // The noise estimate and the mean edge length (estimate_noise, solve::unit_length), in
 // blocks of the caller's mesh.
-NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, double& l) {
+NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, block::Communicator& comm, double& l) {
   const int n = mesh.num_vertices();
   util::ExactSum length;
   long long edges = 0;
@@ -216,6 +252,7 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
   const std::vector<int> owner = block::morton_blocks(mesh.V, count);
   block::ExtractScratch ex;
   for (int b = 0; b < count; ++b) {
+    if (block::rank_of_block(b, count, comm.size()) != comm.rank()) continue;
     const Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
     std::vector<int> mine;
     for (size_t i = 0; i < block.vertex_ids.size(); ++i)
@@ -233,12 +270,18 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
       }
     }
   }
+  // Each sample was fitted by one rank; the others hold -1 (and a dof that is not read).
+  comm.max(rms);
+  comm.max(dofs);
   return noise_from_samples(rms, dofs, n);
 }
 
 }  // namespace
 
-DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const BlockedOptions& bo, BlockedReport* out) {
+namespace block {
+
+DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const BlockedOptions& bo, BlockedReport* out,
+                                Communicator& comm) {
   const util::AdaptiveThreads adaptive(o.threads);
   const int threads = solve::validate_denoise(o, mesh.num_vertices());
   if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
@@ -252,7 +295,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   // offending edge with the message build_topology gives for the whole mesh.
   DenoiseResult r;
   double l = 0;
-  r.noise = blocked_noise(mesh, vf, count, threads, l);
+  r.noise = blocked_noise(mesh, vf, count, threads, comm, l);
   long long num_edges = 0;
   for_each_edge(vf, mesh.F, n, [&](int, int) { ++num_edges; });
   if (!(r.noise.sigma > 0)) {
@@ -290,7 +333,8 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   report.blocks = count;
   report.halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
   {
-    BlockParts parts(P, pvf, block::morton_blocks(P.V, count), count, report.halo, pinned, nf, threads, l, bo.scratch, report);
+    BlockParts parts(P, pvf, block::morton_blocks(P.V, count), count, report.halo, pinned, nf, threads, l, bo.scratch, report,
+                     comm);
     r.normal_field = solve::run_normal_rounds(parts, nf, {n, static_cast<long long>(P.F.rows())}, l);
     parts.publish();
     // Labels per edge of the caller's topology: its edges in key order.
@@ -323,6 +367,13 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   }
   if (out) *out = report;
   return r;
+}
+
+}  // namespace block
+
+DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const BlockedOptions& blocks, BlockedReport* report) {
+  block::Communicator one_process;
+  return block::denoise_in_blocks(mesh, o, blocks, report, one_process);
 }
 
 }  // namespace mrfmesh

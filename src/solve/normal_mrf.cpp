@@ -49,6 +49,8 @@ struct WholeMesh {
     step(part);
   }
   void collect(const normal_field::MedianBucket& where, std::vector<double>& out) { part.collect(where, out); }
+  template <class Statistic>
+  void combine(Statistic&) {}
   void end_round() {}
 };
 

@@ -132,10 +132,11 @@ double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist
 
 /// \brief The rounds of smooth_normal_mrf on `parts`, options validated: the trace and
 /// whether it stopped above the move bound (positions and labels stay in the parts).
-/// `Parts` has each(f), calling f(NormalRoundsPart&) on every part; collect(where, out),
-/// appending every part's values of the last count that fall into `where`; and
-/// end_round(), called between rounds, which makes every part's positions those of the
-/// round's result.
+/// `Parts` has each(f), calling f(NormalRoundsPart&) on every part (of this process);
+/// combine(x) for a util::ExactSum, a MedianHistogram and RoundSums, which adds up the
+/// other processes' shares (MPI; a no-op in one process); collect(where, out), appending
+/// every part's values of the last count that fall into `where`; and end_round(), called
+/// between rounds, which makes every part's positions those of the round's result.
 template <class Parts>
 NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const MeshTotals& totals, double l) {
   using normal_field::MedianHistogram;
@@ -143,6 +144,7 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
   const double faces = static_cast<double>(std::max(1LL, totals.faces));
   util::ExactSum area;
   parts.each([&](NormalRoundsPart& p) { area.add(p.area()); });
+  parts.combine(area);
   double mean_area = area.value() / faces;
   for (int round = 1; round <= o.rounds; ++round) {
     // A fixed threshold applies from the second half of the rounds on: the first half
@@ -153,6 +155,7 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
     const bool bias = o.bias_correction && totals.faces > 0;
     auto hist = std::make_unique<MedianHistogram>();
     parts.each([&, round, mean_area](NormalRoundsPart& p) { p.start_round(round, mean_area, fixed ? nullptr : hist.get()); });
+    parts.combine(*hist);
     double phi0 = 0;
     for (int k = 0; k < o.label_updates; ++k) {
       // The median dihedral angle of the interior edges: most edges lie in smooth parts, so
@@ -162,10 +165,12 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
       const Counted then = !last ? (fixed ? Counted::Nothing : Counted::Angles) : (bias ? Counted::Residuals : Counted::Nothing);
       hist = std::make_unique<MedianHistogram>();
       parts.each([&, phi0, then](NormalRoundsPart& p) { p.label_and_smooth(phi0, fixed, then, hist.get()); });
+      parts.combine(*hist);
     }
     const double floor = bias ? o.bias_gate * median_over_parts(parts, *hist) : 0.0;
     RoundSums sums;
     parts.each([&, floor](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias)); });
+    parts.combine(sums);
     mean_area = sums.area.value() / faces;
     const double vertices = static_cast<double>(std::max(1LL, totals.vertices));
     const NormalMrfRound rec{round,

@@ -1,0 +1,132 @@
+// mrfmesh-mpi: the default denoiser (`mrfmesh smooth`) with its blocks spread over MPI ranks
+// (issue 16; docs/scale.md):
+//
+//   mpirun -np N mrfmesh-mpi smooth in.ply -o out.ply [--blocks B] [--labels labels.csv]
+//
+// Each rank runs the blocks it holds (block::rank_of_block) and the ranks combine the
+// statistics and exchange positions between rounds; the output is the bytes `mrfmesh smooth`
+// writes, for every N. Rank 0 writes it, atomically, at the end: a run that fails or loses a
+// rank leaves no output. Every rank still reads the whole input and holds the whole mesh's
+// positions (docs/scale.md says what is missing for meshes larger than one machine).
+#include <algorithm>
+#include <chrono>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <mpi.h>
+
+#include "block/blocked_denoise.h"
+#include "cli/common.h"
+#include "mpi/mpi_communicator.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/ridges.h"
+#include "mrfmesh/topology.h"
+
+namespace {
+
+using namespace mrfmesh;
+
+struct Options {
+  std::string input, output, labels;
+  int blocks = 0, threads = 0;
+  cli::Globals g;
+};
+
+// Whether every rank got here without an error; the first failing rank's message is
+// printed by rank 0, so that a bad file gives one clear line, not one per rank.
+bool all_ranks_ok(const mpi::MpiCommunicator& comm, const std::string& error) {
+  int failed = error.empty() ? 0 : 1, any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (!any) return true;
+  // The lowest failing rank's message goes to rank 0.
+  int first = failed ? comm.rank() : comm.size(), lowest = 0;
+  MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  std::string message = error;
+  int length = static_cast<int>(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, lowest, MPI_COMM_WORLD);
+  message.resize(length);
+  MPI_Bcast(message.data(), length, MPI_CHAR, lowest, MPI_COMM_WORLD);
+  if (comm.leader()) std::cerr << "error: " << message << '\n';
+  return false;
+}
+
+int run(const Options& o, mpi::MpiCommunicator& comm) {
+  MeshWithAttributes input;
+  std::string error;
+  try {
+    cli::check_outputs({o.input}, {{"-o", o.output}, {"--labels", o.labels}});
+    input = cli::load_mesh_with_attributes(o.input, comm.leader() ? o.g : cli::Globals{true}, MemoryNeed{200, 100});
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!all_ranks_ok(comm, error)) return 1;
+
+  const auto start = std::chrono::steady_clock::now();
+  DenoiseOptions d;
+  // One team of threads per rank, the cores shared among the ranks of a machine.
+  d.threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
+  BlockedOptions b;
+  b.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  BlockedReport report;
+  DenoiseResult r;
+  try {
+    r = block::denoise_in_blocks(input.mesh, d, b, &report, comm);
+  } catch (const std::exception& e) {
+    error = e.what();  // the same on every rank: the mesh and options are
+  }
+  if (!all_ranks_ok(comm, error)) return 1;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!comm.leader()) return 0;
+  try {
+    const Mesh out{r.V, input.mesh.F};
+    cli::save_mesh(o.output, out, "", input.attributes, o.g);
+    if (!o.labels.empty()) write_edge_labels(o.labels, EdgeLabels{unique_edges(input.mesh.F), r.labels});
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+  if (!o.g.quiet)
+    std::cerr << fmt::format("{}: noise {:.3g} l; {}; {} ranks, {} blocks with {}-ring halos in {:.3f} s\n", o.output,
+                             r.noise.sigma, model_name(r.model), comm.size(), report.blocks, report.halo, seconds);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rc = 0;
+  {
+    mpi::MpiCommunicator comm;
+    CLI::App app{"mrfmesh-mpi - the default of `mrfmesh smooth` on MPI ranks: run with mpirun -np N", "mrfmesh-mpi"};
+    app.require_subcommand(1);
+    Options o;
+    auto* smooth = app.add_subcommand("smooth", "Denoise a mesh with the default (auto) model, its blocks spread over the "
+                                                "ranks; the same output as `mrfmesh smooth` for any number of ranks");
+    smooth->add_option("input", o.input, "Input mesh")->required()->check(CLI::ExistingFile);
+    smooth->add_option("-o,--output", o.output, "Output mesh (written by rank 0)")->required();
+    smooth->add_option("--blocks", o.blocks, "Blocks over all ranks (default: one per rank; ranks may hold none)")
+        ->check(CLI::Range(1, 1 << 20));
+    smooth->add_option("--labels", o.labels, "Write the final edge labels as CSV 'v0,v1,label' (0 = ridge)");
+    smooth->add_option("--threads", o.threads, "Threads per rank (default: the machine's cores / its ranks)")
+        ->check(CLI::Range(1, 1024));
+    cli::add_quiet_flag(*smooth, o.g);
+    try {
+      app.parse(argc, argv);
+      rc = run(o, comm);
+    } catch (const CLI::ParseError& e) {
+      rc = comm.leader() ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+      if (rc != 0) rc = 2;
+    } catch (const std::exception& e) {
+      // Unexpected on one rank only: the others would wait for it forever.
+      std::cerr << "error: rank " << comm.rank() << ": " << e.what() << '\n';
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+  MPI_Finalize();
+  return rc;
+}

@@ -1,0 +1,79 @@
+// block::Communicator over MPI (mpi_communicator.h). Every operation is a collective that all
+// ranks call in the same order (the steps of run_normal_rounds); the combinations are exact,
+// so the result does not depend on the number of ranks.
+#include "mpi/mpi_communicator.h"
+
+#include <cstring>
+#include <numeric>
+#include <type_traits>
+
+#include <mpi.h>
+
+namespace mrfmesh::mpi {
+namespace {
+
+// Counts and offsets of each rank's share of an all-gather of `mine` elements.
+std::vector<int> counts_of(int mine, int size, std::vector<int>& offsets) {
+  std::vector<int> counts(size);
+  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  offsets.assign(size, 0);
+  for (int r = 1; r < size; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
+  return counts;
+}
+
+}  // namespace
+
+MpiCommunicator::MpiCommunicator() {
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  MPI_Comm local;
+  MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &local);
+  MPI_Comm_size(local, &local_size_);
+  MPI_Comm_free(&local);
+}
+
+void MpiCommunicator::sum(util::ExactSum& x) {
+  static_assert(std::is_trivially_copyable_v<util::ExactSum>);
+  std::vector<util::ExactSum> all(size_);
+  MPI_Allgather(&x, sizeof x, MPI_BYTE, all.data(), sizeof x, MPI_BYTE, MPI_COMM_WORLD);
+  util::ExactSum total;
+  for (const util::ExactSum& part : all) total.add(part);  // exact: the order does not matter
+  x = total;
+}
+
+void MpiCommunicator::sum(std::vector<long long>& x) {
+  MPI_Allreduce(MPI_IN_PLACE, x.data(), static_cast<int>(x.size()), MPI_LONG_LONG, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void MpiCommunicator::gather(std::vector<double>& values) {
+  std::vector<int> offsets;
+  const std::vector<int> counts = counts_of(static_cast<int>(values.size()), size_, offsets);
+  std::vector<double> all(static_cast<size_t>(offsets.back() + counts.back()));
+  MPI_Allgatherv(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  values = std::move(all);
+}
+
+void MpiCommunicator::max(std::vector<double>& x) {
+  MPI_Allreduce(MPI_IN_PLACE, x.data(), static_cast<int>(x.size()), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+void MpiCommunicator::max(std::vector<int>& x) {
+  MPI_Allreduce(MPI_IN_PLACE, x.data(), static_cast<int>(x.size()), MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+}
+
+void MpiCommunicator::share_rows(std::vector<int>& ids, std::vector<double>& rows) {
+  std::vector<int> offsets;
+  std::vector<int> counts = counts_of(static_cast<int>(ids.size()), size_, offsets);
+  std::vector<int> all_ids(static_cast<size_t>(offsets.back() + counts.back()));
+  MPI_Allgatherv(ids.data(), static_cast<int>(ids.size()), MPI_INT, all_ids.data(), counts.data(), offsets.data(), MPI_INT,
+                 MPI_COMM_WORLD);
+  for (int r = 0; r < size_; ++r) counts[r] *= 3, offsets[r] *= 3;
+  std::vector<double> all_rows(3 * all_ids.size());
+  MPI_Allgatherv(rows.data(), static_cast<int>(rows.size()), MPI_DOUBLE, all_rows.data(), counts.data(), offsets.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  ids = std::move(all_ids);
+  rows = std::move(all_rows);
+}
+
+}  // namespace mrfmesh::mpi

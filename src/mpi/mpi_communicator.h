@@ -1,0 +1,26 @@
+#pragma once
+// block::Communicator over MPI_COMM_WORLD (mrfmesh-mpi only; the library has no MPI).
+
+#include "block/communicator.h"
+
+namespace mrfmesh::mpi {
+
+class MpiCommunicator : public block::Communicator {
+ public:
+  MpiCommunicator();
+  int rank() const override { return rank_; }
+  int size() const override { return size_; }
+  void sum(util::ExactSum& x) override;
+  void sum(std::vector<long long>& x) override;
+  void gather(std::vector<double>& values) override;
+  void max(std::vector<double>& x) override;
+  void max(std::vector<int>& x) override;
+  void share_rows(std::vector<int>& ids, std::vector<double>& rows) override;
+  /// Processes of this run on this machine (for the default thread count).
+  int local_size() const { return local_size_; }
+
+ private:
+  int rank_ = 0, size_ = 1, local_size_ = 1;
+};
+
+}  // namespace mrfmesh::mpi
