@@ -14,6 +14,7 @@ packages=(
   python3-venv python3-pip python3-setuptools python3-wheel  # pip install --no-build-isolation . (tested in a venv)
   libcgal-demo  # test data: fandisk, the thesis's 13k-face model (no GUI: recommends skipped)
   chromium  # the viewer's test renders its page headless
+  libopenmpi-dev openmpi-bin  # mrfmesh-mpi (issue 16) and its test with mpirun
 )
 missing=()
 for p in "${packages[@]}"; do

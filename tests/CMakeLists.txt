@@ -26,3 +26,15 @@ target_compile_definitions(mrfmesh_tests PRIVATE
   MRFMESH_EXE="$<TARGET_FILE:mrfmesh>")
 add_dependencies(mrfmesh_tests mrfmesh)
 gtest_discover_tests(mrfmesh_tests DISCOVERY_TIMEOUT 60)
+
+# The default in blocks and on MPI ranks (issue 16): the same bytes as in core, from the CLI
+# (tests/scale/test_scale.sh); without mrfmesh-mpi the MPI half is left out.
+if(TARGET mrfmesh-mpi)
+  set(MRFMESH_MPI_EXE $<TARGET_FILE:mrfmesh-mpi>)
+else()
+  set(MRFMESH_MPI_EXE "")
+endif()
+add_test(NAME scale_blocks_and_mpi
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale/test_scale.sh $<TARGET_FILE:mrfmesh> "${MRFMESH_MPI_EXE}"
+                 ${MRFMESH_FANDISK} ${CMAKE_CURRENT_BINARY_DIR}/scale-test)
+set_tests_properties(scale_blocks_and_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 RUN_SERIAL TRUE)

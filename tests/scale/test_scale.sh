@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# The default in blocks (issue 16): `mrfmesh smooth` in core, out of core (--memory, blocks
+# on disk), in blocks in memory (--blocks), and `mpirun -np 1/2/3 mrfmesh-mpi smooth` must
+# write the same bytes, on a noisy fandisk and on a mesh with a boundary and two components;
+# a rank with no block changes nothing; a killed rank ends the run with an error and no
+# output; an unwritable scratch directory is named in the error.
+#   test_scale.sh MRFMESH MRFMESH_MPI_OR_EMPTY FANDISK_OFF WORKDIR
+set -uo pipefail
+exe=$1 mpi=$2 fandisk=$3 work=$4
+rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
+fail() { echo "FAIL: $*"; exit 1; }
+same() { cmp -s "$1" "$2" || fail "$1 and $2 differ"; }
+mpirun_() { mpirun --allow-run-as-root --oversubscribe "$@"; }
+
+# Inputs: noisy fandisk; an open ridge and a closed sphere in one OFF file, noisy.
+[ -f "$fandisk" ] || { echo "skip: $fandisk missing (libcgal-demo)"; exit 77; }
+"$exe" noise "$fandisk" --sigma 0.2 --seed 3 -o fandisk.off -q || fail "noise"
+"$exe" generate ridge --angle 60 -o ridge.off -q && "$exe" generate sphere -o sphere.off -q || fail "generate"
+/usr/bin/python3 - <<'PY' || fail "two.off"
+def read(path):
+    t = open(path).read().split()
+    nv, nf = int(t[1]), int(t[2])
+    v = [t[4 + 3 * i:7 + 3 * i] for i in range(nv)]
+    f, i = [], 4 + 3 * nv
+    for _ in range(nf):
+        k = int(t[i]); f.append([int(x) for x in t[i + 1:i + 1 + k]]); i += 1 + k
+    return v, f
+(va, fa), (vb, fb) = read("sphere.off"), read("ridge.off")
+with open("two.off", "w") as out:
+    out.write(f"OFF\n{len(va) + len(vb)} {len(fa) + len(fb)} 0\n")
+    for p in va: out.write(" ".join(p) + "\n")
+    for p in vb: out.write(f"{float(p[0]) + 40} {p[1]} {p[2]}\n")
+    for f in fa: out.write("3 " + " ".join(map(str, f)) + "\n")
+    for f in fb: out.write("3 " + " ".join(str(x + len(va)) for x in f) + "\n")
+PY
+"$exe" noise two.off --sigma 0.2 --seed 5 -o two_n.off -q || fail "noise two"
+
+# A budget below what each mesh needs in core (550 bytes per vertex), so that it runs in blocks.
+declare -A budget=([fandisk]=2M [two_n]=1M)
+for m in fandisk two_n; do
+  "$exe" smooth $m.off -o $m.core.ply --labels $m.core.csv -q || fail "$m in core"
+  "$exe" smooth $m.off -o $m.disk.ply --labels $m.disk.csv --memory ${budget[$m]} --scratch "$work" 2> $m.disk.log ||
+    fail "$m --memory: $(cat $m.disk.log)"
+  grep -q "blocks with" $m.disk.log || fail "$m --memory ${budget[$m]} did not run in blocks: $(cat $m.disk.log)"
+  same $m.core.ply $m.disk.ply && same $m.core.csv $m.disk.csv
+  [ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "the blocks' directory was left behind"
+  "$exe" smooth $m.off -o $m.mem.ply --labels $m.mem.csv --blocks 7 -q || fail "$m --blocks"
+  same $m.core.ply $m.mem.ply && same $m.core.csv $m.mem.csv
+  if [ -n "$mpi" ]; then
+    for np in 1 2 3; do
+      mpirun_ -np $np "$mpi" smooth $m.off -o $m.mpi$np.ply --labels $m.mpi$np.csv -q || fail "$m mpirun -np $np"
+      same $m.core.ply $m.mpi$np.ply && same $m.core.csv $m.mpi$np.csv
+    done
+    # One block for three ranks: two of them hold none.
+    mpirun_ -np 3 "$mpi" smooth $m.off -o $m.mpi1b.ply --blocks 1 -q || fail "$m one block on three ranks"
+    same $m.core.ply $m.mpi1b.ply
+  fi
+  echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks with [0-9]*-ring halos' $m.disk.log)), --blocks 7${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
+done
+
+# An unwritable scratch directory: a clear error naming it, no output.
+out=$("$exe" smooth fandisk.off -o bad.ply --memory 2M --scratch /nonexistent/scratch 2>&1) && fail "no error for a bad --scratch"
+grep -q "/nonexistent/scratch" <<<"$out" || fail "the error does not name the directory: $out"
+[ ! -e bad.ply ] || fail "output written despite the error"
+
+if [ -n "$mpi" ]; then
+  # A rank killed in the middle of the run: mpirun reports it and exits non-zero, and no
+  # output is left (rank 0 writes only at the end, atomically).
+  "$exe" generate cube --n 200 -o big.ply -q && "$exe" noise big.ply --sigma 0.2 -o big_n.ply -q || fail "big input"
+  mpirun_ -np 2 "$mpi" smooth big_n.ply -o killed.ply -q > kill.log 2>&1 &
+  launcher=$!
+  for _ in $(seq 100); do
+    pids=$(pgrep -f "mrfmesh-mpi smooth big_n.ply" | grep -v "^$launcher$")
+    [ "$(wc -w <<<"$pids")" -ge 2 ] && break
+    sleep 0.1
+  done
+  sleep 1
+  victim=$(pgrep -f "mrfmesh-mpi smooth big_n.ply -o killed.ply" | sort -n | tail -1)
+  kill -9 "$victim" 2>/dev/null || fail "no rank to kill"
+  wait $launcher && fail "mpirun exited 0 after a rank was killed"
+  [ ! -e killed.ply ] || fail "a killed run left an output"
+  ls .killed.ply.tmp* 2>/dev/null && fail "a killed run left a temporary file"
+  echo "ok: a killed rank ends the run with an error and no output: $(grep -m1 -i 'signal\|killed\|abort' kill.log)"
+fi
+echo "all scale tests passed"
