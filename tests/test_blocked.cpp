@@ -129,6 +129,29 @@ TEST(Blocked, BlocksThatOwnNothingChangeNothing) {
   EXPECT_EQ(report.blocks, 650);
 }
 
+TEST(Blocked, BadMeshesAreRefusedAsInCore) {
+  // Two faces of opposite orientation across edge (1, 2), and an edge of three faces: the
+  // whole mesh's message (global numbers), not a block's.
+  Mesh flipped = make_cube(10).mesh;
+  flipped.F.row(0) = Eigen::RowVector3i(flipped.F(0, 0), flipped.F(0, 2), flipped.F(0, 1));
+  std::string in_core, blocked;
+  try { build_topology(flipped.F, flipped.num_vertices()); } catch (const InputError& e) { in_core = e.what(); }
+  try { denoise_in_blocks(flipped, {}, {.blocks = 4}); } catch (const InputError& e) { blocked = e.what(); }
+  EXPECT_FALSE(in_core.empty());
+  EXPECT_EQ(in_core, blocked);
+  Mesh fan = make_cube(10).mesh;
+  fan.F.conservativeResize(fan.F.rows() + 1, 3);
+  fan.F.row(fan.F.rows() - 1) = fan.F.row(0);
+  in_core.clear(), blocked.clear();
+  try { build_topology(fan.F, fan.num_vertices()); } catch (const InputError& e) { in_core = e.what(); }
+  try { denoise_in_blocks(fan, {}, {.blocks = 4}); } catch (const InputError& e) { blocked = e.what(); }
+  EXPECT_NE(in_core.find("non-manifold edge"), std::string::npos) << in_core;
+  EXPECT_EQ(in_core, blocked);
+  Mesh bad = make_cube(10).mesh;
+  bad.F(3, 1) = 100000;
+  EXPECT_THROW(denoise_in_blocks(bad, {}, {.blocks = 2}), InputError);
+}
+
 TEST(Blocked, BadRequestsAreRefused) {
   const Mesh m = noisy(make_cube(10).mesh, 0.2, 2);
   EXPECT_THROW(denoise_in_blocks(m, {}, {.blocks = -1}), UsageError);

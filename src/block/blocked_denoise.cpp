@@ -290,7 +290,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   BlockedReport report;
   const int n = mesh.num_vertices();
   const int count = std::min(block_count(bo, n), kMaxBlocks);
-  const Csr vf = block::vertex_faces(mesh.F, n);
+  const Csr vf = block::checked_vertex_faces(mesh.F, n);
   // A non-manifold or inconsistently oriented mesh fails in the first block that holds the
   // offending edge with the message build_topology gives for the whole mesh.
   DenoiseResult r;
@@ -320,7 +320,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   std::optional<Csr> permuted_vf;
   if (reordered) {
     permuted = reorder::permuted(mesh, order, rank);
-    permuted_vf = block::vertex_faces(permuted->F, n);
+    permuted_vf = block::checked_vertex_faces(permuted->F, n);
   }
   const Mesh& P = reordered ? *permuted : mesh;
   const Csr& pvf = reordered ? *permuted_vf : vf;

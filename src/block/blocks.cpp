@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
+
+#include "mrfmesh/errors.h"
 
 namespace mrfmesh::block {
 namespace {
@@ -44,11 +47,45 @@ std::vector<int> morton_blocks(const Positions& V, int blocks) {
   return owner;
 }
 
-Csr vertex_faces(const Triangles& F, int num_vertices) {
-  return build_csr(num_vertices, [&](auto&& emit) {
+Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
+  for (int f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const auto bad = [num_vertices](int v) { return v < 0 || v >= num_vertices; };
+    if (bad(a) || bad(b) || bad(c) || a == b || b == c || a == c)
+      throw InputError("face " + std::to_string(f) + " has an invalid or repeated corner");
+  }
+  Csr vf = build_csr(num_vertices, [&](auto&& emit) {
     for (int f = 0; f < F.rows(); ++f)
       for (int k = 0; k < 3; ++k) emit(F(f, k), f);
   });
+  // Per vertex v, its edges to higher vertices u with the faces holding them and whether
+  // each face runs v -> u: the checks build_topology makes, in its words.
+  struct Side {
+    int u, face;
+    bool forward;
+  };
+  std::vector<Side> sides;
+  for (int v = 0; v < num_vertices; ++v) {
+    sides.clear();
+    for (int f : vf.row(v))
+      for (int k = 0; k < 3; ++k)
+        if (F(f, k) == v) {
+          if (const int next = F(f, (k + 1) % 3); next > v) sides.push_back({next, f, true});
+          if (const int prev = F(f, (k + 2) % 3); prev > v) sides.push_back({prev, f, false});
+        }
+    std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) { return x.u != y.u ? x.u < y.u : x.face < y.face; });
+    for (size_t i = 0; i < sides.size();) {
+      size_t j = i + 1;
+      while (j < sides.size() && sides[j].u == sides[i].u) ++j;
+      const std::string edge = "(" + std::to_string(v) + ", " + std::to_string(sides[i].u) + ")";
+      if (j - i > 2) throw InputError("non-manifold edge " + edge + " is shared by " + std::to_string(j - i) + " faces");
+      if (j - i == 2 && sides[i].forward == sides[i + 1].forward)
+        throw InputError("faces " + std::to_string(sides[i].face) + " and " + std::to_string(sides[i + 1].face) +
+                         " have opposite orientations across edge " + edge);
+      i = j;
+    }
+  }
+  return vf;
 }
 
 Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int b, int halo,

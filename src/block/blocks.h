@@ -23,7 +23,10 @@ namespace mrfmesh::block {
 std::vector<int> morton_blocks(const Positions& V, int blocks);
 
 /// The faces of every vertex (#V rows), in face order: the adjacency the halos grow on.
-Csr vertex_faces(const Triangles& F, int num_vertices);
+/// Throws InputError, as build_topology does and with its messages, for a face with an
+/// invalid or repeated corner, an edge of more than two faces, or two faces of opposite
+/// orientation across an edge: a block would otherwise fail with its own local numbers.
+Csr checked_vertex_faces(const Triangles& F, int num_vertices);
 
 /// One block's part of the mesh, in local numbers.
 struct Block {
