@@ -230,3 +230,23 @@ TEST(Geometry, Atan2NonnegIsAccurate) {
       EXPECT_EQ(atan2_nonneg(s, c), std::atan2(s, c)) << s << " " << c;
   EXPECT_TRUE(std::isnan(atan2_nonneg(std::nan(""), 1.0)));
 }
+
+// Blocks on disk keep only the edges; complete_topology must give back build_topology's arrays.
+TEST(Topology, CompleteTopologyRebuildsWhatBuildTopologyMade) {
+  for (const Mesh& m : {make_ridge(60.0, 4, 8).mesh, make_sphere(2).mesh, make_cube(3).mesh}) {
+    const Topology full = build_topology(m.F, m.num_vertices());
+    Topology t;
+    t.num_vertices = full.num_vertices;
+    t.num_faces = full.num_faces;
+    t.num_edges = full.num_edges;
+    t.edge_vertices = full.edge_vertices;
+    t.edge_faces = full.edge_faces;
+    complete_topology(t, m.F);
+    EXPECT_EQ(t.face_edges, full.face_edges);
+    EXPECT_EQ(t.vertex_boundary, full.vertex_boundary);
+    EXPECT_EQ(t.vertex_faces.offsets, full.vertex_faces.offsets);
+    EXPECT_EQ(t.vertex_faces.indices, full.vertex_faces.indices);
+    EXPECT_EQ(t.vertex_edges.offsets, full.vertex_edges.offsets);
+    EXPECT_EQ(t.vertex_edges.indices, full.vertex_edges.indices);
+  }
+}

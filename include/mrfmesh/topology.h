@@ -91,6 +91,12 @@ std::vector<std::array<int, 2>> all_opposite_corners(const Topology& t);
 /// range, no repeated corner); throws InputError naming the first edge that violates it.
 Topology build_topology(const Triangles& F, int num_vertices);
 
+/// \brief The rest of t from its edges: given F, num_vertices, num_faces, num_edges,
+/// edge_vertices and edge_faces as build_topology made them, fills face_edges,
+/// vertex_boundary, vertex_faces and vertex_edges exactly as build_topology does (in linear
+/// time: no sort). Blocks on disk store only the edges (docs/scale.md).
+void complete_topology(Topology& t, const Triangles& F);
+
 /// Calls visit(e) for every edge whose dihedral angle moves with vertex v (thesis Fig. 6.2):
 /// moving v changes the normals of its faces, hence the angle of every edge of those faces:
 /// first the edges incident to v (in vertex_edges order), then the edge of each face of v

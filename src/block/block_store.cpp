@@ -83,17 +83,6 @@ class RawFile {
     m.resize(rows, 3);
     get(m.data(), static_cast<std::uint64_t>(m.size()));
   }
-  void put_csr(const Csr& c) {
-    put_vector(c.offsets);
-    put_vector(c.indices);
-  }
-  Csr get_csr() {
-    Csr c;
-    c.offsets = get_vector<int>();
-    c.indices = get_vector<int>();
-    return c;
-  }
-
  private:
   [[noreturn]] void fail(const char* what) const {
     throw InputError(path_ + ": " + what + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
@@ -140,16 +129,13 @@ void BlockStore::save_static(const Block& b, const std::vector<std::uint8_t>& mo
   f.put_matrix(b.mesh.V);
   f.put_matrix(b.mesh.F);
   f.put_vector(b.vertex_ids);
-  f.put_vector(b.face_ids);
   f.put_value(b.t.num_vertices);
   f.put_value(b.t.num_faces);
   f.put_value(b.t.num_edges);
+  // The edges only: complete_topology rebuilds the rest in linear time on load (half the
+  // bytes of a block's file, read at every step).
   f.put_vector(b.t.edge_vertices);
   f.put_vector(b.t.edge_faces);
-  f.put_vector(b.t.face_edges);
-  f.put_vector(b.t.vertex_boundary);
-  f.put_csr(b.t.vertex_faces);
-  f.put_csr(b.t.vertex_edges);
   f.put_vector(b.owned_vertices);
   f.put_vector(b.owned_faces);
   f.put_vector(b.owned_edges);
@@ -163,16 +149,12 @@ void BlockStore::load_static(int id, Block& b, std::vector<std::uint8_t>& movabl
   f.get_matrix(b.mesh.V);
   f.get_matrix(b.mesh.F);
   b.vertex_ids = f.get_vector<int>();
-  b.face_ids = f.get_vector<int>();
   b.t.num_vertices = f.get_value<int>();
   b.t.num_faces = f.get_value<int>();
   b.t.num_edges = f.get_value<int>();
   b.t.edge_vertices = f.get_vector<std::array<int, 2>>();
   b.t.edge_faces = f.get_vector<std::array<int, 2>>();
-  b.t.face_edges = f.get_vector<std::array<int, 3>>();
-  b.t.vertex_boundary = f.get_vector<std::uint8_t>();
-  b.t.vertex_faces = f.get_csr();
-  b.t.vertex_edges = f.get_csr();
+  complete_topology(b.t, b.mesh.F);
   b.owned_vertices = f.get_vector<std::uint8_t>();
   b.owned_faces = f.get_vector<std::uint8_t>();
   b.owned_edges = f.get_vector<std::uint8_t>();

@@ -24,6 +24,10 @@ struct HalfEdge {
   int corner;
 };
 
+// vertex_boundary, vertex_faces and vertex_edges from the edges (build_topology,
+// complete_topology).
+void finish_vertex_arrays(Topology& t, const Triangles& F);
+
 std::string edge_name(std::uint64_t key) {
   return "(" + std::to_string(key >> 32) + ", " + std::to_string(key & 0xffffffffu) + ")";
 }
@@ -102,6 +106,30 @@ Topology build_topology(const Triangles& F, int num_vertices) {
   }
 
   half = std::vector<HalfEdge>();  // 16 bytes per corner, not needed by the rest
+  finish_vertex_arrays(t, F);
+  return t;
+}
+
+void complete_topology(Topology& t, const Triangles& F) {
+  // Corner pair k of face f holds edge e when its two corners are e's ends.
+  t.face_edges.assign(t.num_faces, {-1, -1, -1});
+  for (int e = 0; e < t.num_edges; ++e) {
+    const auto [a, b] = t.edge_vertices[e];
+    for (int f : t.edge_faces[e]) {
+      if (f < 0) continue;
+      for (int k = 0; k < 3; ++k) {
+        const int x = F(f, k), y = F(f, (k + 1) % 3);
+        if ((x == a && y == b) || (x == b && y == a)) t.face_edges[f][k] = e;
+      }
+    }
+  }
+  finish_vertex_arrays(t, F);
+}
+
+namespace {
+
+void finish_vertex_arrays(Topology& t, const Triangles& F) {
+  const int num_vertices = t.num_vertices;
   t.vertex_boundary.assign(num_vertices, 0);
   for (int e = 0; e < t.num_edges; ++e)
     if (t.is_boundary_edge(e)) t.vertex_boundary[t.edge_vertices[e][0]] = t.vertex_boundary[t.edge_vertices[e][1]] = 1;
@@ -116,8 +144,9 @@ Topology build_topology(const Triangles& F, int num_vertices) {
       emit(t.edge_vertices[e][1], e);
     }
   });
-  return t;
 }
+
+}  // namespace
 
 std::vector<std::array<int, 2>> all_opposite_corners(const Topology& t) {
   std::vector<std::array<int, 2>> out(t.num_edges);
