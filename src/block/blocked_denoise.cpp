@@ -110,6 +110,14 @@ class BlockParts {
     s.ridge_edges = ridges[0];
   }
 
+  void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) {
+    for (int b : mine_) {
+      if (store_) solve::refine_values(store_->load_values(b), where, hist);
+      else slots_[b].part->refine(where, hist);
+    }
+    comm_.sum(hist.counts);
+  }
+
   void collect(const normal_field::MedianBucket& where, std::vector<double>& out) {
     std::vector<double> mine;
     for (int b : mine_) {

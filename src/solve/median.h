@@ -1,9 +1,10 @@
 #pragma once
-// The median of non-negative values by a parallel histogram of their bit patterns (used by
-// the label step and the bias correction of the normal field). In two stages, so that parts
-// of a mesh (blocks, MPI ranks) can each count and collect their own values: the counts of
-// all parts give the bucket that holds the median, the parts' values in that bucket give
-// the median itself (solve/normal_rounds.h).
+// The median of non-negative values by histograms of their bit patterns (used by the label
+// step and the bias correction of the normal field), in stages, so that parts of a mesh
+// (blocks, MPI ranks) can each count and collect their own values: the counts of all parts
+// give the bucket of the top 16 bits that holds the median, counts of the next 16 bits
+// within it narrow it to a bucket of the top 32 bits, and the parts' values in that bucket
+// (a few thousand of a billion) give the median itself (solve/normal_rounds.h).
 
 #include <algorithm>
 #include <bit>
@@ -13,34 +14,39 @@
 namespace mrfmesh::normal_field {
 
 // Values must be >= +0 and not NaN (angles, norms): then their bit patterns sort like the
-// values, and the top 16 bits (sign, exponent, 4 mantissa bits) are a monotone bucket.
-inline int median_bucket(double x) { return static_cast<int>(std::bit_cast<std::uint64_t>(x) >> 48); }
+// values, and any run of top bits is a monotone bucket.
+inline std::uint64_t value_bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
 /// Counts of the values per bucket; counts of several parts add exactly.
 struct MedianHistogram {
   static constexpr int kBuckets = 1 << 16;
   std::vector<long long> counts = std::vector<long long>(kBuckets, 0);
-  void add(const MedianHistogram& other) {
-    for (int b = 0; b < kBuckets; ++b) counts[b] += other.counts[b];
-  }
 };
 
 /// Where the median lies: the element at index count/2 of the sorted values (nth_element's
-/// middle element), which is the rank-th smallest of the values in `bucket`.
+/// middle element), which is the rank-th smallest of the values whose top bits
+/// (bits >> shift) are `prefix`.
 struct MedianBucket {
   long long count = 0;  // values counted (0: no median, it is taken as 0)
-  int bucket = 0;
+  std::uint64_t prefix = 0;
+  int shift = 64;       // 64: every value (before the first histogram)
   long long rank = 0;
+  bool holds(double x) const { return shift == 64 || (value_bits(x) >> shift) == prefix; }
+  // The histogram bucket of x one level below this one (16 more bits).
+  int sub_bucket(double x) const { return static_cast<int>((value_bits(x) >> (shift - 16)) & 0xffff); }
 };
 
-/// Adds value(i) for i in [0, size) with keep(i) to `hist`. `value` is called again by
-/// collect_median_bucket and must give the same bits (a stored array, or a norm computed
-/// where it is read).
+/// Adds value(i) for i in [0, size) with keep(i) and where.holds(value(i)) to `hist`, by
+/// their next 16 bits. `value` is called again by the later stages and must give the same
+/// bits (a stored array, or a norm computed where it is read).
 template <class Value, class Keep>
-void count_for_median(int size, Value value, Keep keep, int threads, MedianHistogram& hist) {
+void count_for_median(int size, Value value, Keep keep, int threads, MedianHistogram& hist, const MedianBucket& where = {}) {
   if (threads <= 1 || size < MedianHistogram::kBuckets) {  // a small part: thread-local counts would cost more
     for (int i = 0; i < size; ++i)
-      if (keep(i)) ++hist.counts[median_bucket(value(i))];
+      if (keep(i)) {
+        const double x = value(i);
+        if (where.holds(x)) ++hist.counts[where.sub_bucket(x)];
+      }
     return;
   }
 #pragma omp parallel num_threads(threads)
@@ -48,28 +54,40 @@ void count_for_median(int size, Value value, Keep keep, int threads, MedianHisto
     std::vector<long long> local(MedianHistogram::kBuckets, 0);
 #pragma omp for schedule(static) nowait
     for (int i = 0; i < size; ++i)
-      if (keep(i)) ++local[median_bucket(value(i))];
+      if (keep(i)) {
+        const double x = value(i);
+        if (where.holds(x)) ++local[where.sub_bucket(x)];
+      }
 #pragma omp critical
     for (int b = 0; b < MedianHistogram::kBuckets; ++b) hist.counts[b] += local[b];  // integer sums: exact in any order
   }
 }
 
-inline MedianBucket locate_median(const MedianHistogram& hist) {
-  MedianBucket m;
-  for (long long h : hist.counts) m.count += h;
-  if (m.count == 0) return m;
-  m.rank = m.count / 2;
-  while (m.rank >= hist.counts[m.bucket]) m.rank -= hist.counts[m.bucket++];
+/// The bucket one level below `where` that holds the median, from the counts of its values
+/// (all values for the first level).
+inline MedianBucket narrow_median(const MedianBucket& where, const MedianHistogram& hist) {
+  MedianBucket m = where;
+  if (where.shift == 64) {
+    m.count = 0;
+    for (long long h : hist.counts) m.count += h;
+    if (m.count == 0) return m;
+    m.rank = m.count / 2;
+    m.prefix = 0;
+  }
+  int b = 0;
+  while (m.rank >= hist.counts[b]) m.rank -= hist.counts[b++];
+  m.prefix = (where.shift == 64 ? 0 : where.prefix << 16) | static_cast<std::uint64_t>(b);
+  m.shift = where.shift - 16;
   return m;
 }
 
-/// Appends the kept values of bucket `where.bucket` to `out`.
+/// Appends the kept values that `where` holds to `out`.
 template <class Value, class Keep>
 void collect_median_bucket(int size, Value value, Keep keep, const MedianBucket& where, std::vector<double>& out) {
   for (int i = 0; i < size; ++i)
     if (keep(i)) {
       const double x = value(i);
-      if (median_bucket(x) == where.bucket) out.push_back(x);
+      if (where.holds(x)) out.push_back(x);
     }
 }
 
@@ -79,19 +97,6 @@ inline double select_median(const MedianBucket& where, std::vector<double>& valu
   if (where.count == 0) return 0;
   std::nth_element(values.begin(), values.begin() + where.rank, values.end());
   return values[where.rank];
-}
-
-// The median of value(i), i in [0, size), with keep(i), of one part holding all values. A
-// serial nth_element over the 3M edges of the 1M-vertex cube took a tenth of the run time,
-// 50 times a round; the histogram leaves it one bucket.
-template <class Value, class Keep>
-double median_of_nonnegative(int size, Value value, Keep keep, int threads, std::vector<double>& work) {
-  MedianHistogram hist;
-  count_for_median(size, value, keep, threads, hist);
-  const MedianBucket where = locate_median(hist);
-  work.clear();
-  if (where.count > 0) collect_median_bucket(size, value, keep, where, work);
-  return select_median(where, work);
 }
 
 }  // namespace mrfmesh::normal_field

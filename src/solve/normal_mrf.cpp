@@ -48,6 +48,7 @@ struct WholeMesh {
   void each(Step&& step) {
     step(part);
   }
+  void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) { part.refine(where, hist); }
   void collect(const normal_field::MedianBucket& where, std::vector<double>& out) { part.collect(where, out); }
   template <class Statistic>
   void combine(Statistic&) {}

@@ -85,6 +85,11 @@ double NormalRoundsPart::counted_value(int i) const {
   return counted_ == Counted::Angles ? field_.phi[i] : field_.residual_size(i);
 }
 
+void NormalRoundsPart::refine(const MedianBucket& where, MedianHistogram& hist) const {
+  if (counted_ == Counted::Nothing) return;
+  normal_field::count_for_median(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, threads_, hist, where);
+}
+
 void NormalRoundsPart::collect(const MedianBucket& where, std::vector<double>& out) const {
   if (counted_ == Counted::Nothing) return;
   normal_field::collect_median_bucket(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, where, out);

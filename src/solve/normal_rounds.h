@@ -62,7 +62,9 @@ class NormalRoundsPart {
   void label_and_smooth(double phi0, bool fixed, Counted then, normal_field::MedianHistogram* hist);
   /// The bias correction above `bias_floor` (when `correct`), the vertex step, the record.
   RoundSums correct_and_fit(double bias_floor, bool correct);
-  /// Appends the values of the last step's count that fall into `where`.
+  /// Counts the values of the last step's count that `where` holds, one level below it.
+  void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) const;
+  /// Appends the values of the last step's count that `where` holds.
   void collect(const normal_field::MedianBucket& where, std::vector<double>& out) const;
   /// The owned values of the last step's count, in element order (a block swapped out keeps
   /// these instead of its state; collect_values filters them).
@@ -114,19 +116,30 @@ class NormalRoundsPart {
   bool after_fit_ = false;
 };
 
-/// Appends the values of `values` (a part's counted_values) that fall into `where`.
+/// refine and collect on a part's counted_values (a block swapped out).
+inline void refine_values(const std::vector<double>& values, const normal_field::MedianBucket& where,
+                          normal_field::MedianHistogram& hist) {
+  normal_field::count_for_median(static_cast<int>(values.size()), [&](int i) { return values[i]; }, [](int) { return true; }, 1,
+                                 hist, where);
+}
 inline void collect_values(const std::vector<double>& values, const normal_field::MedianBucket& where,
                            std::vector<double>& out) {
   for (double x : values)
-    if (normal_field::median_bucket(x) == where.bucket) out.push_back(x);
+    if (where.holds(x)) out.push_back(x);
 }
 
-/// The median of the values counted into `hist` by the last step on all parts.
+/// The median of the values counted into `hist` by the last step on all parts: the bucket
+/// of the top 16 bits, within it the bucket of the top 32 bits (parts.refine), whose values
+/// the parts hand over (parts.collect).
 template <class Parts>
 double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist) {
-  const normal_field::MedianBucket where = normal_field::locate_median(hist);
+  const normal_field::MedianBucket top = normal_field::narrow_median({}, hist);
+  if (top.count == 0) return 0;
+  normal_field::MedianHistogram next;
+  parts.refine(top, next);
+  const normal_field::MedianBucket where = normal_field::narrow_median(top, next);
   std::vector<double> values;
-  if (where.count > 0) parts.collect(where, values);
+  parts.collect(where, values);
   return normal_field::select_median(where, values);
 }
 
@@ -134,8 +147,8 @@ double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist
 /// whether it stopped above the move bound (positions and labels stay in the parts).
 /// `Parts` has each(f), calling f(NormalRoundsPart&) on every part (of this process);
 /// combine(x) for a util::ExactSum, a MedianHistogram and RoundSums, which adds up the
-/// other processes' shares (MPI; a no-op in one process); collect(where, out), appending
-/// every part's values of the last count that fall into `where`; and end_round(), called
+/// other processes' shares (MPI; a no-op in one process); refine(where, hist) and
+/// collect(where, out), NormalRoundsPart's over every part (and process); and end_round(), called
 /// between rounds, which makes every part's positions those of the round's result.
 template <class Parts>
 NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const MeshTotals& totals, double l) {
