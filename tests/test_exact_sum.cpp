@@ -102,3 +102,41 @@ TEST(ExactSum, MatchesTheExactReferenceInAnyOrderAndSplit) {
     EXPECT_EQ(exact_sum(static_cast<long long>(terms.size()), [&](long long i) { return terms[i]; }, 2), reference);
   }
 }
+
+// The median in stages (solve/median.h), as parts of a mesh compute it: the top 16 bits,
+// the next 16 within that bucket, then the values of that bucket, over two parts; it must
+// be nth_element's middle element of all values.
+#include "solve/median.h"
+
+TEST(MedianStages, TwoPartsThreeStagesGiveTheOrderStatistic) {
+  using namespace mrfmesh::normal_field;
+  std::mt19937_64 rng(3);
+  std::lognormal_distribution<double> size(0.0, 0.3);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<double> a(5000 + trial), b(3000);
+    for (double& x : a) x = size(rng);
+    for (double& x : b) x = size(rng);
+    const auto all_true = [](int) { return true; };
+    MedianHistogram h1;
+    count_for_median(static_cast<int>(a.size()), [&](int i) { return a[i]; }, all_true, 1, h1);
+    count_for_median(static_cast<int>(b.size()), [&](int i) { return b[i]; }, all_true, 2, h1);
+    const MedianBucket top = narrow_median({}, h1);
+    MedianHistogram h2;
+    count_for_median(static_cast<int>(a.size()), [&](int i) { return a[i]; }, all_true, 1, h2, top);
+    count_for_median(static_cast<int>(b.size()), [&](int i) { return b[i]; }, all_true, 1, h2, top);
+    const MedianBucket where = narrow_median(top, h2);
+    std::vector<double> values;
+    collect_median_bucket(static_cast<int>(b.size()), [&](int i) { return b[i]; }, all_true, where, values);
+    collect_median_bucket(static_cast<int>(a.size()), [&](int i) { return a[i]; }, all_true, where, values);
+    EXPECT_LT(values.size(), 50u) << "the second stage narrows the bucket";
+    std::vector<double> both = a;
+    both.insert(both.end(), b.begin(), b.end());
+    std::nth_element(both.begin(), both.begin() + both.size() / 2, both.end());
+    EXPECT_EQ(select_median(where, values), both[both.size() / 2]);
+    // One stage less (the top bucket's values handed over) gives the same value.
+    std::vector<double> coarse;
+    collect_median_bucket(static_cast<int>(a.size()), [&](int i) { return a[i]; }, all_true, top, coarse);
+    collect_median_bucket(static_cast<int>(b.size()), [&](int i) { return b[i]; }, all_true, top, coarse);
+    EXPECT_EQ(select_median(top, coarse), both[both.size() / 2]);
+  }
+}

@@ -28,17 +28,19 @@ class ExactSum {
       else (bits >> 63 ? neg_inf_ : pos_inf_) = true;
       return;
     }
-    std::uint64_t mantissa = bits & ((std::uint64_t{1} << 52) - 1);
-    if (biased != 0) mantissa |= std::uint64_t{1} << 52;
-    if (mantissa == 0) return;
-    // x = +-mantissa * 2^(position - 1074), position = biased - 1 (0 for subnormals).
-    const int position = biased == 0 ? 0 : biased - 1;
-    const int limb = position / kDigits;
-    const unsigned __int128 wide = static_cast<unsigned __int128>(mantissa) << (position % kDigits);
-    const auto part = [&](int k) { return static_cast<std::int64_t>((wide >> (kDigits * k)) & kMask); };
-    const std::int64_t sign = bits >> 63 ? -1 : 1;
-    for (int k = 0; k < 3; ++k) limbs_[limb + k] += sign * part(k);
-    if (++pending_ == kCarryEvery) normalize();
+    const std::uint64_t mantissa = (bits & ((std::uint64_t{1} << 52) - 1)) | (static_cast<std::uint64_t>(biased != 0) << 52);
+    // x = +-mantissa * 2^(position - 1074), position = biased - 1 (0 for subnormals); the
+    // shifted mantissa spans three 32-bit digits from limb position / 32 on.
+    const int position = biased - (biased != 0);
+    const unsigned __int128 wide = static_cast<unsigned __int128>(mantissa) << (position & (kDigits - 1));
+    const auto low = static_cast<std::uint64_t>(wide);
+    const auto sign = static_cast<std::int64_t>(bits >> 63);  // 0 or 1
+    const auto signed_digit = [sign](std::uint64_t d) { return (static_cast<std::int64_t>(d) ^ -sign) + sign; };
+    std::int64_t* at = limbs_.data() + (position >> 5);
+    at[0] += signed_digit(low & kMask);
+    at[1] += signed_digit(low >> kDigits);
+    at[2] += signed_digit(static_cast<std::uint64_t>(wide >> 64));
+    if (++pending_ == kCarryEvery) [[unlikely]] normalize();
   }
 
   void add(const ExactSum& other) {
@@ -90,6 +92,7 @@ class ExactSum {
 
  private:
   static constexpr int kDigits = 32;
+  static_assert(kDigits == 1 << 5);
   static constexpr std::int64_t kMask = (std::int64_t{1} << kDigits) - 1;
   // Positions 0 .. 2097 (2^-1074 .. 2^1023) plus the 84 bits a shifted mantissa spans and
   // room for the carries of 2^30 terms: 70 limbs of 32 digits.

@@ -1,0 +1,85 @@
+#!/usr/bin/python3
+"""The default in blocks and on MPI ranks (issue 16): wall time, peak RSS, bytes written to
+and read from the scratch directory, and whether the output is the in-core run's bytes.
+
+On a generated noisy cube (`mrfmesh generate cube --n N`, noise 0.2, seed 1) it runs
+  - `mrfmesh smooth` in core,
+  - `mrfmesh smooth --memory M` (blocks on disk; M per size, below the in-core need),
+  - `mpirun -np P mrfmesh-mpi smooth` for each P of --np (blocks in memory, one per rank),
+and prints one table row per run, with the time ratio to the in-core run (and, for -np > 1,
+to -np 1).
+
+  /usr/bin/python3 bench/scale.py [--build build] [--n 408] [--memory 300M] [--np 1 2]
+
+n = 408 is the 1M-vertex cube (about 4 minutes for the four runs), 1291 the 10M one.
+"""
+import argparse, filecmp, os, re, subprocess, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def timed(cmd, env):
+    t = time.perf_counter()
+    p = subprocess.run(["/usr/bin/time", "-f", "%M"] + cmd, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - t
+    if p.returncode != 0:
+        raise SystemExit(f"failed: {' '.join(cmd)}\n{p.stderr}")
+    lines = p.stderr.strip().splitlines()
+    return wall, int(lines[-1]) * 1024, "\n".join(lines[:-1])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=os.path.join(os.path.dirname(HERE), "build"))
+    ap.add_argument("--n", type=int, default=408)
+    ap.add_argument("--memory", default="300M")
+    ap.add_argument("--np", type=int, nargs="*", default=[1, 2])
+    ap.add_argument("--dir", default=None, help="work directory (default: a fresh temporary one)")
+    a = ap.parse_args()
+    exe, mpi = os.path.join(a.build, "mrfmesh"), os.path.join(a.build, "mrfmesh-mpi")
+    work = a.dir or tempfile.mkdtemp()
+    env = dict(os.environ, MRFMESH_MEMORY_LIMIT=str(10**12))
+    clean, noisy = os.path.join(work, "cube.ply"), os.path.join(work, "cube_n.ply")
+    subprocess.run([exe, "generate", "cube", "--n", str(a.n), "-o", clean, "-q"], check=True, env=env)
+    subprocess.run([exe, "noise", clean, "-o", noisy, "--sigma", "0.2", "--seed", "1", "-q"], check=True, env=env)
+    os.remove(clean)
+    nv = 6 * a.n * a.n + 2
+    runs = [("in core", [exe, "smooth", noisy, "-o"]),
+            (f"--memory {a.memory}", [exe, "smooth", noisy, "--memory", a.memory, "--scratch", work, "-o"])]
+    if os.path.exists(mpi):
+        for p in a.np:
+            runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(p), mpi,
+                                             "smooth", noisy, "-o"]))
+    print(f"cube n = {a.n}: {nv} vertices, {2 * (nv - 2)} faces")
+    print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
+          "MB written | MB read | same bytes as in core |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    base, first_np = None, None
+    for name, cmd in runs:
+        out = os.path.join(work, "out_" + re.sub(r"\W+", "_", name) + ".ply")
+        wall, rss, log = timed(cmd + [out], env)
+        m = re.search(r"(\d+) blocks with (\d+)-ring halos(?: \(([\d.]+) vertices per vertex)?", log)
+        blocks = f"{m.group(1)} ({m.group(2)})" if m else "-"
+        held = m.group(3) if m and m.group(3) else "-"
+        w = re.search(r"([\d.]+) MB written and ([\d.]+) MB read", log)
+        if base is None:
+            base = out
+            ratio, same = "1", "-"
+        else:
+            ratio = f"{wall / base_wall:.2f}"
+            same = "yes" if filecmp.cmp(base, out, shallow=False) else "NO"
+        if name.startswith("mpirun") and first_np is None:
+            first_np = wall
+        elif name.startswith("mpirun"):
+            ratio += f" ({wall / first_np:.2f} of -np {a.np[0]})"
+        if base == out:
+            base_wall = wall
+        print(f"| {name} | {wall:.1f} | {ratio} | {rss / 1e6:.0f} | {blocks} | {held} | "
+              f"{w.group(1) if w else '-'} | {w.group(2) if w else '-'} | {same} |", flush=True)
+    for f in os.listdir(work):
+        if f.startswith("out_") or f == "cube_n.ply":
+            os.remove(os.path.join(work, f))
+
+
+if __name__ == "__main__":
+    main()
