@@ -7,36 +7,56 @@
 
 #include "mrfmesh/geometry.h"
 #include "util/exact_sum.h"
+#include "util/ordered_sum.h"
 
 namespace mrfmesh::model {
+namespace {
 
-double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
-                           Positions& face_scratch) {
-  if (t.num_vertices == 0) return 0;
-  return std::sqrt(normal_residual_sum(t, F, X, X0, threads, face_scratch, {}).value() / t.num_vertices);
-}
-
-util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
-                                   Positions& face_scratch, const Ownership& owned) {
-  // The area normal of each face once (each was computed three times, once per corner).
-  Positions& face = face_scratch;
+// The area normal of each face once (each was computed three times, once per corner).
+void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face) {
   face.resize(t.num_faces, 3);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f)
     face.row(f) = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))).transpose();
-  // Summed exactly (util::exact_sum): the same bits for any thread count and any split of
-  // the mesh into blocks, without an array of one term per vertex.
+}
+
+// ((x_v - x0_v) . n_v)^2 with n_v the unit area-weighted normal of v's faces (its whole move
+// squared when it has none).
+[[gnu::always_inline]] inline double residual_term(const Topology& t, const Positions& face, PositionsView X, PositionsView X0,
+                                                 int v) {
+  Vec3 n = Vec3::Zero();
+  for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
+  const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
+  const double len = n.norm();
+  const double along = len > 0 ? d.dot(n / len) : 0;
+  return len > 0 ? along * along : d.squaredNorm();
+}
+
+}  // namespace
+
+double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
+                           Positions& face_scratch) {
+  if (t.num_vertices == 0) return 0;
+  face_area_normals(t, F, X, threads, face_scratch);
+  // Added in vertex order (util::ordered_sum): the low-pass calls this once per iteration
+  // of every chain and runs in core only, where an exact sum (3 ns a term) cost 15% of its
+  // time on bunny00; the blocks' rounds use normal_residual_sum.
+  std::vector<double> buffer;
+  const double sum = util::ordered_sum(
+      t.num_vertices, [&](long long v) { return residual_term(t, face_scratch, X, X0, static_cast<int>(v)); }, threads,
+      buffer);
+  return std::sqrt(sum / t.num_vertices);
+}
+
+util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
+                                   Positions& face_scratch, const Ownership& owned) {
+  face_area_normals(t, F, X, threads, face_scratch);
+  // Exact: the same for any thread count and any split of the mesh into blocks.
   return util::exact_sum_of(
       t.num_vertices,
       [&](long long i) {
         const int v = static_cast<int>(i);
-        if (!owned.vertex(v)) return 0.0;
-        Vec3 n = Vec3::Zero();
-        for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
-        const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
-        const double len = n.norm();
-        const double along = len > 0 ? d.dot(n / len) : 0;
-        return len > 0 ? along * along : d.squaredNorm();
+        return owned.vertex(v) ? residual_term(t, face_scratch, X, X0, v) : 0.0;
       },
       threads);
 }

@@ -13,7 +13,7 @@ namespace mrfmesh::model {
 
 /// RMS over the vertices of (x_v - x0_v) . n_v, with n_v the area-weighted unit vertex normal
 /// of X (a vertex without one counts its whole move), in the units of X. X, X0: #V by 3;
-/// F: the faces t was built from. Summed exactly: the same for any thread count.
+/// F: the faces t was built from. Summed in vertex order: the same for any thread count.
 /// `face_scratch` (#F by 3, resized) holds the area normals of the faces: the normal field
 /// passes its sweep scratch, which is free at the end of a round, so no memory is added.
 /// X may be a view of the first three columns of a wider row-major array (the low-pass keeps
