@@ -48,7 +48,7 @@ def main():
             (f"--memory {a.memory}", [exe, "smooth", noisy, "--memory", a.memory, "--scratch", work, "-o"])]
     if os.path.exists(mpi):
         for p in a.np:
-            runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(p), mpi,
+            runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
     print(f"cube n = {a.n}: {nv} vertices, {2 * (nv - 2)} faces")
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "

@@ -47,5 +47,9 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& options,
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
 /// the estimate behind BlockedOptions::memory (docs/scale.md).
 inline constexpr std::uint64_t kBlockBytesPerVertex = 600;
+/// Bytes per vertex of the whole mesh that a run in blocks keeps beside its blocks: V and F,
+/// the vertex-face adjacency, the positions between rounds, the labels and their edge keys
+/// (36 + 28 + 24 + 48, and the block of each vertex), measured at 1M vertices (docs/scale.md).
+inline constexpr std::uint64_t kBlockedBytesPerVertex = 150;
 
 }  // namespace mrfmesh

@@ -68,6 +68,7 @@ class BlockParts {
              BlockedReport& report, block::Communicator& comm)
       : o_(o), threads_(threads), l_(l), V_(mesh.V), report_(report), comm_(comm) {
     if (!scratch.empty()) store_.emplace(scratch);
+    halo_from_.resize(comm_.size());
     block::ExtractScratch ex;
     slots_.resize(count);
     for (int b = 0; b < count; ++b) {
@@ -81,6 +82,8 @@ class BlockParts {
         if (block->owned_vertices[i]) my_vertices_.push_back(block->vertex_ids[i]);
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
       report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
+      for (int v : block->vertex_ids)
+        if (const int r = block::rank_of_block(owner[v], count, comm_.size()); r != comm_.rank()) halo_from_[r].push_back(v);
       Slot& s = slots_[b];
       if (store_) {
         store_->save_static(*block, movable);
@@ -90,6 +93,16 @@ class BlockParts {
                                                     threads_, l_);
       }
     }
+  }
+
+  // Between rounds each rank receives the rows of its halo from their owners: the ids
+  // once, here (a vertex in several of this rank's blocks once).
+  void setup_halo_exchange() {
+    for (auto& ids : halo_from_) {
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    }
+    comm_.exchange(halo_from_, halo_to_);
   }
 
   template <class Step>
@@ -133,10 +146,20 @@ class BlockParts {
   // takes its halo's rows from their owners when it is next visited.
   void end_round() { publish(); }
 
-  void publish() {
+  // `everything`: every rank gets every row (the end of the run: the whole result),
+  // else only the rows of its halos (between rounds).
+  void publish(bool everything = false) {
     if (!store_)
       for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
-    if (comm_.size() > 1) {
+    if (comm_.size() > 1 && !everything) {
+      std::vector<std::vector<double>> out(comm_.size()), in;
+      for (int r = 0; r < comm_.size(); ++r)
+        for (int v : halo_to_[r]) out[r].insert(out[r].end(), {V_(v, 0), V_(v, 1), V_(v, 2)});
+      comm_.exchange(out, in);
+      for (int r = 0; r < comm_.size(); ++r)
+        for (size_t i = 0; i < halo_from_[r].size(); ++i)
+          for (int k = 0; k < 3; ++k) V_(halo_from_[r][i], k) = in[r][3 * i + k];
+    } else if (comm_.size() > 1) {
       // The other ranks' vertices: every rank sends the rows it owns.
       std::vector<int> ids = my_vertices_;
       std::vector<double> rows(3 * ids.size());
@@ -230,6 +253,9 @@ class BlockParts {
   std::vector<Slot> slots_;
   std::vector<int> mine_;         // the blocks this process holds
   std::vector<int> my_vertices_;  // the vertices they own
+  // The halo exchange: halo_from_[r], the vertices of this rank's blocks that rank r owns;
+  // halo_to_[r], the vertices of this rank that rank r's blocks hold.
+  std::vector<std::vector<int>> halo_from_, halo_to_;
 };
 
 // Blocks for a budget of `memory` bytes per block (with its halo, estimated at a quarter of
@@ -343,8 +369,9 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   {
     BlockParts parts(P, pvf, block::morton_blocks(P.V, count), count, report.halo, pinned, nf, threads, l, bo.scratch, report,
                      comm);
+    parts.setup_halo_exchange();
     r.normal_field = solve::run_normal_rounds(parts, nf, {n, static_cast<long long>(P.F.rows())}, l);
-    parts.publish();
+    parts.publish(true);
     // Labels per edge of the caller's topology: its edges in key order.
     std::vector<std::uint64_t> keys;
     keys.reserve(static_cast<size_t>(num_edges));

@@ -29,6 +29,10 @@ class Communicator {
   virtual void max(std::vector<int>&) {}
   /// (index, 3 doubles) rows of each process -> everyone's, in rank order.
   virtual void share_rows(std::vector<int>& ids, std::vector<double>& rows) { (void)ids, (void)rows; }
+  /// Point to point, one list per rank: `out[r]` goes to rank r, `in[r]` arrives from it
+  /// (indices once, to set up a halo exchange; rows every round).
+  virtual void exchange(const std::vector<std::vector<int>>& out, std::vector<std::vector<int>>& in) { in = out; }
+  virtual void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) { in = out; }
   /// Whether this process writes the output (rank 0).
   bool leader() const { return rank() == 0; }
 };

@@ -227,9 +227,15 @@ void add_smooth(CLI::App& root, Globals& g) {
     if (blocked) {
       BlockedOptions b;
       b.blocks = o->blocks;
-      // A block with its halo takes kBlockBytesPerVertex; the input arrays stay in memory.
-      const std::uint64_t input_bytes = static_cast<std::uint64_t>(mesh.V.size()) * 8 + static_cast<std::uint64_t>(mesh.F.size()) * 4;
-      b.memory = available > 2 * input_bytes ? available - 2 * input_bytes : available / 2;
+      // A block with its halo takes kBlockBytesPerVertex; the arrays over the whole mesh stay
+      // in memory beside it (kBlockedBytesPerVertex: V, F, adjacency, positions, labels).
+      const std::uint64_t whole = static_cast<std::uint64_t>(mesh.num_vertices()) * kBlockedBytesPerVertex;
+      const std::uint64_t least = whole + 1000 * kBlockBytesPerVertex;  // and a block of a thousand vertices
+      if (budget > 0 && budget < least)
+        throw UsageError(fmt::format("--memory {}: a run in blocks keeps about {:.0f} MB of arrays over the whole mesh "
+                                     "({} vertices) beside its blocks; give at least {:.0f} MB",
+                                     o->memory, whole / 1e6, mesh.num_vertices(), least / 1e6 + 1));
+      b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
       // On disk with --scratch or --memory, or when the mesh is too large; --blocks alone keeps them in memory.
       const bool on_disk = !o->scratch.empty() || budget > 0 || o->blocks == 0;
       if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;

@@ -15,6 +15,8 @@
 #include <string>
 #include <thread>
 
+#include <sched.h>
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <mpi.h>
@@ -67,8 +69,13 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
 
   const auto start = std::chrono::steady_clock::now();
   DenoiseOptions d;
-  // One team of threads per rank, the cores shared among the ranks of a machine.
-  d.threads = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
+  // One team of threads per rank: the cores shared among the ranks of a machine, and no more
+  // than the cores mpirun bound the rank to (by default one per rank when there are at
+  // most two ranks: run with --bind-to none to give a rank several).
+  cpu_set_t mask;
+  const int bound = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : 1 << 20;
+  const int shared = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
+  d.threads = o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
   BlockedOptions b;
   b.blocks = o.blocks > 0 ? o.blocks : comm.size();
   BlockedReport report;

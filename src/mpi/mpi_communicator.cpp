@@ -21,7 +21,33 @@ std::vector<int> counts_of(int mine, int size, std::vector<int>& offsets) {
   return counts;
 }
 
+// One list per rank out, one per rank in: MPI_Alltoall of the sizes, MPI_Alltoallv of the data.
+template <class T>
+void all_to_all(const std::vector<std::vector<T>>& out, std::vector<std::vector<T>>& in, MPI_Datatype type, int size) {
+  std::vector<int> send_counts(size), recv_counts(size), send_offsets(size, 0), recv_offsets(size, 0);
+  for (int r = 0; r < size; ++r) send_counts[r] = static_cast<int>(out[r].size());
+  MPI_Alltoall(send_counts.data(), 1, MPI_INT, recv_counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  for (int r = 1; r < size; ++r) {
+    send_offsets[r] = send_offsets[r - 1] + send_counts[r - 1];
+    recv_offsets[r] = recv_offsets[r - 1] + recv_counts[r - 1];
+  }
+  std::vector<T> send, recv(static_cast<size_t>(recv_offsets.back() + recv_counts.back()));
+  for (const auto& part : out) send.insert(send.end(), part.begin(), part.end());
+  MPI_Alltoallv(send.data(), send_counts.data(), send_offsets.data(), type, recv.data(), recv_counts.data(),
+                recv_offsets.data(), type, MPI_COMM_WORLD);
+  in.assign(size, {});
+  for (int r = 0; r < size; ++r) in[r].assign(recv.begin() + recv_offsets[r], recv.begin() + recv_offsets[r] + recv_counts[r]);
+}
+
 }  // namespace
+
+void MpiCommunicator::exchange(const std::vector<std::vector<int>>& out, std::vector<std::vector<int>>& in) {
+  all_to_all(out, in, MPI_INT, size_);
+}
+
+void MpiCommunicator::exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) {
+  all_to_all(out, in, MPI_DOUBLE, size_);
+}
 
 MpiCommunicator::MpiCommunicator() {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);

@@ -16,6 +16,8 @@ class MpiCommunicator : public block::Communicator {
   void max(std::vector<double>& x) override;
   void max(std::vector<int>& x) override;
   void share_rows(std::vector<int>& ids, std::vector<double>& rows) override;
+  void exchange(const std::vector<std::vector<int>>& out, std::vector<std::vector<int>>& in) override;
+  void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) override;
   /// Processes of this run on this machine (for the default thread count).
   int local_size() const { return local_size_; }
 

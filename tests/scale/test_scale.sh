@@ -35,8 +35,9 @@ with open("two.off", "w") as out:
 PY
 "$exe" noise two.off --sigma 0.2 --seed 5 -o two_n.off -q || fail "noise two"
 
-# A budget below what each mesh needs in core (550 bytes per vertex), so that it runs in blocks.
-declare -A budget=([fandisk]=2M [two_n]=1M)
+# A budget below what each mesh needs in core (550 bytes per vertex) and above what a run in
+# blocks keeps of the whole mesh (150 bytes per vertex and a block), so that it runs in blocks.
+declare -A budget=([fandisk]=2M [two_n]=1200K)
 for m in fandisk two_n; do
   "$exe" smooth $m.off -o $m.core.ply --labels $m.core.csv -q || fail "$m in core"
   "$exe" smooth $m.off -o $m.disk.ply --labels $m.disk.csv --memory ${budget[$m]} --scratch "$work" 2> $m.disk.log ||
@@ -57,6 +58,11 @@ for m in fandisk two_n; do
   fi
   echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks with [0-9]*-ring halos' $m.disk.log)), --blocks 7${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
 done
+
+# A budget below the whole-mesh arrays of a run in blocks: refused, naming what it needs.
+out=$("$exe" smooth fandisk.off -o small.ply --memory 100K 2>&1) && fail "no error for --memory 100K"
+grep -q "give at least" <<<"$out" || fail "unclear error for a small --memory: $out"
+[ ! -e small.ply ] || fail "output written despite the error"
 
 # An unwritable scratch directory: a clear error naming it, no output.
 out=$("$exe" smooth fandisk.off -o bad.ply --memory 2M --scratch /nonexistent/scratch 2>&1) && fail "no error for a bad --scratch"
