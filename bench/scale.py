@@ -32,7 +32,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(os.path.dirname(HERE), "build"))
     ap.add_argument("--n", type=int, default=408)
-    ap.add_argument("--memory", default="300M")
+    ap.add_argument("--memory", default="300M", help="budget of the out-of-core run ('none': no such run)")
     ap.add_argument("--np", type=int, nargs="*", default=[1, 2])
     ap.add_argument("--dir", default=None, help="work directory (default: a fresh temporary one)")
     a = ap.parse_args()
@@ -44,8 +44,9 @@ def main():
     subprocess.run([exe, "noise", clean, "-o", noisy, "--sigma", "0.2", "--seed", "1", "-q"], check=True, env=env)
     os.remove(clean)
     nv = 6 * a.n * a.n + 2
-    runs = [("in core", [exe, "smooth", noisy, "-o"]),
-            (f"--memory {a.memory}", [exe, "smooth", noisy, "--memory", a.memory, "--scratch", work, "-o"])]
+    runs = [("in core", [exe, "smooth", noisy, "-o"])]
+    if a.memory != "none":
+        runs.append((f"--memory {a.memory}", [exe, "smooth", noisy, "--memory", a.memory, "--scratch", work, "-o"]))
     if os.path.exists(mpi):
         for p in a.np:
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,

@@ -59,6 +59,8 @@ std::uint64_t edge_key(int a, int b) {
   return (std::uint64_t{static_cast<std::uint32_t>(std::min(a, b))} << 32) | static_cast<std::uint32_t>(std::max(a, b));
 }
 
+int edge_end(std::uint64_t key, int which) { return static_cast<int>(which == 0 ? key >> 32 : key & 0xffffffffu); }
+
 // The blocks of the normal field, all in memory or one at a time with the rest on disk
 // (block_store.h): the Parts of solve::run_normal_rounds.
 class BlockParts {
@@ -258,26 +260,30 @@ class BlockParts {
   std::vector<std::vector<int>> halo_from_, halo_to_;
 };
 
-// Blocks for a budget of `memory` bytes per block (with its halo, estimated at a quarter of
-// the block): 1 without a budget.
-int block_count(const BlockedOptions& b, int num_vertices) {
+// Blocks for a budget of `memory` bytes per block with its halo: 1 without a budget. A
+// Morton block of B vertices on a surface holds about B + c H sqrt(B) with its halo of H
+// rings; measured on the 1M cube, c = 3.7 in 4 blocks (1.60 vertices held per vertex) and
+// 5.6 in 5 (2.02): the blocks are not square, and the worst case is taken, c = 6. B is the
+// root of B + c H sqrt(B) = memory / kBlockBytesPerVertex.
+int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   if (b.blocks > 0) return b.blocks;
   if (b.memory == 0) return 1;
-  const double per_block = static_cast<double>(b.memory) / kBlockBytesPerVertex / 1.25;
-  return std::max(1, static_cast<int>(std::ceil(num_vertices / std::max(1.0, per_block))));
+  const double held = static_cast<double>(b.memory) / kBlockBytesPerVertex;
+  const double h = 3.0 * halo;  // sqrt(B) = -cH/2 + sqrt((cH/2)^2 + held), c = 6
+  const double root = -h + std::sqrt(h * h + held);
+  const double own = std::max(1.0, root * root);
+  return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 
 // The noise estimate and the mean edge length (estimate_noise, solve::unit_length), in
 // blocks of the caller's mesh.
-NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, block::Communicator& comm, double& l) {
+NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, const std::vector<std::uint64_t>& edges, int count, int threads,
+                            block::Communicator& comm, double& l) {
   const int n = mesh.num_vertices();
-  util::ExactSum length;
-  long long edges = 0;
-  for_each_edge(vf, mesh.F, n, [&](int a, int b) {
-    length.add((mesh.V.row(a) - mesh.V.row(b)).norm());
-    ++edges;
-  });
-  l = edges > 0 ? length.value() / static_cast<double>(edges) : 0.0;
+  l = util::exact_sum(
+          static_cast<long long>(edges.size()),
+          [&](long long e) { return (mesh.V.row(edge_end(edges[e], 0)) - mesh.V.row(edge_end(edges[e], 1))).norm(); }, threads) /
+      static_cast<double>(std::max<size_t>(1, edges.size()));
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
   const int stride = noise_sample_stride(n);
   const int samples = (n + stride - 1) / stride;
@@ -323,18 +329,20 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
   BlockedReport report;
   const int n = mesh.num_vertices();
-  const int count = std::min(block_count(bo, n), kMaxBlocks);
+  const int count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
+  // A non-manifold or inconsistently oriented mesh is refused here, as build_topology would
+  // refuse it, before any block is built.
   const Csr vf = block::checked_vertex_faces(mesh.F, n);
-  // A non-manifold or inconsistently oriented mesh fails in the first block that holds the
-  // offending edge with the message build_topology gives for the whole mesh.
+  // The edges of the caller's mesh in build_topology's order (by their ends), once: the mean
+  // edge length, the median spans of the reorder decision and the labels' numbers.
+  std::vector<std::uint64_t> edges;
+  for_each_edge(vf, mesh.F, n, [&](int a, int b) { edges.push_back(edge_key(a, b)); });
   DenoiseResult r;
   double l = 0;
-  r.noise = blocked_noise(mesh, vf, count, threads, comm, l);
-  long long num_edges = 0;
-  for_each_edge(vf, mesh.F, n, [&](int, int) { ++num_edges; });
+  r.noise = blocked_noise(mesh, vf, edges, count, threads, comm, l);
   if (!(r.noise.sigma > 0)) {
     r.V = mesh.V;
-    r.labels.assign(num_edges, 1.0);
+    r.labels.assign(edges.size(), 1.0);
     if (out) *out = report;
     return r;
   }
@@ -347,8 +355,11 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     for (int u : around) visit(u);
   });
   std::vector<int> rank = reorder::inverse(order);
-  const auto edges = [&](auto&& visit) { for_each_edge(vf, mesh.F, n, visit); };
-  const bool reordered = reorder::worth_reordering(reorder::median_edge_span(edges, {}), reorder::median_edge_span(edges, rank));
+  const auto each_edge = [&](auto&& visit) {
+    for (std::uint64_t key : edges) visit(edge_end(key, 0), edge_end(key, 1));
+  };
+  const bool reordered =
+      reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), reorder::median_edge_span(each_edge, rank));
   if (!reordered) order.clear(), rank.clear();
   std::optional<Mesh> permuted;
   std::optional<Csr> permuted_vf;
@@ -373,14 +384,11 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     r.normal_field = solve::run_normal_rounds(parts, nf, {n, static_cast<long long>(P.F.rows())}, l);
     parts.publish(true);
     // Labels per edge of the caller's topology: its edges in key order.
-    std::vector<std::uint64_t> keys;
-    keys.reserve(static_cast<size_t>(num_edges));
-    for_each_edge(vf, mesh.F, n, [&](int a, int b) { keys.push_back(edge_key(a, b)); });
-    r.normal_field.labels.assign(keys.size(), 1.0);
+    r.normal_field.labels.assign(edges.size(), 1.0);
     parts.owned_labels([&](int a, int b, double label) {
       const int ca = reordered ? order[a] : a, cb = reordered ? order[b] : b;
-      const auto it = std::lower_bound(keys.begin(), keys.end(), edge_key(ca, cb));
-      r.normal_field.labels[it - keys.begin()] = label;
+      const auto it = std::lower_bound(edges.begin(), edges.end(), edge_key(ca, cb));
+      r.normal_field.labels[it - edges.begin()] = label;
     });
     Positions& V = parts.positions();
     if (reordered) {

@@ -209,11 +209,12 @@ void add_smooth(CLI::App& root, Globals& g) {
     Progress progress(g.quiet || q.method != "metropolis", q.vertex.iterations);
     if (q.method == "metropolis") q.vertex.on_sweep = [&progress](const SweepRecord& r) { progress(r); };
 
-    const bool by_request = !o->memory.empty() || o->blocks > 0;
+    const bool by_request = cmd->get_option("--memory")->count() > 0 || o->blocks > 0;
     if ((by_request || !o->scratch.empty()) && q.method != "auto")
       throw UsageError(fmt::format("--memory, --blocks and --scratch apply to --method auto, not --method {}", q.method));
     if (!o->scratch.empty() && !by_request) throw UsageError("--scratch needs --memory or --blocks");
-    const std::uint64_t budget = o->memory.empty() ? 0 : parse_bytes(o->memory);
+    const std::uint64_t budget =
+        o->memory.empty() && cmd->get_option("--memory")->count() == 0 ? 0 : parse_bytes(o->memory);
     const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kReaderNeed : MemoryNeed{});
     const Mesh& mesh = input.mesh;
     // In blocks when asked for, or when the mesh would not fit in core (docs/scale.md).

@@ -59,6 +59,18 @@ for m in fandisk two_n; do
   echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks with [0-9]*-ring halos' $m.disk.log)), --blocks 7${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
 done
 
+# Sizes that are not sizes, and options the default does not take with blocks: usage errors.
+for bad in abc 2X 0 -1 1.5G 99999999999T "" 2GG; do
+  "$exe" smooth fandisk.off -o bad.ply --memory "$bad" -q 2> bad.log
+  rc=$?
+  [ $rc -eq 2 ] || fail "--memory '$bad': exit $rc, expected 2"
+  grep -q "memory" bad.log || fail "--memory '$bad': the error does not name the option: $(cat bad.log)"
+done
+"$exe" smooth fandisk.off -o bad.ply --blocks 3 --method low-pass -q 2> bad.log && fail "--blocks with --method low-pass accepted"
+grep -q "apply to --method auto" bad.log || fail "unclear error for --blocks with low-pass: $(cat bad.log)"
+"$exe" smooth fandisk.off -o bad.ply --scratch . -q 2> bad.log && fail "--scratch alone accepted"
+[ ! -e bad.ply ] || fail "output written despite a usage error"
+
 # A budget below the whole-mesh arrays of a run in blocks: refused, naming what it needs.
 out=$("$exe" smooth fandisk.off -o small.ply --memory 100K 2>&1) && fail "no error for --memory 100K"
 grep -q "give at least" <<<"$out" || fail "unclear error for a small --memory: $out"
