@@ -264,14 +264,16 @@ class BlockParts {
 // Morton block of B vertices on a surface holds about B + c H sqrt(B) with its halo of H
 // rings; measured on the 1M cube, c = 3.7 in 4 blocks (1.60 vertices held per vertex) and
 // 5.6 in 5 (2.02): the blocks are not square, and the worst case is taken, c = 6. B is the
-// root of B + c H sqrt(B) = memory / kBlockBytesPerVertex.
+// root of B + c H sqrt(B) = memory / kBlockBytesPerVertex, but at least (c H)^2: below that
+// the halo is larger than the block, and smaller blocks only hold more of their neighbours
+// (on fandisk, 6475 vertices, a 2 MB budget asked for 500 blocks, each the whole mesh).
 int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   if (b.blocks > 0) return b.blocks;
   if (b.memory == 0) return 1;
   const double held = static_cast<double>(b.memory) / kBlockBytesPerVertex;
   const double h = 3.0 * halo;  // sqrt(B) = -cH/2 + sqrt((cH/2)^2 + held), c = 6
   const double root = -h + std::sqrt(h * h + held);
-  const double own = std::max(1.0, root * root);
+  const double own = std::max(root * root, 4 * h * h);
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 

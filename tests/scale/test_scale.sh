@@ -42,11 +42,13 @@ for m in fandisk two_n; do
   "$exe" smooth $m.off -o $m.core.ply --labels $m.core.csv -q || fail "$m in core"
   "$exe" smooth $m.off -o $m.disk.ply --labels $m.disk.csv --memory ${budget[$m]} --scratch "$work" 2> $m.disk.log ||
     fail "$m --memory: $(cat $m.disk.log)"
-  grep -q "blocks with" $m.disk.log || fail "$m --memory ${budget[$m]} did not run in blocks: $(cat $m.disk.log)"
+  grep -Eq "blocks? with" $m.disk.log || fail "$m --memory ${budget[$m]} did not run in blocks: $(cat $m.disk.log)"
   same $m.core.ply $m.disk.ply && same $m.core.csv $m.disk.csv
   [ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "the blocks' directory was left behind"
   "$exe" smooth $m.off -o $m.mem.ply --labels $m.mem.csv --blocks 7 -q || fail "$m --blocks"
   same $m.core.ply $m.mem.ply && same $m.core.csv $m.mem.csv
+  "$exe" smooth $m.off -o $m.disk5.ply --labels $m.disk5.csv --blocks 5 --scratch "$work" -q || fail "$m --blocks 5 --scratch"
+  same $m.core.ply $m.disk5.ply && same $m.core.csv $m.disk5.csv
   if [ -n "$mpi" ]; then
     for np in 1 2 3; do
       mpirun_ -np $np "$mpi" smooth $m.off -o $m.mpi$np.ply --labels $m.mpi$np.csv -q || fail "$m mpirun -np $np"
@@ -56,7 +58,7 @@ for m in fandisk two_n; do
     mpirun_ -np 3 "$mpi" smooth $m.off -o $m.mpi1b.ply --blocks 1 -q || fail "$m one block on three ranks"
     same $m.core.ply $m.mpi1b.ply
   fi
-  echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks with [0-9]*-ring halos' $m.disk.log)), --blocks 7${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
+  echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks* with [0-9]*-ring halos' $m.disk.log)), --blocks 7, --blocks 5 on disk${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
 done
 
 # Sizes that are not sizes, and options the default does not take with blocks: usage errors.
