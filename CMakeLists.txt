@@ -149,6 +149,16 @@ add_executable(perf_sweeps bench/perf_sweeps.cpp)
 target_include_directories(perf_sweeps PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(perf_sweeps PRIVATE mrfmesh_lib)
 
+# The Morton curve against METIS for halo sizes (issue 16; bench/README.md), when Debian's
+# libmetis-dev is installed. Reads private headers.
+find_path(METIS_INCLUDE_DIR metis.h)
+find_library(METIS_LIBRARY metis)
+if(METIS_INCLUDE_DIR AND METIS_LIBRARY)
+  add_executable(partition_halo bench/partition_halo.cpp)
+  target_include_directories(partition_halo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${METIS_INCLUDE_DIR})
+  target_link_libraries(partition_halo PRIVATE mrfmesh_lib ${METIS_LIBRARY})
+endif()
+
 # Python module, install rules and the CMake package (issue 8; python/, cmake/install.cmake).
 target_sources(mrfmesh_lib PRIVATE src/solve/presets.cpp)
 option(MRFMESH_BUILD_PYTHON "Build the Python module mrfmesh (python3-dev, pybind11-dev, python3-numpy)" ON)

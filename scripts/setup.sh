@@ -15,6 +15,7 @@ packages=(
   libcgal-demo  # test data: fandisk, the thesis's 13k-face model (no GUI: recommends skipped)
   chromium  # the viewer's test renders its page headless
   libopenmpi-dev openmpi-bin  # mrfmesh-mpi (issue 16) and its test with mpirun
+  libmetis-dev  # bench/partition_halo: METIS against the Morton curve (issue 16)
 )
 missing=()
 for p in "${packages[@]}"; do
