@@ -34,12 +34,7 @@ void vertex_graph(const Mesh& m, const Csr& vf, std::vector<idx_t>& xadj, std::v
   adjncy.clear();
   std::vector<int> around;
   for (int v = 0; v < m.num_vertices(); ++v) {
-    around.clear();
-    for (int f : vf.row(v))
-      for (int k = 0; k < 3; ++k)
-        if (m.F(f, k) != v) around.push_back(m.F(f, k));
-    std::sort(around.begin(), around.end());
-    around.erase(std::unique(around.begin(), around.end()), around.end());
+    block::sorted_neighbours(vf, m.F, v, around);
     adjncy.insert(adjncy.end(), around.begin(), around.end());
     xadj.push_back(static_cast<idx_t>(adjncy.size()));
   }

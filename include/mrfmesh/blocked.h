@@ -16,6 +16,7 @@
 #include <string>
 
 #include "mrfmesh/denoise.h"
+#include "mrfmesh/io.h"
 #include "mrfmesh/mesh.h"
 
 namespace mrfmesh {
@@ -43,6 +44,14 @@ struct BlockedReport {
 /// when it cannot be written. `report`, when given, is filled in.
 DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& options, const BlockedOptions& blocks,
                                 BlockedReport* report = nullptr);
+
+/// Bytes per vertex of a closed mesh that the default needs in core, with its input arrays
+/// (450 measured at 1M and 10M vertices, docs/limits.md, plus a 20% margin): a front end
+/// smooths a mesh that needs more than the memory it has in blocks.
+inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
+/// What reading the mesh needs for a run in blocks (the file's bytes and the polygon soup
+/// while it parses), for the reader's guard (MemoryNeed).
+inline constexpr MemoryNeed kBlockedReaderNeed{200, 100};
 
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
 /// the estimate behind BlockedOptions::memory (docs/scale.md).

@@ -20,8 +20,9 @@ struct ReadReport {
 
 /// The memory a caller will need per vertex and per face of a mesh it reads, in bytes: the
 /// readers refuse a mesh whose need exceeds the memory available, with a message, instead of
-/// being killed half way (docs/limits.md). The default is the heaviest command's (the
-/// coupled model: 1200 + 2 x 575 bytes per vertex of a closed mesh, with a 20% margin).
+/// being killed half way (docs/limits.md). The default is the heaviest command's peak
+/// (smooth --edges, the coupled model: ~1960 bytes per vertex of a closed mesh, measured on
+/// generated cubes) with a 20% margin: 1200 + 2 x 575 = 2350 bytes per vertex.
 struct MemoryNeed {
   std::uint64_t per_vertex = 1200;
   std::uint64_t per_face = 575;

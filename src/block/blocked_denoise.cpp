@@ -33,23 +33,13 @@ constexpr int kMaxBlocks = 1 << 20;
 // Rings of the noise estimate's halo: a fit reads the closed two-ring and its faces.
 constexpr int kNoiseHalo = 3;
 
-// The neighbours of v in increasing order, from the faces around it.
-void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out) {
-  out.clear();
-  for (int f : vf.row(v))
-    for (int k = 0; k < 3; ++k)
-      if (F(f, k) != v) out.push_back(F(f, k));
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-}
-
 // Every edge once, as (lower, higher) in increasing order: the order of build_topology's
 // edges, so the running count is the edge's index there.
 template <class Visit>
 void for_each_edge(const Csr& vf, const Triangles& F, int num_vertices, Visit&& visit) {
   std::vector<int> around;
   for (int v = 0; v < num_vertices; ++v) {
-    sorted_neighbours(vf, F, v, around);
+    block::sorted_neighbours(vf, F, v, around);
     for (int u : around)
       if (u > v) visit(v, u);
   }
@@ -77,15 +67,17 @@ class BlockParts {
       if (block::rank_of_block(b, count, comm_.size()) != comm_.rank()) continue;
       mine_.push_back(b);
       auto block = std::make_unique<Block>(block::extract_block(mesh, vf, owner, b, halo, ex));
+      // Per vertex held: pinned or not, owned by the block, or owned by another rank (then its
+      // row comes from there between rounds).
       std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
-      for (size_t i = 0; i < block->vertex_ids.size(); ++i)
-        movable[i] = !std::binary_search(pinned.begin(), pinned.end(), block->vertex_ids[i]);
-      for (size_t i = 0; i < block->vertex_ids.size(); ++i)
-        if (block->owned_vertices[i]) my_vertices_.push_back(block->vertex_ids[i]);
+      for (size_t i = 0; i < block->vertex_ids.size(); ++i) {
+        const int v = block->vertex_ids[i];
+        movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
+        if (block->owned_vertices[i]) my_vertices_.push_back(v);
+        if (const int r = block::rank_of_block(owner[v], count, comm_.size()); r != comm_.rank()) halo_from_[r].push_back(v);
+      }
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
       report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
-      for (int v : block->vertex_ids)
-        if (const int r = block::rank_of_block(owner[v], count, comm_.size()); r != comm_.rank()) halo_from_[r].push_back(v);
       Slot& s = slots_[b];
       if (store_) {
         store_->save_static(*block, movable);
@@ -185,7 +177,7 @@ class BlockParts {
         if (block.owned_edges[e])
           triples.insert(triples.end(), {static_cast<double>(block.vertex_ids[block.t.edge_vertices[e][0]]),
                                          static_cast<double>(block.vertex_ids[block.t.edge_vertices[e][1]]), p.labels()[e]});
-      release(b);
+      release(b, false);
     }
     comm_.gather(triples);
     for (size_t i = 0; i + 2 < triples.size(); i += 3)
@@ -230,9 +222,16 @@ class BlockParts {
     return *s.part;
   }
 
-  void release(int b) {
+  // Puts a block away after a step (on disk: its state saved, its memory freed); `changed`
+  // false after a visit that only read it.
+  void release(int b, bool changed = true) {
     Slot& s = slots_[b];
     if (!store_) return;
+    if (!changed) {
+      s.part.reset();
+      s.block.reset();
+      return;
+    }
     if (s.part->after_fit()) {
       publish_rows(s, s.part->positions());
       s.moved = true;
@@ -351,9 +350,9 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
 
   // The order the rounds run in: breadth-first when the file's order is scattered (as
   // reorder::Reordered decides for denoise).
+  std::vector<int> around;
   std::vector<int> order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
-    std::vector<int> around;
-    sorted_neighbours(vf, mesh.F, v, around);
+    block::sorted_neighbours(vf, mesh.F, v, around);
     for (int u : around) visit(u);
   });
   std::vector<int> rank = reorder::inverse(order);

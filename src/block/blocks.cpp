@@ -88,6 +88,15 @@ Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
   return vf;
 }
 
+void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out) {
+  out.clear();
+  for (int f : vf.row(v))
+    for (int k = 0; k < 3; ++k)
+      if (F(f, k) != v) out.push_back(F(f, k));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
 Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int b, int halo,
                     ExtractScratch& scratch) {
   const int n = mesh.num_vertices();

@@ -28,6 +28,10 @@ std::vector<int> morton_blocks(const Positions& V, int blocks);
 /// orientation across an edge: a block would otherwise fail with its own local numbers.
 Csr checked_vertex_faces(const Triangles& F, int num_vertices);
 
+/// The neighbours of v in increasing order (the order of a topology's vertex_edges rows),
+/// from the faces around it (vf: checked_vertex_faces). Into `out`, cleared first.
+void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out);
+
 /// One block's part of the mesh, in local numbers.
 struct Block {
   int id = 0;

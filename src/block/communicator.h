@@ -6,6 +6,7 @@
 // (util::ExactSum) and the union of values or rows, so any number of ranks gives the same
 // bits (issue 16; docs/scale.md).
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 

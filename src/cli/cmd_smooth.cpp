@@ -103,11 +103,6 @@ std::uint64_t parse_bytes(const std::string& s) {
   return x << it->second;
 }
 
-// The default in core needs about this much per vertex of a closed mesh, with its input
-// arrays (docs/limits.md: 450 bytes measured at 1M and 10M vertices, plus a 20% margin).
-constexpr std::uint64_t kInCoreBytesPerVertex = 550;
-// What the reader needs besides (the file's bytes and the polygon soup while it parses).
-const MemoryNeed kReaderNeed{200, 100};
 
 // One command-line option per row of the library's table.
 void add_request_options(CLI::App& cmd, Opts& o) {
@@ -215,7 +210,7 @@ void add_smooth(CLI::App& root, Globals& g) {
     if (!o->scratch.empty() && !by_request) throw UsageError("--scratch needs --memory or --blocks");
     const std::uint64_t budget =
         o->memory.empty() && cmd->get_option("--memory")->count() == 0 ? 0 : parse_bytes(o->memory);
-    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kReaderNeed : MemoryNeed{});
+    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kBlockedReaderNeed : MemoryNeed{});
     const Mesh& mesh = input.mesh;
     // In blocks when asked for, or when the mesh would not fit in core (docs/scale.md).
     const std::uint64_t in_core = static_cast<std::uint64_t>(mesh.num_vertices()) * kInCoreBytesPerVertex;

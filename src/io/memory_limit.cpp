@@ -98,20 +98,20 @@ std::uint64_t available_memory_bytes() {
 }
 
 void check_fits_in_memory(const std::string& path, std::uint64_t num_vertices, std::uint64_t num_faces,
-                          std::uint64_t per_vertex, std::uint64_t per_face) {
+                          const MemoryNeed& need) {
   // Saturating: a count read from a hostile header cannot overflow the estimate.
   constexpr std::uint64_t cap = std::numeric_limits<std::uint64_t>::max() / 4;
-  per_vertex = std::max<std::uint64_t>(per_vertex, 1);
-  per_face = std::max<std::uint64_t>(per_face, 1);
+  const std::uint64_t per_vertex = std::max<std::uint64_t>(need.per_vertex, 1);
+  const std::uint64_t per_face = std::max<std::uint64_t>(need.per_face, 1);
   const std::uint64_t need_v = num_vertices > cap / per_vertex ? cap : num_vertices * per_vertex;
   const std::uint64_t need_f = num_faces > cap / per_face ? cap : num_faces * per_face;
-  const std::uint64_t need = need_v + need_f;
+  const std::uint64_t bytes = need_v + need_f;
   const std::uint64_t available = available_memory_bytes();
-  if (available == kUnknown || need <= available) return;
+  if (available == kUnknown || bytes <= available) return;
   fail(path, fmt::format("too large for the memory available: {} and {} would need about {}, and {} is "
                          "available (see docs/limits.md)",
                          count_of(num_vertices, "vertex", "vertices"), count_of(num_faces, "face", "faces"),
-                         gigabytes(need), gigabytes(available)));
+                         gigabytes(bytes), gigabytes(available)));
 }
 
 }  // namespace mrfmesh::io

@@ -46,7 +46,7 @@ MeshWithAttributes read_any(const std::string& path, ReadReport* report, bool ke
   }
   // STL repeats each vertex in every triangle: welded, a closed mesh has about F/2 vertices.
   check_fits_in_memory(path, soup.from_stl ? soup.points.size() / 6 : soup.points.size(),
-                       static_cast<std::uint64_t>(soup.num_polygons()), need.per_vertex, need.per_face);
+                       static_cast<std::uint64_t>(soup.num_polygons()), need);
   MeshAttributes raw = std::move(soup.attributes);
   if (report)
     for (const std::string& note : soup.dropped) report->repairs.push_back(note);

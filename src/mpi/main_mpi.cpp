@@ -61,7 +61,7 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
   std::string error;
   try {
     cli::check_outputs({o.input}, {{"-o", o.output}, {"--labels", o.labels}});
-    input = cli::load_mesh_with_attributes(o.input, comm.leader() ? o.g : cli::Globals{true}, MemoryNeed{200, 100});
+    input = cli::load_mesh_with_attributes(o.input, comm.leader() ? o.g : cli::Globals{true}, kBlockedReaderNeed);
   } catch (const std::exception& e) {
     error = e.what();
   }

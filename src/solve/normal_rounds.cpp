@@ -70,7 +70,7 @@ void NormalRoundsPart::start_round(int round, double mean_area, MedianHistogram*
   field_.n = field_.m;
   field_.compute_angles();
   counted_ = hist ? Counted::Angles : Counted::Nothing;
-  if (hist) normal_field::count_for_median(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, threads_, *hist);
+  if (hist) refine(MedianBucket{}, *hist);  // the first histogram: every value
 }
 
 int NormalRoundsPart::counted_size() const { return counted_ == Counted::Angles ? t_.num_edges : t_.num_faces; }
@@ -110,7 +110,7 @@ void NormalRoundsPart::label_and_smooth(double phi0, bool fixed, Counted then, M
   if (then == Counted::Residuals) field_.smooth_residual(o_.label_updates * o_.normal_iterations);
   counted_ = then;
   if (then != Counted::Nothing)
-    normal_field::count_for_median(counted_size(), [this](int i) { return counted_value(i); }, [this](int i) { return keep_for_median(i); }, threads_, *hist);
+    refine(MedianBucket{}, *hist);
 }
 
 RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct) {

@@ -15,10 +15,39 @@
 
 namespace mrfmesh {
 namespace {
+
 // The summary and the outputs of the default (auto) from its result.
-void finish_default(DenoiseResult&& r, SmoothOutcome& out);
-}  // namespace
-namespace {
+void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
+  out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
+                                  : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
+  if (!r.normal_field.trace.empty())
+    out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
+                               r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
+  if (r.model == DenoiseModel::LowPass)
+    out.summary += fmt::format(", {} low-pass iterations ({}, pass band {})", r.low_pass.iterations,
+                               weights_name(r.low_pass.weights), r.low_pass.pass_band);
+  out.V = std::move(r.V);
+  out.labels = std::move(r.labels);
+  out.normal_field_trace = std::move(r.normal_field.trace);
+}
+
+
+// Throws UsageError for a pin that is not a vertex of the mesh.
+void check_pins(const std::vector<int>& pin, const Mesh& mesh) {
+  for (int v : pin)
+    if (v < 0 || v >= mesh.num_vertices())
+      throw UsageError(fmt::format("pinned vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
+}
+
+// The default's options of a request (method auto), with its pins.
+DenoiseOptions default_options(const SmoothRequest& q, std::vector<int> pinned) {
+  DenoiseOptions d;
+  d.normal_field = q.normal_field;
+  if (q.phi0_deg) d.normal_field.phi0 = *q.phi0_deg * kDeg;
+  d.pinned = std::move(pinned);
+  d.threads = q.threads;
+  return d;
+}
 
 // Each name table once, in the order the help texts list it; names() derives the lists the
 // front ends check against.
@@ -126,10 +155,8 @@ const std::vector<std::string>& sweep_names() {
 }
 
 std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh, const Topology& t) {
+  check_pins(pin, mesh);
   std::vector<int> pinned = pin;
-  for (int v : pinned)
-    if (v < 0 || v >= mesh.num_vertices())
-      throw UsageError(fmt::format("pinned vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
   if (pin_boundary)
     for (int v = 0; v < t.num_vertices; ++v)
       if (t.vertex_boundary[v]) pinned.push_back(v);
@@ -169,11 +196,7 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothReq
     out.normal_field_trace = std::move(r.trace);
     return out;
   }
-  DenoiseOptions d;
-  d.normal_field = n;
-  d.pinned = pinned;
-  d.threads = q.threads;
-  finish_default(denoise(mesh, topo, d), out);
+  finish_default(denoise(mesh, topo, default_options(q, pinned)), out);
   return out;
 }
 
@@ -181,10 +204,8 @@ SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& q, con
                                    BlockedReport* report) {
   if (q.method != "auto")
     throw UsageError(fmt::format("only the default (method auto) runs in blocks, not method {}", q.method));
+  check_pins(q.pin, mesh);
   std::vector<int> pinned = q.pin;
-  for (int v : pinned)
-    if (v < 0 || v >= mesh.num_vertices())
-      throw UsageError(fmt::format("pinned vertex {} does not exist (the mesh has {} vertices)", v, mesh.num_vertices()));
   if (q.pin_boundary) {
     // The vertices of the edges that only one face has, without building the topology.
     std::vector<std::uint64_t> keys;
@@ -201,33 +222,9 @@ SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& q, con
         pinned.push_back(static_cast<int>(keys[i] & 0xffffffffu));
       }
   }
-  NormalMrfOptions n = q.normal_field;
-  if (q.phi0_deg) n.phi0 = *q.phi0_deg * kDeg;
-  DenoiseOptions d;
-  d.normal_field = n;
-  d.pinned = std::move(pinned);
-  d.threads = q.threads;
   SmoothOutcome out;
-  finish_default(denoise_in_blocks(mesh, d, blocks, report), out);
+  finish_default(denoise_in_blocks(mesh, default_options(q, std::move(pinned)), blocks, report), out);
   return out;
 }
-
-namespace {
-
-void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
-  out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
-                                  : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
-  if (!r.normal_field.trace.empty())
-    out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
-                               r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
-  if (r.model == DenoiseModel::LowPass)
-    out.summary += fmt::format(", {} low-pass iterations ({}, pass band {})", r.low_pass.iterations,
-                               weights_name(r.low_pass.weights), r.low_pass.pass_band);
-  out.V = std::move(r.V);
-  out.labels = std::move(r.labels);
-  out.normal_field_trace = std::move(r.normal_field.trace);
-}
-
-}  // namespace
 
 }  // namespace mrfmesh
