@@ -33,6 +33,7 @@ add_library(mrfmesh_lib
   src/io/read_obj.cpp
   src/io/read_off.cpp
   src/io/read_ply.cpp
+  src/io/ply_stream.cpp
   src/io/read_stl.cpp
   src/io/write_mesh.cpp
   src/io/validate.cpp
@@ -51,6 +52,7 @@ add_library(mrfmesh_lib
   src/solve/normal_mrf.cpp
   src/solve/normal_rounds.cpp
   src/block/blocks.cpp
+  src/block/file_blocks.cpp
   src/block/block_store.cpp
   src/block/blocked_denoise.cpp
   src/solve/normal_field.cpp

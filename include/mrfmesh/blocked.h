@@ -36,6 +36,8 @@ struct BlockedReport {
   std::uint64_t bytes_written = 0;    ///< to the scratch directory
   std::uint64_t bytes_read = 0;       ///< from the scratch directory
   bool in_core_low_pass = false;      ///< the low-pass ran on the whole mesh in memory
+  bool from_file = false;             ///< the blocks were cut out of the input file (denoise_file_in_blocks)
+  int face_passes = 0;                ///< passes over the file's faces to cut them out
 };
 
 /// \brief denoise(mesh, build_topology(mesh.F), options), computed in blocks. Throws what
@@ -45,6 +47,18 @@ struct BlockedReport {
 DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& options, const BlockedOptions& blocks,
                                 BlockedReport* report = nullptr);
 
+/// \brief denoise_in_blocks from a binary PLY file to a binary PLY file (written atomically,
+/// byte for byte what write_mesh writes of denoise_in_blocks' positions), never holding the
+/// whole mesh's faces while the rounds run: the positions are read once, the faces and their
+/// adjacency only for the checks, the noise and the order of the rounds, and then each block is
+/// cut out of the file (docs/scale.md). The file must be a mesh read_mesh would not repair
+/// (no polygon but triangles, no unused vertex, duplicate face, pinch point or inconsistent
+/// orientation), carry only x y z per vertex and only the index list per face, and be in an
+/// order breadth-first order would not improve; otherwise InputError says why. Returns
+/// what denoise_in_blocks returns but the labels (empty).
+DenoiseResult denoise_file_in_blocks(const std::string& input, const std::string& output, const DenoiseOptions& options,
+                                     const BlockedOptions& blocks, BlockedReport* report = nullptr);
+
 /// Bytes per vertex of a closed mesh that the default needs in core, with its input arrays
 /// (450 measured at 1M and 10M vertices, docs/limits.md, plus a 20% margin): a front end
 /// smooths a mesh that needs more than the memory it has in blocks.
@@ -52,6 +66,13 @@ inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
 /// What reading the mesh needs for a run in blocks (the file's bytes and the polygon soup
 /// while it parses), for the reader's guard (MemoryNeed).
 inline constexpr MemoryNeed kBlockedReaderNeed{200, 100};
+
+/// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh while it
+/// measures the mesh (positions, faces, adjacency, the breadth-first order and the noise's
+/// blocks), and beside its blocks during the rounds (positions, the block of every vertex,
+/// per-vertex marks and the region being cut). Measured at 1M vertices (docs/scale.md).
+inline constexpr std::uint64_t kFileStartBytesPerVertex = 100;
+inline constexpr std::uint64_t kFileBlockedBytesPerVertex = 40;
 
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
 /// the estimate behind BlockedOptions::memory (docs/scale.md).

@@ -69,6 +69,13 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topology, const Smoot
 SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& request, const BlockedOptions& blocks,
                                    BlockedReport* report = nullptr);
 
+/// \brief run_smooth_in_blocks from a binary PLY file to one (denoise_file_in_blocks): the
+/// outcome without V and labels (the result is in `output`). UsageError for another method,
+/// for --pin-boundary (its boundary needs the whole mesh's edges) and for a pin that does not
+/// exist; InputError when the file cannot be run from (denoise_file_in_blocks).
+SmoothOutcome run_smooth_file_in_blocks(const std::string& input, const std::string& output, const SmoothRequest& request,
+                                        const BlockedOptions& blocks, BlockedReport* report = nullptr);
+
 /// The pinned vertices of a request: `pin` (each checked to exist) and, with pin_boundary,
 /// every boundary vertex.
 std::vector<int> pinned_vertices(const std::vector<int>& pin, bool pin_boundary, const Mesh& mesh,

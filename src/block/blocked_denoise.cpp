@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,6 +13,8 @@
 #include "block/blocked_denoise.h"
 #include "block/communicator.h"
 #include "block/blocks.h"
+#include "block/file_blocks.h"
+#include "io/ply_stream.h"
 #include "mesh/local_fit.h"
 #include "mesh/noise_samples.h"
 #include "mesh/reorder.h"
@@ -55,18 +58,19 @@ int edge_end(std::uint64_t key, int which) { return static_cast<int>(which == 0 
 // (block_store.h): the Parts of solve::run_normal_rounds.
 class BlockParts {
  public:
-  BlockParts(const Mesh& mesh, const Csr& vf, const std::vector<int>& owner, int count, int halo,
+  // `V`: the whole mesh's positions; `extract(b, V)`: block b with its halo at positions V
+  // (extract_block's).
+  BlockParts(Positions V, const std::vector<int>& owner, int count, const std::function<Block(int, const Positions&)>& extract,
              const std::vector<int>& pinned, const NormalMrfOptions& o, int threads, double l, const std::string& scratch,
              BlockedReport& report, block::Communicator& comm)
-      : o_(o), threads_(threads), l_(l), V_(mesh.V), report_(report), comm_(comm) {
+      : o_(o), threads_(threads), l_(l), V_(std::move(V)), report_(report), comm_(comm) {
     if (!scratch.empty()) store_.emplace(scratch);
     halo_from_.resize(comm_.size());
-    block::ExtractScratch ex;
     slots_.resize(count);
     for (int b = 0; b < count; ++b) {
       if (block::rank_of_block(b, count, comm_.size()) != comm_.rank()) continue;
       mine_.push_back(b);
-      auto block = std::make_unique<Block>(block::extract_block(mesh, vf, owner, b, halo, ex));
+      auto block = std::make_unique<Block>(extract(b, V_));
       // Per vertex held: pinned or not, owned by the block, or owned by another rank (then its
       // row comes from there between rounds).
       std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
@@ -276,16 +280,22 @@ int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 
-// The noise estimate and the mean edge length (estimate_noise, solve::unit_length), in
-// blocks of the caller's mesh.
-NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, const std::vector<std::uint64_t>& edges, int count, int threads,
-                            block::Communicator& comm, double& l) {
-  const int n = mesh.num_vertices();
-  l = util::exact_sum(
-          static_cast<long long>(edges.size()),
-          [&](long long e) { return (mesh.V.row(edge_end(edges[e], 0)) - mesh.V.row(edge_end(edges[e], 1))).norm(); }, threads) /
-      static_cast<double>(std::max<size_t>(1, edges.size()));
+// The mean edge length (solve::unit_length): every edge once, summed exactly.
+double mean_edge_length(const Mesh& mesh, const Csr& vf) {
+  util::ExactSum sum;
+  long long edges = 0;
+  for_each_edge(vf, mesh.F, mesh.num_vertices(), [&](int a, int b) {
+    sum.add((mesh.V.row(a) - mesh.V.row(b)).norm());
+    ++edges;
+  });
+  const double l = sum.value() / static_cast<double>(std::max(1LL, edges));
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
+  return l;
+}
+
+// The noise estimate (estimate_noise) in blocks of the caller's mesh with 3-ring halos.
+NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, block::Communicator& comm, double l) {
+  const int n = mesh.num_vertices();
   const int stride = noise_sample_stride(n);
   const int samples = (n + stride - 1) / stride;
   std::vector<double> rms(samples, -1);
@@ -317,6 +327,48 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, const std::vector<s
   return noise_from_samples(rms, dofs, n);
 }
 
+// What the rounds in blocks start from, measured on the whole mesh's faces and adjacency
+// (a run from a file holds them only for this): the checks, the block count, the mean edge
+// length, the noise and the order the rounds run in.
+struct Start {
+  int count = 1;
+  double l = 0;
+  NoiseEstimate noise;
+  std::vector<int> order, rank;  // breadth-first order and its inverse; empty: the file's order
+};
+
+Start start_in_blocks(const Mesh& mesh, const Csr& vf, const DenoiseOptions& o, const BlockedOptions& bo, int threads,
+                      block::Communicator& comm) {
+  if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
+  if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
+  if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
+  Start s;
+  const int n = mesh.num_vertices();
+  s.count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
+  s.l = mean_edge_length(mesh, vf);
+  s.noise = blocked_noise(mesh, vf, s.count, threads, comm, s.l);
+  if (!(s.noise.sigma > 0)) return s;
+  // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise).
+  std::vector<int> around;
+  s.order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
+    block::sorted_neighbours(vf, mesh.F, v, around);
+    for (int u : around) visit(u);
+  });
+  s.rank = reorder::inverse(s.order);
+  const auto each_edge = [&](auto&& visit) { for_each_edge(vf, mesh.F, n, visit); };
+  if (!reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), reorder::median_edge_span(each_edge, s.rank)))
+    s.order.clear(), s.rank.clear();
+  return s;
+}
+
+// The normal field's rounds on `parts`: every part's positions are the result's at the end.
+NormalMrfResult run_rounds(BlockParts& parts, const NormalMrfOptions& nf, int vertices, long long faces, double l) {
+  parts.setup_halo_exchange();
+  NormalMrfResult r = solve::run_normal_rounds(parts, nf, {vertices, faces}, l);
+  parts.publish(true);
+  return r;
+}
+
 }  // namespace
 
 namespace block {
@@ -325,76 +377,59 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
                                 Communicator& comm) {
   const util::AdaptiveThreads adaptive(o.threads);
   const int threads = solve::validate_denoise(o, mesh.num_vertices());
-  if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
-  if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
-  if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
   BlockedReport report;
   const int n = mesh.num_vertices();
-  const int count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
   // A non-manifold or inconsistently oriented mesh is refused here, as build_topology would
   // refuse it, before any block is built.
   const Csr vf = block::checked_vertex_faces(mesh.F, n);
-  // The edges of the caller's mesh in build_topology's order (by their ends), once: the mean
-  // edge length, the median spans of the reorder decision and the labels' numbers.
-  std::vector<std::uint64_t> edges;
-  for_each_edge(vf, mesh.F, n, [&](int a, int b) { edges.push_back(edge_key(a, b)); });
+  const Start start = start_in_blocks(mesh, vf, o, bo, threads, comm);
   DenoiseResult r;
-  double l = 0;
-  r.noise = blocked_noise(mesh, vf, edges, count, threads, comm, l);
+  r.noise = start.noise;
   if (!(r.noise.sigma > 0)) {
     r.V = mesh.V;
-    r.labels.assign(edges.size(), 1.0);
+    long long edges = 0;
+    for_each_edge(vf, mesh.F, n, [&](int, int) { ++edges; });
+    r.labels.assign(static_cast<size_t>(edges), 1.0);
     if (out) *out = report;
     return r;
   }
-
-  // The order the rounds run in: breadth-first when the file's order is scattered (as
-  // reorder::Reordered decides for denoise).
-  std::vector<int> around;
-  std::vector<int> order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
-    block::sorted_neighbours(vf, mesh.F, v, around);
-    for (int u : around) visit(u);
-  });
-  std::vector<int> rank = reorder::inverse(order);
-  const auto each_edge = [&](auto&& visit) {
-    for (std::uint64_t key : edges) visit(edge_end(key, 0), edge_end(key, 1));
-  };
-  const bool reordered =
-      reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), reorder::median_edge_span(each_edge, rank));
-  if (!reordered) order.clear(), rank.clear();
+  const bool reordered = !start.order.empty();
   std::optional<Mesh> permuted;
   std::optional<Csr> permuted_vf;
   if (reordered) {
-    permuted = reorder::permuted(mesh, order, rank);
+    permuted = reorder::permuted(mesh, start.order, start.rank);
     permuted_vf = block::checked_vertex_faces(permuted->F, n);
   }
   const Mesh& P = reordered ? *permuted : mesh;
   const Csr& pvf = reordered ? *permuted_vf : vf;
   std::vector<int> pinned;
-  for (int v : o.pinned) pinned.push_back(reordered ? rank[v] : v);
+  for (int v : o.pinned) pinned.push_back(reordered ? start.rank[v] : v);
   std::sort(pinned.begin(), pinned.end());
 
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
   nf.pinned.clear();
-  report.blocks = count;
-  report.halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  const std::vector<int> owner = block::morton_blocks(P.V, start.count);
+  ExtractScratch ex;
+  const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  report.blocks = start.count;
+  report.halo = halo;
   {
-    BlockParts parts(P, pvf, block::morton_blocks(P.V, count), count, report.halo, pinned, nf, threads, l, bo.scratch, report,
-                     comm);
-    parts.setup_halo_exchange();
-    r.normal_field = solve::run_normal_rounds(parts, nf, {n, static_cast<long long>(P.F.rows())}, l);
-    parts.publish(true);
+    BlockParts parts(P.V, owner, start.count, [&](int b, const Positions&) { return block::extract_block(P, pvf, owner, b, halo, ex); },
+                     pinned, nf, threads, start.l, bo.scratch, report, comm);
+    r.normal_field = run_rounds(parts, nf, n, P.F.rows(), start.l);
     // Labels per edge of the caller's topology: its edges in key order.
+    std::vector<std::uint64_t> edges;
+    for_each_edge(vf, mesh.F, n, [&](int a, int b) { edges.push_back(edge_key(a, b)); });
     r.normal_field.labels.assign(edges.size(), 1.0);
     parts.owned_labels([&](int a, int b, double label) {
-      const int ca = reordered ? order[a] : a, cb = reordered ? order[b] : b;
+      const int ca = reordered ? start.order[a] : a, cb = reordered ? start.order[b] : b;
       const auto it = std::lower_bound(edges.begin(), edges.end(), edge_key(ca, cb));
       r.normal_field.labels[it - edges.begin()] = label;
     });
     Positions& V = parts.positions();
     if (reordered) {
       r.normal_field.V.resize(n, 3);
-      for (int i = 0; i < n; ++i) r.normal_field.V.row(order[i]) = V.row(i);
+      for (int i = 0; i < n; ++i) r.normal_field.V.row(start.order[i]) = V.row(i);
     } else {
       r.normal_field.V = std::move(V);
     }
@@ -413,11 +448,92 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   return r;
 }
 
+DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string& output, const DenoiseOptions& o,
+                                     const BlockedOptions& bo, BlockedReport* out, Communicator& comm) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  const int n = in.num_vertices;
+  const int threads = solve::validate_denoise(o, n);
+  BlockedReport report;
+  report.from_file = true;
+  const auto refuse = [&](const std::string& problem) {
+    throw InputError(in.path + ": " + problem + " (read_mesh would repair it; convert the file first, e.g. with "
+                     "mrfmesh convert)");
+  };
+  // The only phase with the whole mesh's faces and adjacency: the checks, the noise, the order.
+  Positions V = io::read_ply_positions(in);
+  Start start;
+  {
+    Mesh whole{std::move(V), io::read_ply_triangles(in)};
+    Csr vf;
+    try {
+      vf = block::checked_vertex_faces(whole.F, n);
+      block::check_needs_no_repair(whole.F, vf, n);
+    } catch (const InputError& e) {
+      refuse(e.what());
+    }
+    start = start_in_blocks(whole, vf, o, bo, threads, comm);
+    V = std::move(whole.V);
+  }
+  DenoiseResult r;
+  r.noise = start.noise;
+  if (!(r.noise.sigma > 0)) {
+    if (comm.rank() == 0) io::write_ply_streamed(output, V, in);
+    r.V = std::move(V);
+    if (out) *out = report;
+    return r;
+  }
+  if (!start.order.empty())
+    throw InputError(in.path + ": the file's vertex order is scattered (breadth-first order would halve its median "
+                     "edge span), and a run from the file keeps that order: read the mesh into memory instead");
+  std::vector<int> pinned = o.pinned;
+  std::sort(pinned.begin(), pinned.end());
+  NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
+  nf.pinned.clear();
+  const std::vector<int> owner = block::morton_blocks(V, start.count);
+  const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  report.blocks = start.count;
+  report.halo = halo;
+  FileBlocks source(in, V, owner, halo * start.l);
+  {
+    BlockParts parts(std::move(V), owner, start.count,
+                     [&](int b, const Positions& at) { return source.extract(b, halo, at); }, pinned, nf, threads, start.l,
+                     bo.scratch, report, comm);
+    report.face_passes = source.face_passes();
+    r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l);
+    r.normal_field.V = std::move(parts.positions());
+    report.bytes_written = parts.bytes_written();
+    report.bytes_read = parts.bytes_read();
+  }
+  if (solve::accept_normal_field(o, r)) {
+    if (comm.rank() == 0) io::write_ply_streamed(output, r.V, in);
+  } else {
+    // The smooth model, in core (not yet in blocks), on the mesh read_mesh gives.
+    const Mesh mesh = read_mesh(in.path);
+    const Topology t = build_topology(mesh.F, n);
+    const reorder::Reordered m(mesh, t, o.pinned);
+    solve::finish_with_low_pass(mesh, t, m, o, threads, r);
+    report.in_core_low_pass = true;
+    if (comm.rank() == 0) write_mesh(output, Mesh{r.V, mesh.F});
+  }
+  r.labels.clear();
+  if (out) *out = report;
+  return r;
+}
+
 }  // namespace block
 
 DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const BlockedOptions& blocks, BlockedReport* report) {
   block::Communicator one_process;
   return block::denoise_in_blocks(mesh, o, blocks, report, one_process);
+}
+
+DenoiseResult denoise_file_in_blocks(const std::string& input, const std::string& output, const DenoiseOptions& o,
+                                     const BlockedOptions& blocks, BlockedReport* report) {
+  std::string why;
+  const std::optional<io::PlyLayout> layout = io::streamable_ply(input, &why);
+  if (!layout) throw InputError(input + ": cannot be read by offsets (" + why + "): read the mesh into memory instead");
+  block::Communicator one_process;
+  return block::denoise_file_in_blocks(*layout, output, o, blocks, report, one_process);
 }
 
 }  // namespace mrfmesh

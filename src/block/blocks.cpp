@@ -2,6 +2,7 @@
 #include "block/blocks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -86,6 +87,43 @@ Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
     }
   }
   return vf;
+}
+
+void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices) {
+  std::vector<std::array<int, 4>> keyed;  // sorted corners and the face
+  std::vector<int> fan;                   // per face around v, its fan (union-find parent)
+  for (int v = 0; v < num_vertices; ++v) {
+    const std::span<const int> faces = vf.row(v);
+    if (faces.empty()) throw InputError("vertex " + std::to_string(v) + " is used by no face");
+    keyed.clear();
+    for (int f : faces) {
+      std::array<int, 4> k{F(f, 0), F(f, 1), F(f, 2), f};
+      std::sort(k.begin(), k.begin() + 3);
+      if (k[0] == v) keyed.push_back(k);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t i = 1; i < keyed.size(); ++i)
+      if (std::equal(keyed[i].begin(), keyed[i].begin() + 3, keyed[i - 1].begin()))
+        throw InputError("faces " + std::to_string(keyed[i - 1][3]) + " and " + std::to_string(keyed[i][3]) +
+                         " use the same three vertices");
+    // Two faces at v are in one fan when they share an edge at v (another corner).
+    fan.resize(faces.size());
+    std::iota(fan.begin(), fan.end(), 0);
+    const auto root = [&](int i) {
+      while (fan[i] != i) i = fan[i] = fan[fan[i]];
+      return i;
+    };
+    for (size_t i = 0; i < faces.size(); ++i)
+      for (size_t j = i + 1; j < faces.size(); ++j)
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            if (const int u = F(faces[i], a); u != v && u == F(faces[j], b)) fan[root(static_cast<int>(i))] = root(static_cast<int>(j));
+    int fans = 0;
+    for (size_t i = 0; i < faces.size(); ++i) fans += root(static_cast<int>(i)) == static_cast<int>(i);
+    if (fans > 1)
+      throw InputError("vertex " + std::to_string(v) + " joins " + std::to_string(fans) +
+                       " fans of faces that share no edge (a pinch point)");
+  }
 }
 
 void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out) {

@@ -28,6 +28,12 @@ std::vector<int> morton_blocks(const Positions& V, int blocks);
 /// orientation across an edge: a block would otherwise fail with its own local numbers.
 Csr checked_vertex_faces(const Triangles& F, int num_vertices);
 
+/// \brief Throws InputError naming the first vertex or face that read_mesh would repair
+/// (validate.h) rather than keep: a vertex no face uses, two faces on the same three vertices,
+/// a vertex whose faces form more than one fan (a pinch point). A mesh read without those
+/// repairs (io/ply_stream.h) is then the mesh read_mesh gives. `vf`: checked_vertex_faces.
+void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices);
+
 /// The neighbours of v in increasing order (the order of a topology's vertex_edges rows),
 /// from the faces around it (vf: checked_vertex_faces). Into `out`, cleared first.
 void sorted_neighbours(const Csr& vf, const Triangles& F, int v, std::vector<int>& out);

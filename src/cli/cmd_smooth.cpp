@@ -22,6 +22,8 @@
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "io/memory_limit.h"
+#include "io/mesh_format.h"
+#include "io/ply_stream.h"
 #include "mrfmesh/blocked.h"
 #include "mrfmesh/geometry.h"
 #include "mrfmesh/coupled.h"
@@ -127,6 +129,15 @@ void add_request_options(CLI::App& cmd, Opts& o) {
 }
 
 // The options the user gave, as the library's request reads them.
+// What a run in blocks did, for the command's last line.
+std::string blocks_summary(const BlockedReport& r, int num_vertices) {
+  return fmt::format("{} blocks with {}-ring halos ({:.2f} vertices per vertex, largest {}){}, {:.1f} MB written and "
+                     "{:.1f} MB read{}",
+                     r.blocks, r.halo, static_cast<double>(r.part_vertices) / std::max(1, num_vertices), r.largest_part,
+                     r.from_file ? fmt::format(", cut from the file in {} passes over its faces", r.face_passes) : "",
+                     r.bytes_written / 1e6, r.bytes_read / 1e6, r.in_core_low_pass ? "; low-pass in core" : "");
+}
+
 std::vector<GivenOption> given_options(const CLI::App& cmd, const Opts& o) {
   std::vector<GivenOption> given;
   for (const SmoothOption& row : smooth_options()) {
@@ -210,11 +221,39 @@ void add_smooth(CLI::App& root, Globals& g) {
     if (!o->scratch.empty() && !by_request) throw UsageError("--scratch needs --memory or --blocks");
     const std::uint64_t budget =
         o->memory.empty() && cmd->get_option("--memory")->count() == 0 ? 0 : parse_bytes(o->memory);
+    const std::uint64_t available = budget > 0 ? budget : io::available_memory_bytes();
+    // A binary PLY the default must smooth in blocks is run from the file: the whole mesh is
+    // never loaded (docs/scale.md). Only for what that run writes: a binary PLY, no labels.
+    if (q.method == "auto" && o->labels.empty() && o->ridges.empty() && !q.pin_boundary && o->encoding != "ascii" &&
+        io::mesh_format_of(o->output) == io::MeshFormat::Ply) {
+      if (const std::optional<io::PlyLayout> layout = io::streamable_ply(o->input)) {
+        const auto n = static_cast<std::uint64_t>(layout->num_vertices);
+        if (o->blocks > 0 || n * kInCoreBytesPerVertex > available) {
+          const std::uint64_t whole = n * kFileBlockedBytesPerVertex, start = n * kFileStartBytesPerVertex;
+          const std::uint64_t least = std::max(start, whole + 1000 * kBlockBytesPerVertex);
+          if (budget > 0 && budget < least)
+            throw UsageError(fmt::format("--memory {}: a run in blocks from {} needs about {:.0f} MB while it measures "
+                                         "the mesh ({} vertices) and {:.0f} MB beside its blocks; give at least {:.0f} MB",
+                                         o->memory, o->input, start / 1e6, n, whole / 1e6, least / 1e6 + 1));
+          BlockedOptions b;
+          b.blocks = o->blocks;
+          b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
+          const bool on_disk = !o->scratch.empty() || budget > 0 || o->blocks == 0;
+          if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;
+          const auto start_time = std::chrono::steady_clock::now();
+          BlockedReport report;
+          SmoothOutcome r = run_smooth_file_in_blocks(o->input, o->output, q, b, &report);
+          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+          info(g, fmt::format("{}: {}; {}{}", o->output, r.summary, blocks_summary(report, layout->num_vertices),
+                              fmt::format(" in {:.3f} s", seconds)));
+          return;
+        }
+      }
+    }
     const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kBlockedReaderNeed : MemoryNeed{});
     const Mesh& mesh = input.mesh;
     // In blocks when asked for, or when the mesh would not fit in core (docs/scale.md).
     const std::uint64_t in_core = static_cast<std::uint64_t>(mesh.num_vertices()) * kInCoreBytesPerVertex;
-    const std::uint64_t available = budget > 0 ? budget : io::available_memory_bytes();
     const bool blocked = q.method == "auto" && (o->blocks > 0 || in_core > available);
     const auto start = std::chrono::steady_clock::now();
     std::optional<Topology> topo_storage;
@@ -252,13 +291,7 @@ void add_smooth(CLI::App& root, Globals& g) {
       if (!o->labels.empty()) write_edge_labels(o->labels, el);
       if (!o->ridges.empty()) write_ridges_obj(o->ridges, out.V, el);
     }
-    if (blocked)
-      r.summary += fmt::format("; {} blocks with {}-ring halos ({:.2f} vertices per vertex, largest {}), {:.1f} MB "
-                               "written and {:.1f} MB read{}",
-                               blocks_report.blocks, blocks_report.halo,
-                               static_cast<double>(blocks_report.part_vertices) / std::max(1, mesh.num_vertices()),
-                               blocks_report.largest_part, blocks_report.bytes_written / 1e6, blocks_report.bytes_read / 1e6,
-                               blocks_report.in_core_low_pass ? "; low-pass in core" : "");
+    if (blocked) r.summary += "; " + blocks_summary(blocks_report, mesh.num_vertices());
     info(g, fmt::format("{}: {} in {:.3f} s", o->output, r.summary, seconds));
   });
 }

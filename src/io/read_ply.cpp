@@ -6,19 +6,21 @@
 #include <algorithm>
 #include <bit>
 #include <climits>
+#include <cerrno>
 #include <cstring>
+#include <fstream>
 #include <optional>
 
 #include <fmt/format.h>
 
 #include "io/io_common.h"
+#include "io/ply_stream.h"
 #include "io/polygon_soup.h"
 
 namespace mrfmesh::io {
 
 namespace {
 
-enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
 enum class Encoding { Ascii, BinaryLittleEndian, BinaryBigEndian };
 
 std::optional<Scalar> scalar_from_name(std::string_view name) {
@@ -40,21 +42,6 @@ std::optional<Scalar> scalar_from_name(std::string_view name) {
   return std::nullopt;
 }
 
-std::size_t scalar_size(Scalar t) {
-  switch (t) {
-    case Scalar::Int8:
-    case Scalar::UInt8: return 1;
-    case Scalar::Int16:
-    case Scalar::UInt16: return 2;
-    case Scalar::Int32:
-    case Scalar::UInt32:
-    case Scalar::Float32: return 4;
-    case Scalar::Float64: return 8;
-  }
-  return 1;
-}
-
-bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
 
 // The name an attribute keeps and the writer writes (the original names, not the sized ones).
 const char* scalar_name(Scalar t) {
@@ -291,31 +278,18 @@ class BinarySource {
   /// Start of a record: errors point at it.
   void mark() { record_start_ = pos_; }
   double real(Scalar t) {
-    switch (t) {
-      case Scalar::Int8: return load<std::int8_t>();
-      case Scalar::UInt8: return load<std::uint8_t>();
-      case Scalar::Int16: return load<std::int16_t>();
-      case Scalar::UInt16: return load<std::uint16_t>();
-      case Scalar::Int32: return load<std::int32_t>();
-      case Scalar::UInt32: return load<std::uint32_t>();
-      case Scalar::Float32: return load<float>();
-      case Scalar::Float64: return load<double>();
-    }
-    return 0;
+    need(scalar_size(t));
+    const double x = decode_real(t, bytes(), swap_);
+    pos_ += scalar_size(t);
+    return x;
   }
   // Only called for integer types (the header parser makes sure of it).
   std::int64_t integer(Scalar t) {
-    switch (t) {
-      case Scalar::Int8: return load<std::int8_t>();
-      case Scalar::UInt8: return load<std::uint8_t>();
-      case Scalar::Int16: return load<std::int16_t>();
-      case Scalar::UInt16: return load<std::uint16_t>();
-      case Scalar::Int32: return load<std::int32_t>();
-      case Scalar::UInt32: return load<std::uint32_t>();
-      case Scalar::Float32:
-      case Scalar::Float64: break;
-    }
-    fail_here("internal error: integer read of a float property");
+    if (!is_integer(t)) fail_here("internal error: integer read of a float property");
+    need(scalar_size(t));
+    const std::int64_t i = decode_integer(t, bytes(), swap_);
+    pos_ += scalar_size(t);
+    return i;
   }
   void skip(Scalar t) {
     need(scalar_size(t));
@@ -331,19 +305,7 @@ class BinarySource {
     if (data_.size() - pos_ < n) throw Truncated{};
   }
 
-  template <class T>
-  T load() {
-    need(sizeof(T));
-    unsigned char raw[sizeof(T)];
-    std::memcpy(raw, data_.data() + pos_, sizeof(T));
-    pos_ += sizeof(T);
-    if (swap_) {
-      for (std::size_t i = 0; i < sizeof(T) / 2; ++i) std::swap(raw[i], raw[sizeof(T) - 1 - i]);
-    }
-    T value;
-    std::memcpy(&value, raw, sizeof(T));
-    return value;
-  }
+  const unsigned char* bytes() const { return reinterpret_cast<const unsigned char*>(data_.data()) + pos_; }
 
   const std::string& path_;
   std::string_view data_;
@@ -558,6 +520,70 @@ PolygonSoup parse_ply(const std::string& path, const std::string& bytes, bool at
     soup = BodyReader<BinarySource>(path, header, source, attributes).read();
   }
   return soup;
+}
+
+
+std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* why) {
+  const auto no = [why](std::string reason) -> std::optional<PlyLayout> {
+    if (why) *why = std::move(reason);
+    return std::nullopt;
+  };
+  // The header only: its first MB (a longer header is no mesh this path was made for).
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, fmt::format("cannot open: {}", std::strerror(errno)));
+  std::string head(1 << 20, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.empty()) fail(path, "the file is empty");
+  if (head.size() == (1u << 20) && head.find("end_header") == std::string::npos) return no("a header longer than 1 MB");
+  const Header header = HeaderParser(path, head).parse();
+  if (header.encoding == Encoding::Ascii) return no("ASCII PLY");
+  const Roles& roles = header.roles;
+  if (roles.vertex_element < 0 || roles.face_element < 0) return no("no vertex or no face element");
+  in.seekg(0, std::ios::end);
+  const auto file_size = static_cast<std::uint64_t>(in.tellg());
+  PlyLayout layout;
+  layout.path = path;
+  layout.swap = (header.encoding == Encoding::BinaryLittleEndian) != (std::endian::native == std::endian::little);
+  std::uint64_t offset = header.data_offset;
+  for (int e = 0; e < roles.face_element; ++e) {
+    const Element& element = header.elements[e];
+    std::size_t stride = 0;
+    for (const Property& p : element.properties) {
+      if (p.is_list) return no(fmt::format("the '{}' element has a list before the faces", element.name));
+      stride += scalar_size(p.type);
+    }
+    if (e == roles.vertex_element) {
+      for (int i = 0; i < static_cast<int>(element.properties.size()); ++i)
+        if (i != roles.xyz[0] && i != roles.xyz[1] && i != roles.xyz[2])
+          return no(fmt::format("the vertices carry other properties ({})", element.properties[i].name));
+      layout.vertex_offset = offset;
+      layout.vertex_stride = stride;
+      for (int k = 0; k < 3; ++k) {
+        std::size_t at = 0;
+        for (int i = 0; i < roles.xyz[k]; ++i) at += scalar_size(element.properties[i].type);
+        layout.xyz_offset[k] = at;
+        layout.xyz_type[k] = element.properties[roles.xyz[k]].type;
+      }
+    }
+    if (element.count > (file_size - std::min(file_size, offset)) / std::max<std::size_t>(stride, 1))
+      return no("the file is shorter than its header announces");
+    offset += element.count * stride;
+  }
+  if (roles.vertex_element > roles.face_element) return no("the faces come before the vertices");
+  const Element& faces = header.elements[roles.face_element];
+  if (faces.properties.size() != 1) return no("the faces carry other properties");
+  const Property& list = faces.properties[0];
+  layout.count_type = list.count_type;
+  layout.index_type = list.type;
+  layout.face_offset = offset;
+  const std::uint64_t vertices = header.elements[roles.vertex_element].count;
+  if (vertices > INT_MAX || faces.count > INT_MAX / 3) return no("more vertices or faces than mrfmesh supports");
+  layout.num_vertices = static_cast<int>(vertices);
+  layout.num_faces = static_cast<int>(faces.count);
+  if (faces.count > (file_size - std::min(file_size, offset)) / layout.face_stride())
+    return no("the file is too short for triangles only");
+  return layout;
 }
 
 }  // namespace mrfmesh::io

@@ -15,6 +15,7 @@
 
 #include "io/atomic_file.h"
 #include "io/io_common.h"
+#include "io/ply_stream.h"
 #include "io/mesh_format.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -298,17 +299,26 @@ std::vector<Column> all_columns(const std::vector<Attribute>& attributes) {
   return columns_of(all);
 }
 
-void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& attributes) {
+void write_ply_header(Out& out, std::int64_t vertices, std::int64_t faces, bool binary, const MeshAttributes& attributes) {
   out.text("ply\n")
       .text(binary ? "format binary_little_endian 1.0\n" : "format ascii 1.0\n")
       .text("comment written by mrfmesh\n")
       .text("element vertex ")
-      .number(std::int64_t{mesh.num_vertices()})
+      .number(vertices)
       .text("\nproperty double x\nproperty double y\nproperty double z\n");
   for (const Attribute& a : attributes.vertex) attribute_header(out, a);
-  out.text("element face ").number(std::int64_t{mesh.num_faces()}).text("\nproperty list uchar int vertex_indices\n");
+  out.text("element face ").number(faces).text("\nproperty list uchar int vertex_indices\n");
   for (const Attribute& a : attributes.face) attribute_header(out, a);
   out.text("end_header\n");
+}
+
+void binary_triangle(Out& out, int a, int b, int c) {
+  out.little_endian(std::uint8_t{3});
+  out.i32(a).i32(b).i32(c);
+}
+
+void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& attributes) {
+  write_ply_header(out, mesh.num_vertices(), mesh.num_faces(), binary, attributes);
   const std::vector<Column> vertex_columns = all_columns(attributes.vertex), face_columns = all_columns(attributes.face);
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     if (binary) {
@@ -322,8 +332,7 @@ void write_ply(Out& out, const Mesh& mesh, bool binary, const MeshAttributes& at
   }
   for (int f = 0; f < mesh.num_faces(); ++f) {
     if (binary) {
-      out.little_endian(std::uint8_t{3});
-      for (int k = 0; k < 3; ++k) out.i32(mesh.F(f, k));
+      binary_triangle(out, mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
     } else {
       out.text("3");
       for (int k = 0; k < 3; ++k) out.text(" ").number(std::int64_t{mesh.F(f, k)});
@@ -374,10 +383,10 @@ void write_stl_binary(Out& out, const Mesh& mesh) {
 // ---- checks -----------------------------------------------------------------------------
 
 // A file that the readers would reject is not written: better to fail now than later.
-void check_writable(const std::string& path, const Mesh& mesh, bool float32) {
-  for (int v = 0; v < mesh.num_vertices(); ++v) {
+void check_positions_writable(const std::string& path, const Positions& V, bool float32) {
+  for (Eigen::Index v = 0; v < V.rows(); ++v) {
     for (int k = 0; k < 3; ++k) {
-      const double x = mesh.V(v, k);
+      const double x = V(v, k);
       if (std::isnan(x)) fail(path, fmt::format("cannot write: vertex {} has a NaN coordinate", v));
       if (std::isinf(x)) fail(path, fmt::format("cannot write: vertex {} has an infinite coordinate", v));
       // Beyond FLT_MAX the conversion to float is undefined behaviour, not just inf.
@@ -387,6 +396,10 @@ void check_writable(const std::string& path, const Mesh& mesh, bool float32) {
                                v, format_double(x)));
     }
   }
+}
+
+void check_writable(const std::string& path, const Mesh& mesh, bool float32) {
+  check_positions_writable(path, mesh.V, float32);
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.F(f, k) < 0 || mesh.F(f, k) >= mesh.num_vertices())
@@ -483,5 +496,28 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, co
     out.flush();
   });
 }
+
+namespace io {
+
+void write_ply_streamed(const std::string& path, const Positions& V, const PlyLayout& faces_from) {
+  check_positions_writable(path, V, false);
+  write_file_atomically(path, [&](std::ostream& os) {
+    Out out(os);
+    write_ply_header(out, V.rows(), faces_from.num_faces, true, {});
+    for (Eigen::Index v = 0; v < V.rows(); ++v) {
+      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
+      out.end_record();
+    }
+    for_each_ply_face_chunk(faces_from, [&](int, const int* c, int count) {
+      for (int i = 0; i < count; ++i) {
+        binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+        out.end_record();
+      }
+    });
+    out.flush();
+  });
+}
+
+}  // namespace io
 
 }  // namespace mrfmesh

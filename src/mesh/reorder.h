@@ -55,14 +55,34 @@ Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector
 /// `rank` (rank[v] = v's position; empty: the identity).
 double median_edge_span(const Topology& t, const std::vector<int>& rank = {});
 
-/// The same from any list of edges: for_each_edge(visit) calls visit(a, b) once per edge.
+/// The same from any list of edges: for_each_edge(visit) calls visit(a, b) once per edge, and
+/// must visit the same edges when called again. The median is the element at index m / 2 of
+/// the m sorted spans, found by counting in two passes (the high bits of the spans, then the
+/// low bits within the bucket that holds it): no list of spans is held, which a run in blocks
+/// of a mesh larger than memory could not afford (3 edges per vertex).
 template <class ForEachEdge>
 double median_edge_span(ForEachEdge&& for_each_edge, const std::vector<int>& rank) {
-  std::vector<int> span;
-  for_each_edge([&](int a, int b) { span.push_back(rank.empty() ? std::abs(a - b) : std::abs(rank[a] - rank[b])); });
-  if (span.empty()) return 0;
-  std::nth_element(span.begin(), span.begin() + span.size() / 2, span.end());
-  return span[span.size() / 2];
+  constexpr int kLowBits = 15;
+  const auto span_of = [&](int a, int b) -> std::uint32_t {
+    return static_cast<std::uint32_t>(rank.empty() ? std::abs(a - b) : std::abs(rank[a] - rank[b]));
+  };
+  std::vector<long long> high(std::size_t{1} << (31 - kLowBits), 0);
+  long long m = 0;
+  for_each_edge([&](int a, int b) {
+    ++high[span_of(a, b) >> kLowBits];
+    ++m;
+  });
+  if (m == 0) return 0;
+  long long below = 0;  // spans in the buckets before the median's
+  std::uint32_t bucket = 0;
+  while (below + high[bucket] <= m / 2) below += high[bucket++];
+  std::vector<long long> low(std::size_t{1} << kLowBits, 0);
+  for_each_edge([&](int a, int b) {
+    if (const std::uint32_t s = span_of(a, b); s >> kLowBits == bucket) ++low[s & ((1u << kLowBits) - 1)];
+  });
+  std::uint32_t i = 0;
+  while (below + low[i] <= m / 2) below += low[i++];
+  return static_cast<double>(bucket << kLowBits | i);
 }
 
 /// Whether breadth-first order is worth a copy: it must at least halve the median edge span.

@@ -227,4 +227,14 @@ SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& q, con
   return out;
 }
 
+SmoothOutcome run_smooth_file_in_blocks(const std::string& input, const std::string& output, const SmoothRequest& q,
+                                        const BlockedOptions& blocks, BlockedReport* report) {
+  if (q.method != "auto")
+    throw UsageError(fmt::format("only the default (method auto) runs in blocks, not method {}", q.method));
+  if (q.pin_boundary) throw UsageError("pinning the boundary needs the mesh in memory (a run from the file cannot)");
+  SmoothOutcome out;
+  finish_default(denoise_file_in_blocks(input, output, default_options(q, q.pin), blocks, report), out);
+  return out;
+}
+
 }  // namespace mrfmesh

@@ -1,0 +1,149 @@
+// Binary PLY read by offsets (ply_stream.h). The header is read_ply.cpp's (streamable_ply).
+#include "io/ply_stream.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "io/io_common.h"
+
+namespace mrfmesh::io {
+namespace {
+
+template <class T>
+T load(const unsigned char* bytes, bool swap) {
+  unsigned char raw[sizeof(T)];
+  std::memcpy(raw, bytes, sizeof(T));
+  if (swap) std::reverse(raw, raw + sizeof(T));
+  T value;
+  std::memcpy(&value, raw, sizeof(T));
+  return value;
+}
+
+// A file read by offsets, in pieces.
+class Reader {
+ public:
+  explicit Reader(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose) {
+    if (!file_) fail(path, fmt::format("cannot open: {}", std::strerror(errno)));
+  }
+  void read(std::uint64_t offset, unsigned char* out, std::size_t bytes) {
+    if (fseeko(file_.get(), static_cast<off_t>(offset), SEEK_SET) != 0 || std::fread(out, 1, bytes, file_.get()) != bytes)
+      fail(path_, fmt::format("truncated or unreadable at byte {}", offset));
+  }
+
+ private:
+  const std::string& path_;
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+};
+
+}  // namespace
+
+std::size_t scalar_size(Scalar t) {
+  switch (t) {
+    case Scalar::Int8:
+    case Scalar::UInt8: return 1;
+    case Scalar::Int16:
+    case Scalar::UInt16: return 2;
+    case Scalar::Int32:
+    case Scalar::UInt32:
+    case Scalar::Float32: return 4;
+    case Scalar::Float64: return 8;
+  }
+  return 1;
+}
+
+double decode_real(Scalar t, const unsigned char* b, bool swap) {
+  switch (t) {
+    case Scalar::Int8: return load<std::int8_t>(b, swap);
+    case Scalar::UInt8: return load<std::uint8_t>(b, swap);
+    case Scalar::Int16: return load<std::int16_t>(b, swap);
+    case Scalar::UInt16: return load<std::uint16_t>(b, swap);
+    case Scalar::Int32: return load<std::int32_t>(b, swap);
+    case Scalar::UInt32: return load<std::uint32_t>(b, swap);
+    case Scalar::Float32: return load<float>(b, swap);
+    case Scalar::Float64: return load<double>(b, swap);
+  }
+  return 0;
+}
+
+std::int64_t decode_integer(Scalar t, const unsigned char* b, bool swap) {
+  switch (t) {
+    case Scalar::Int8: return load<std::int8_t>(b, swap);
+    case Scalar::UInt8: return load<std::uint8_t>(b, swap);
+    case Scalar::Int16: return load<std::int16_t>(b, swap);
+    case Scalar::UInt16: return load<std::uint16_t>(b, swap);
+    case Scalar::Int32: return load<std::int32_t>(b, swap);
+    case Scalar::UInt32: return load<std::uint32_t>(b, swap);
+    case Scalar::Float32:
+    case Scalar::Float64: break;
+  }
+  return 0;
+}
+
+Positions read_ply_positions(const PlyLayout& L) {
+  Reader in(L.path);
+  Positions V(L.num_vertices, 3);
+  constexpr int kChunk = 1 << 16;
+  std::vector<unsigned char> buffer(kChunk * L.vertex_stride);
+  for (int first = 0; first < L.num_vertices; first += kChunk) {
+    const int count = std::min(kChunk, L.num_vertices - first);
+    const std::uint64_t at = L.vertex_offset + static_cast<std::uint64_t>(first) * L.vertex_stride;
+    in.read(at, buffer.data(), count * L.vertex_stride);
+    for (int i = 0; i < count; ++i) {
+      const unsigned char* record = buffer.data() + i * L.vertex_stride;
+      std::array<double, 3> p;
+      for (int k = 0; k < 3; ++k) p[k] = V(first + i, k) = decode_real(L.xyz_type[k], record + L.xyz_offset[k], L.swap);
+      if (const char* problem = nonfinite_problem(p))
+        fail(L.path, fmt::format("vertex {} has {} at byte {}", first + i, problem, at + i * L.vertex_stride));
+    }
+  }
+  return V;
+}
+
+void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, const int*, int)>& visit, int chunk) {
+  Reader in(L.path);
+  const std::size_t stride = L.face_stride(), count_size = scalar_size(L.count_type), index_size = scalar_size(L.index_type);
+  std::vector<unsigned char> buffer(static_cast<std::size_t>(chunk) * stride);
+  std::vector<int> corners(3 * static_cast<std::size_t>(chunk));
+  for (int first = 0; first < L.num_faces; first += chunk) {
+    const int count = std::min(chunk, L.num_faces - first);
+    const std::uint64_t at = L.face_offset + static_cast<std::uint64_t>(first) * stride;
+    in.read(at, buffer.data(), count * stride);
+    for (int i = 0; i < count; ++i) {
+      const unsigned char* record = buffer.data() + i * stride;
+      const std::uint64_t byte = at + i * stride;
+      const int f = first + i;
+      if (const std::int64_t n = decode_integer(L.count_type, record, L.swap); n != 3)
+        fail(L.path, fmt::format("face {} has {} corners at byte {}: only triangles stream (convert the file to "
+                                 "triangles first, e.g. with mrfmesh convert)", f, n, byte));
+      int* c = &corners[3 * static_cast<std::size_t>(i)];
+      for (int k = 0; k < 3; ++k) {
+        const std::int64_t v = decode_integer(L.index_type, record + count_size + k * index_size, L.swap);
+        if (v < 0 || v >= L.num_vertices)
+          fail(L.path, fmt::format("face {} refers to vertex {} but the file has {} at byte {}", f, v,
+                                   count_of(static_cast<std::uint64_t>(L.num_vertices), "vertex", "vertices"), byte));
+        c[k] = static_cast<int>(v);
+      }
+      if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2])
+        fail(L.path, fmt::format("face {} repeats a vertex at byte {} (the in-memory reader removes such faces: "
+                                 "convert the file first)", f, byte));
+    }
+    visit(first, corners.data(), count);
+  }
+}
+
+Triangles read_ply_triangles(const PlyLayout& L) {
+  Triangles F(L.num_faces, 3);
+  for_each_ply_face_chunk(L, [&](int first, const int* c, int count) {
+    for (int i = 0; i < count; ++i)
+      for (int k = 0; k < 3; ++k) F(first + i, k) = c[3 * i + k];
+  });
+  return F;
+}
+
+}  // namespace mrfmesh::io

@@ -1,0 +1,69 @@
+#pragma once
+// Binary PLY read and written by offsets, for meshes larger than memory (issue 16;
+// docs/scale.md): the positions and the faces are read in chunks straight into arrays (no copy
+// of the file, no polygon soup), the faces again in chunks whenever a block of the mesh is cut
+// out of the file, and the result is written with the faces copied from the input. Only a file
+// that is already a valid mesh in the sense of validate.h streams; anything the reader would
+// repair or keep as an attribute goes through read_mesh instead (`why` says what).
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "mrfmesh/mesh.h"
+
+namespace mrfmesh::io {
+
+/// The PLY scalar types (both the original names and the sized ones map to these).
+enum class Scalar { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+std::size_t scalar_size(Scalar t);
+inline bool is_integer(Scalar t) { return t != Scalar::Float32 && t != Scalar::Float64; }
+/// One value of type t stored at `bytes` (scalar_size(t) bytes; `swap`: in the other byte order).
+double decode_real(Scalar t, const unsigned char* bytes, bool swap);
+std::int64_t decode_integer(Scalar t, const unsigned char* bytes, bool swap);
+
+/// Where the mesh lies in a binary PLY whose vertex records all have one size and whose
+/// faces are all triangles: every record is found by arithmetic.
+struct PlyLayout {
+  std::string path;
+  bool swap = false;                  ///< stored in the byte order this machine does not use
+  int num_vertices = 0, num_faces = 0;
+  std::uint64_t vertex_offset = 0;    ///< file offset of the first vertex record
+  std::size_t vertex_stride = 0;      ///< bytes per vertex record
+  std::size_t xyz_offset[3] = {0, 0, 0};
+  Scalar xyz_type[3] = {Scalar::Float64, Scalar::Float64, Scalar::Float64};
+  std::uint64_t face_offset = 0;      ///< file offset of the first face record
+  Scalar count_type = Scalar::UInt8, index_type = Scalar::Int32;
+  std::size_t face_stride() const { return scalar_size(count_type) + 3 * scalar_size(index_type); }
+};
+
+/// \brief The layout of `path` when it can be streamed, else nullopt with the reason in
+/// `why` ("ASCII PLY", "the vertices carry other properties (red)", ...). Throws InputError
+/// for a file that cannot be opened or whose header is broken (as read_mesh would).
+/// Streams: binary, x y z and nothing else per vertex, the face element holding only its
+/// index list, every element before the faces of fixed record size, the file long enough for
+/// triangles. Whether every face is a triangle is only known while reading them.
+std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* why = nullptr);
+
+/// \brief All positions, read in chunks. InputError "<path>: vertex N has a NaN coordinate
+/// at byte B" (read_mesh's words) for a non-finite one.
+Positions read_ply_positions(const PlyLayout& layout);
+
+/// \brief The faces in file order, `chunk` at a time: visit(first face, corners, count), the
+/// corners 3 per face. Throws InputError naming the face and its byte for a polygon that is
+/// not a triangle, a corner out of range or a repeated corner (read_mesh would triangulate or
+/// remove them: such a file does not stream).
+void for_each_ply_face_chunk(const PlyLayout& layout, const std::function<void(int, const int*, int)>& visit,
+                             int chunk = 1 << 18);
+
+/// All faces (for_each_ply_face_chunk into one array).
+Triangles read_ply_triangles(const PlyLayout& layout);
+
+/// \brief Writes `path` (binary PLY, atomically) as write_mesh writes a mesh without
+/// attributes, byte for byte: the positions V and the faces of `faces_from`, copied in chunks.
+void write_ply_streamed(const std::string& path, const Positions& V, const PlyLayout& faces_from);
+
+}  // namespace mrfmesh::io
