@@ -13,6 +13,13 @@ struct InputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A file that is a usable mesh but cannot be run from by offsets (denoise_file_in_blocks):
+/// read_mesh would repair it (polygons, repeated corners, pinch points, ...), or its vertex
+/// order is scattered. Reading it into memory instead works.
+struct NotRunnableFromFile : InputError {
+  using InputError::InputError;
+};
+
 /// A parameter outside its domain (negative sigma, NaN alpha, unknown name ...).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;

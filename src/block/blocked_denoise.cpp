@@ -455,10 +455,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   const int threads = solve::validate_denoise(o, n);
   BlockedReport report;
   report.from_file = true;
-  const auto refuse = [&](const std::string& problem) {
-    throw InputError(in.path + ": " + problem + " (read_mesh would repair it; convert the file first, e.g. with "
-                     "mrfmesh convert)");
-  };
+
   // The only phase with the whole mesh's faces and adjacency: the checks, the noise, the order.
   Positions V = io::read_ply_positions(in);
   Start start;
@@ -467,9 +464,15 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     Csr vf;
     try {
       vf = block::checked_vertex_faces(whole.F, n);
+    } catch (const block::InconsistentOrientation& e) {
+      throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh reorients them)");
+    } catch (const InputError& e) {  // a non-manifold edge: read_mesh refuses it too
+      throw InputError(in.path + ": " + e.what());
+    }
+    try {
       block::check_needs_no_repair(whole.F, vf, n);
     } catch (const InputError& e) {
-      refuse(e.what());
+      throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh repairs it)");
     }
     start = start_in_blocks(whole, vf, o, bo, threads, comm);
     V = std::move(whole.V);
@@ -483,8 +486,8 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     return r;
   }
   if (!start.order.empty())
-    throw InputError(in.path + ": the file's vertex order is scattered (breadth-first order would halve its median "
-                     "edge span), and a run from the file keeps that order: read the mesh into memory instead");
+    throw NotRunnableFromFile(in.path + ": the vertex order is scattered (breadth-first order would halve its median "
+                              "edge span), and a run from the file keeps the file's order");
   std::vector<int> pinned = o.pinned;
   std::sort(pinned.begin(), pinned.end());
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
@@ -531,7 +534,7 @@ DenoiseResult denoise_file_in_blocks(const std::string& input, const std::string
                                      const BlockedOptions& blocks, BlockedReport* report) {
   std::string why;
   const std::optional<io::PlyLayout> layout = io::streamable_ply(input, &why);
-  if (!layout) throw InputError(input + ": cannot be read by offsets (" + why + "): read the mesh into memory instead");
+  if (!layout) throw NotRunnableFromFile(input + ": cannot be read by offsets (" + why + ")");
   block::Communicator one_process;
   return block::denoise_file_in_blocks(*layout, output, o, blocks, report, one_process);
 }

@@ -81,8 +81,8 @@ Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
       const std::string edge = "(" + std::to_string(v) + ", " + std::to_string(sides[i].u) + ")";
       if (j - i > 2) throw InputError("non-manifold edge " + edge + " is shared by " + std::to_string(j - i) + " faces");
       if (j - i == 2 && sides[i].forward == sides[i + 1].forward)
-        throw InputError("faces " + std::to_string(sides[i].face) + " and " + std::to_string(sides[i + 1].face) +
-                         " have opposite orientations across edge " + edge);
+        throw InconsistentOrientation("faces " + std::to_string(sides[i].face) + " and " +
+                                      std::to_string(sides[i + 1].face) + " have opposite orientations across edge " + edge);
       i = j;
     }
   }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mesh/ownership.h"
+#include "mrfmesh/errors.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/topology.h"
@@ -21,6 +22,11 @@ namespace mrfmesh::block {
 /// positions in the bounding box (ties by index), cut into `blocks` runs of equal length.
 /// Deterministic; blocks >= 1 (more blocks than vertices leaves the last ones empty).
 std::vector<int> morton_blocks(const Positions& V, int blocks);
+
+/// Two faces of opposite orientation across an edge (read_mesh reorients such a file).
+struct InconsistentOrientation : InputError {
+  using InputError::InputError;
+};
 
 /// The faces of every vertex (#V rows), in face order: the adjacency the halos grow on.
 /// Throws InputError, as build_topology does and with its messages, for a face with an

@@ -225,7 +225,7 @@ void add_smooth(CLI::App& root, Globals& g) {
     // A binary PLY the default must smooth in blocks is run from the file: the whole mesh is
     // never loaded (docs/scale.md). Only for what that run writes: a binary PLY, no labels.
     if (q.method == "auto" && o->labels.empty() && o->ridges.empty() && !q.pin_boundary && o->encoding != "ascii" &&
-        io::mesh_format_of(o->output) == io::MeshFormat::Ply) {
+        io::mesh_format_of(o->input) == io::MeshFormat::Ply && io::mesh_format_of(o->output) == io::MeshFormat::Ply) {
       if (const std::optional<io::PlyLayout> layout = io::streamable_ply(o->input)) {
         const auto n = static_cast<std::uint64_t>(layout->num_vertices);
         if (o->blocks > 0 || n * kInCoreBytesPerVertex > available) {
@@ -242,11 +242,15 @@ void add_smooth(CLI::App& root, Globals& g) {
           if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;
           const auto start_time = std::chrono::steady_clock::now();
           BlockedReport report;
-          SmoothOutcome r = run_smooth_file_in_blocks(o->input, o->output, q, b, &report);
-          const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-          info(g, fmt::format("{}: {}; {}{}", o->output, r.summary, blocks_summary(report, layout->num_vertices),
-                              fmt::format(" in {:.3f} s", seconds)));
-          return;
+          try {
+            SmoothOutcome r = run_smooth_file_in_blocks(o->input, o->output, q, b, &report);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+            info(g, fmt::format("{}: {}; {} in {:.3f} s", o->output, r.summary, blocks_summary(report, layout->num_vertices),
+                                seconds));
+            return;
+          } catch (const NotRunnableFromFile& e) {
+            info(g, fmt::format("note: {}; reading the mesh into memory instead", e.what()));
+          }
         }
       }
     }

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "io/io_common.h"
+#include "mrfmesh/errors.h"
 
 namespace mrfmesh::io {
 namespace {
@@ -119,8 +120,8 @@ void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, c
       const std::uint64_t byte = at + i * stride;
       const int f = first + i;
       if (const std::int64_t n = decode_integer(L.count_type, record, L.swap); n != 3)
-        fail(L.path, fmt::format("face {} has {} corners at byte {}: only triangles stream (convert the file to "
-                                 "triangles first, e.g. with mrfmesh convert)", f, n, byte));
+        throw NotRunnableFromFile(fmt::format("{}: face {} has {} corners at byte {}: only triangles are read by offsets",
+                                              L.path, f, n, byte));
       int* c = &corners[3 * static_cast<std::size_t>(i)];
       for (int k = 0; k < 3; ++k) {
         const std::int64_t v = decode_integer(L.index_type, record + count_size + k * index_size, L.swap);
@@ -130,8 +131,8 @@ void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, c
         c[k] = static_cast<int>(v);
       }
       if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2])
-        fail(L.path, fmt::format("face {} repeats a vertex at byte {} (the in-memory reader removes such faces: "
-                                 "convert the file first)", f, byte));
+        throw NotRunnableFromFile(fmt::format("{}: face {} repeats a vertex at byte {} (read_mesh removes such faces)",
+                                              L.path, f, byte));
     }
     visit(first, corners.data(), count);
   }

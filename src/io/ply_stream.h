@@ -53,9 +53,9 @@ std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* wh
 Positions read_ply_positions(const PlyLayout& layout);
 
 /// \brief The faces in file order, `chunk` at a time: visit(first face, corners, count), the
-/// corners 3 per face. Throws InputError naming the face and its byte for a polygon that is
-/// not a triangle, a corner out of range or a repeated corner (read_mesh would triangulate or
-/// remove them: such a file does not stream).
+/// corners 3 per face. Throws InputError naming the face and its byte for a corner out of
+/// range, NotRunnableFromFile for a polygon that is not a triangle or a repeated corner
+/// (read_mesh would triangulate or remove them).
 void for_each_ply_face_chunk(const PlyLayout& layout, const std::function<void(int, const int*, int)>& visit,
                              int chunk = 1 << 18);
 

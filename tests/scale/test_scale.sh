@@ -3,7 +3,8 @@
 # on disk), in blocks in memory (--blocks), and `mpirun -np 1/2/3 mrfmesh-mpi smooth` must
 # write the same bytes, on a noisy fandisk and on a mesh with a boundary and two components;
 # a rank with no block changes nothing; a killed rank ends the run with an error and no
-# output; an unwritable scratch directory is named in the error.
+# output; an unwritable scratch directory is named in the error. A binary PLY runs from the
+# file (read and written by offsets) with the same bytes.
 #   test_scale.sh MRFMESH MRFMESH_MPI_OR_EMPTY FANDISK_OFF WORKDIR
 set -uo pipefail
 exe=$1 mpi=$2 fandisk=$3 work=$4
@@ -60,6 +61,85 @@ for m in fandisk two_n; do
   fi
   echo "ok: $m: in core, --memory ${budget[$m]} ($(grep -o '[0-9]* blocks* with [0-9]*-ring halos' $m.disk.log)), --blocks 7, --blocks 5 on disk${mpi:+, mpirun -np 1/2/3, one block on 3 ranks}: identical"
 done
+
+# Run from the file (a binary PLY read and written by offsets, blocks cut out of it): the same
+# bytes as in core, in memory and on disk; a file it cannot run from is read into memory
+# instead, with a note saying why, and still gives the same bytes. two_n's sphere is in a
+# scattered order (which a run from the file does not change): its copy in breadth-first order
+# runs from the file.
+/usr/bin/python3 - <<'PY' || fail "two_bfs.off"
+t = open("two_n.off").read().split()
+nv, nf = int(t[1]), int(t[2])
+v = [t[4 + 3 * i:7 + 3 * i] for i in range(nv)]
+f = [[int(x) for x in t[4 + 3 * nv + 4 * i + 1:4 + 3 * nv + 4 * i + 4]] for i in range(nf)]
+around = [set() for _ in range(nv)]
+for a, b, c in f: around[a] |= {b, c}; around[b] |= {a, c}; around[c] |= {a, b}
+order, seen = [], [False] * nv
+for root in range(nv):
+    if seen[root]: continue
+    seen[root] = True; order.append(root); head = len(order) - 1
+    while head < len(order):
+        for u in sorted(around[order[head]]):
+            if not seen[u]: seen[u] = True; order.append(u)
+        head += 1
+rank = [0] * nv
+for i, old in enumerate(order): rank[old] = i
+with open("two_bfs.off", "w") as out:
+    out.write(f"OFF\n{nv} {nf} 0\n")
+    for old in order: out.write(" ".join(v[old]) + "\n")
+    for g in f: out.write("3 " + " ".join(str(rank[x]) for x in g) + "\n")
+PY
+budget[two_bfs]=${budget[two_n]}
+for m in fandisk two_bfs; do
+  "$exe" convert $m.off -o $m.bin.ply -q || fail "convert $m"
+  "$exe" smooth $m.bin.ply -o $m.fcore.ply -q || fail "$m.bin.ply in core"
+  [ $m = fandisk ] && same $m.core.ply $m.fcore.ply  # the conversion to PLY keeps every bit
+  "$exe" smooth $m.bin.ply -o $m.fdisk.ply --memory ${budget[$m]} --scratch "$work" 2> $m.fdisk.log || fail "$m from the file: $(cat $m.fdisk.log)"
+  grep -q "cut from the file" $m.fdisk.log || fail "$m --memory did not run from the file: $(cat $m.fdisk.log)"
+  same $m.fcore.ply $m.fdisk.ply
+  "$exe" smooth $m.bin.ply -o $m.fmem.ply --blocks 5 2> $m.fmem.log || fail "$m --blocks 5 from the file"
+  grep -q "5 blocks with .* cut from the file" $m.fmem.log || fail "$m --blocks 5 did not run from the file: $(cat $m.fmem.log)"
+  same $m.fcore.ply $m.fmem.ply
+  [ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "the blocks' directory was left behind"
+done
+echo "ok: from the file: fandisk and two_bfs with --memory and --blocks 5: identical to in core"
+/usr/bin/python3 - <<'PY' || fail "odd PLY files"
+import struct
+def ply(path, verts, faces, extra=b""):
+    head = (f"ply\nformat binary_little_endian 1.0\nelement vertex {len(verts)}\nproperty double x\nproperty double y\n"
+            f"property double z\nelement face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n").encode()
+    with open(path, "wb") as out:
+        out.write(head)
+        for v in verts: out.write(struct.pack("<3d", *v))
+        for f in faces: out.write(struct.pack("<B", len(f)) + struct.pack(f"<{len(f)}i", *f))
+def read(path):
+    t = open(path).read().split()
+    nv, nf = int(t[1]), int(t[2])
+    v = [tuple(map(float, t[4 + 3 * i:7 + 3 * i])) for i in range(nv)]
+    f, i = [], 4 + 3 * nv
+    for _ in range(nf):
+        k = int(t[i]); f.append([int(x) for x in t[i + 1:i + 1 + k]]); i += 1 + k
+    return v, f
+v, f = read("fandisk.off")
+ply("unused.ply", v + [(0.0, 0.0, 0.0)], f)                      # a vertex no face uses: read_mesh removes it
+ply("flipped.ply", v, [f[0][::-1]] + f[1:])                      # one face the other way round: read_mesh reorients it
+import random
+perm = list(range(len(v))); random.Random(1).shuffle(perm)       # scattered order: breadth-first would halve the spans
+inv = [0] * len(v)
+for new, old in enumerate(perm): inv[old] = new
+ply("shuffled.ply", [v[old] for old in perm], [[inv[x] for x in g] for g in f])
+ply("nan.ply", [(float("nan"), 0.0, 0.0)] + v[1:], f)            # refused by both readers
+PY
+for m in unused flipped shuffled; do
+  "$exe" smooth $m.ply -o $m.core.ply -q || fail "$m in core"
+  "$exe" smooth $m.ply -o $m.blk.ply --blocks 3 2> $m.log || fail "$m --blocks 3: $(cat $m.log)"
+  grep -q "note: .*reading the mesh into memory instead" $m.log || fail "$m: no note that it was read into memory: $(cat $m.log)"
+  same $m.core.ply $m.blk.ply
+  echo "ok: $m.ply: $(grep -o 'note: [^;]*' $m.log | cut -c1-150)"
+done
+out=$("$exe" smooth nan.ply -o nan.out.ply --blocks 3 2>&1) && fail "a NaN coordinate accepted from the file"
+grep -q "vertex 0 has a NaN" <<<"$out" || fail "unclear error for a NaN coordinate: $out"
+[ ! -e nan.out.ply ] || fail "output written despite the error"
 
 # Sizes that are not sizes, and options the default does not take with blocks: usage errors.
 for bad in abc 2X 0 -1 1.5G 99999999999T "" 2GG; do
