@@ -12,6 +12,7 @@
 #include <chrono>
 #include <exception>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -23,6 +24,8 @@
 
 #include "block/blocked_denoise.h"
 #include "cli/common.h"
+#include "io/mesh_format.h"
+#include "io/ply_stream.h"
 #include "mpi/mpi_communicator.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/ridges.h"
@@ -56,7 +59,64 @@ bool all_ranks_ok(const mpi::MpiCommunicator& comm, const std::string& error) {
   return false;
 }
 
+// One team of threads per rank: the cores shared among the ranks of a machine, and no more
+// than the cores mpirun bound the rank to (by default one per rank when there are at most
+// two ranks: run with --bind-to none to give a rank several).
+int threads_per_rank(const Options& o, const mpi::MpiCommunicator& comm) {
+  cpu_set_t mask;
+  const int bound = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : 1 << 20;
+  const int shared = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
+  return o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
+}
+
+void report_run(const Options& o, const mpi::MpiCommunicator& comm, const DenoiseResult& r, const BlockedReport& report,
+                double seconds) {
+  if (!o.g.quiet && comm.leader())
+    std::cerr << fmt::format("{}: noise {:.3g} l; {}; {} ranks, {} blocks with {}-ring halos{} in {:.3f} s\n", o.output,
+                             r.noise.sigma, model_name(r.model), comm.size(), report.blocks, report.halo,
+                             report.from_file ? ", cut from the file" : "", seconds);
+}
+
+// A binary PLY to a binary PLY without labels runs from the file (denoise_file_in_blocks):
+// each rank cuts its own blocks out of it. False when the file cannot be run from (the same
+// on every rank): then it is read into memory.
+bool run_from_file(const Options& o, mpi::MpiCommunicator& comm, int& rc) {
+  using io::MeshFormat;
+  if (!o.labels.empty() || io::mesh_format_of(o.input) != MeshFormat::Ply || io::mesh_format_of(o.output) != MeshFormat::Ply)
+    return false;
+  std::string error;
+  std::optional<io::PlyLayout> layout;
+  try {
+    cli::check_outputs({o.input}, {{"-o", o.output}});
+    layout = io::streamable_ply(o.input);
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!all_ranks_ok(comm, error)) return rc = 1, true;
+  if (!layout) return false;
+  const auto start = std::chrono::steady_clock::now();
+  DenoiseOptions d;
+  d.threads = threads_per_rank(o, comm);
+  BlockedOptions b;
+  b.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  BlockedReport report;
+  DenoiseResult r;
+  try {
+    r = block::denoise_file_in_blocks(*layout, o.output, d, b, &report, comm);
+  } catch (const NotRunnableFromFile& e) {
+    if (comm.leader() && !o.g.quiet) std::cerr << "note: " << e.what() << "; reading the mesh into memory instead\n";
+    return false;
+  } catch (const std::exception& e) {
+    error = e.what();
+  }
+  if (!all_ranks_ok(comm, error)) return rc = 1, true;
+  report_run(o, comm, r, report, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  rc = 0;
+  return true;
+}
+
 int run(const Options& o, mpi::MpiCommunicator& comm) {
+  if (int rc = 0; run_from_file(o, comm, rc)) return rc;
   MeshWithAttributes input;
   std::string error;
   try {
@@ -69,13 +129,7 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
 
   const auto start = std::chrono::steady_clock::now();
   DenoiseOptions d;
-  // One team of threads per rank: the cores shared among the ranks of a machine, and no more
-  // than the cores mpirun bound the rank to (by default one per rank when there are at
-  // most two ranks: run with --bind-to none to give a rank several).
-  cpu_set_t mask;
-  const int bound = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : 1 << 20;
-  const int shared = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
-  d.threads = o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
+  d.threads = threads_per_rank(o, comm);
   BlockedOptions b;
   b.blocks = o.blocks > 0 ? o.blocks : comm.size();
   BlockedReport report;
@@ -96,9 +150,7 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
     std::cerr << "error: " << e.what() << '\n';
     return 1;
   }
-  if (!o.g.quiet)
-    std::cerr << fmt::format("{}: noise {:.3g} l; {}; {} ranks, {} blocks with {}-ring halos in {:.3f} s\n", o.output,
-                             r.noise.sigma, model_name(r.model), comm.size(), report.blocks, report.halo, seconds);
+  report_run(o, comm, r, report, seconds);
   return 0;
 }
 

@@ -101,8 +101,15 @@ for m in fandisk two_bfs; do
   grep -q "5 blocks with .* cut from the file" $m.fmem.log || fail "$m --blocks 5 did not run from the file: $(cat $m.fmem.log)"
   same $m.fcore.ply $m.fmem.ply
   [ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "the blocks' directory was left behind"
+  if [ -n "$mpi" ]; then
+    for np in 1 2 3; do
+      mpirun_ -np $np "$mpi" smooth $m.bin.ply -o $m.fmpi$np.ply 2> $m.fmpi$np.log || fail "$m mpirun -np $np from the file"
+      grep -q "cut from the file" $m.fmpi$np.log || fail "$m mpirun -np $np did not run from the file: $(cat $m.fmpi$np.log)"
+      same $m.fcore.ply $m.fmpi$np.ply
+    done
+  fi
 done
-echo "ok: from the file: fandisk and two_bfs with --memory and --blocks 5: identical to in core"
+echo "ok: from the file: fandisk and two_bfs with --memory, --blocks 5${mpi:+ and mpirun -np 1/2/3}: identical to in core"
 /usr/bin/python3 - <<'PY' || fail "odd PLY files"
 import struct
 def ply(path, verts, faces, extra=b""):
