@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of fuzz/ (one per reader: OBJ, OFF, PLY, STL; the PLY and
-# STL harnesses cover the ASCII and the binary encodings) with clang 14 and
+# STL harnesses cover the ASCII and the binary encodings; plystream the PLY read by offsets) with clang 14 and
 # -fsanitize=fuzzer,address,undefined, then runs each for SECONDS seconds (default 600),
 # JOBS at a time (default: the number of cores).
 #
@@ -17,7 +17,7 @@ seconds=${1:-600}
 jobs=${2:-$(nproc)}
 shift $(( $# > 2 ? 2 : $# ))
 formats=("$@")
-((${#formats[@]})) || formats=(obj off ply stl)
+((${#formats[@]})) || formats=(obj off ply plystream stl)
 
 # clang 14 with the fuzzer and sanitizer runtimes (Debian 12: clang-14, libclang-rt-14-dev).
 if ! command -v clang++-14 >/dev/null || ! dpkg-query -W -f='${Status}' libclang-rt-14-dev 2>/dev/null | grep -q "install ok installed"; then
@@ -31,12 +31,12 @@ out=build-fuzz
 mkdir -p "$out/obj" "$out/logs"
 flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined
        -fno-sanitize-recover=undefined -Isrc -Iinclude -I/usr/include/eigen3)
-io_sources=(polygon_soup attributes read_obj read_off read_ply read_stl validate)
+io_sources=(polygon_soup attributes read_obj read_off read_ply ply_stream read_stl validate)
 # The io sources once, as objects for every harness (-fsanitize=fuzzer-no-link: no main).
 objs=()
 for s in "${io_sources[@]}"; do
   o="$out/obj/$s.o"
-  if [ ! -f "$o" ] || [ "src/io/$s.cpp" -nt "$o" ] || [ src/io/io_common.h -nt "$o" ] || [ src/io/polygon_soup.h -nt "$o" ]; then
+  if [ ! -f "$o" ] || [ "src/io/$s.cpp" -nt "$o" ] || [ src/io/io_common.h -nt "$o" ] || [ src/io/polygon_soup.h -nt "$o" ] || [ src/io/ply_stream.h -nt "$o" ]; then
     clang++-14 "${flags[@]/-fsanitize=fuzzer,address,undefined/-fsanitize=fuzzer-no-link,address,undefined}" -c "src/io/$s.cpp" -o "$o" &
   fi
   objs+=("$o")
@@ -52,13 +52,13 @@ wait
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_release_to_os_interval_ms=-1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 run() {
-  local f=$1 corpus="$out/corpus/$1" found="$out/findings/$1"
+  local f=$1 corpus="$out/corpus/$1" found="$out/findings/$1" ext=${1%stream}  # plystream: the PLY seeds
   mkdir -p "$corpus" "$found"
   # Seeds: every valid and invalid test file of that format (copied: the fuzzer adds to it).
-  for seed in tests/data/io/*."$f" tests/data/robust/*."$f" tests/data/robust/fuzz/*."$f"; do
+  for seed in tests/data/io/*."$ext" tests/data/robust/*."$ext" tests/data/robust/fuzz/*."$ext"; do
     [ -f "$seed" ] && cp -n "$seed" "$corpus/" || true
   done
-  "$out/fuzz_$f" "$corpus" -dict="fuzz/$f.dict" -max_total_time="$seconds" -max_len=16384 \
+  "$out/fuzz_$f" "$corpus" -dict="fuzz/$ext.dict" -max_total_time="$seconds" -max_len=16384 \
     -timeout=30 -rss_limit_mb=2048 -malloc_limit_mb=1024 -print_final_stats=1 \
     -artifact_prefix="$found/" >"$out/logs/$f.log" 2>&1
 }

@@ -63,9 +63,8 @@ DenoiseResult denoise_file_in_blocks(const std::string& input, const std::string
 /// (450 measured at 1M and 10M vertices, docs/limits.md, plus a 20% margin): a front end
 /// smooths a mesh that needs more than the memory it has in blocks.
 inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
-/// What reading the mesh needs for a run in blocks (the file's bytes and the polygon soup
-/// while it parses), for the reader's guard (MemoryNeed).
-inline constexpr MemoryNeed kBlockedReaderNeed{200, 100};
+/// What reading the mesh needs for a run in blocks, for the reader's guard: reading alone.
+inline constexpr MemoryNeed kBlockedReaderNeed = kReaderNeed;
 
 /// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh while it
 /// measures the mesh (positions, faces, adjacency, the breadth-first order and the noise's

@@ -27,6 +27,9 @@ struct MemoryNeed {
   std::uint64_t per_vertex = 1200;
   std::uint64_t per_face = 575;
 };
+/// What reading a mesh needs by itself (the file's bytes and the polygon soup while it parses):
+/// the need of a command that only reads, changes positions and writes (noise, convert).
+inline constexpr MemoryNeed kReaderNeed{200, 100};
 
 /// \brief Reads and validates a triangle mesh (polygons are triangulated).
 /// Unrepairable input throws InputError with a message naming the file and the problem;

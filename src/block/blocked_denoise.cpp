@@ -35,6 +35,10 @@ constexpr int kMaxBlocks = 1 << 20;
 
 // Rings of the noise estimate's halo: a fit reads the closed two-ring and its faces.
 constexpr int kNoiseHalo = 3;
+// At most this many vertices per block of the noise estimate: its blocks are cut while the
+// whole mesh's faces and adjacency are held, the peak of a run from a file (at 20M vertices
+// a block of the rounds' size would add 450 MB to it). The samples do not depend on the blocks.
+constexpr int kNoiseBlockVertices = 1 << 18;
 
 // Every edge once, as (lower, higher) in increasing order: the order of build_topology's
 // edges, so the running count is the edge's index there.
@@ -346,7 +350,7 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, const DenoiseOptions& o, 
   const int n = mesh.num_vertices();
   s.count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
   s.l = mean_edge_length(mesh, vf);
-  s.noise = blocked_noise(mesh, vf, s.count, threads, comm, s.l);
+  s.noise = blocked_noise(mesh, vf, std::max(s.count, (n + kNoiseBlockVertices - 1) / kNoiseBlockVertices), threads, comm, s.l);
   if (!(s.noise.sigma > 0)) return s;
   // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise).
   std::vector<int> around;

@@ -34,7 +34,7 @@ std::uint64_t FileBlocks::cell_key(const Positions& V, int v) const {
 }
 
 Block FileBlocks::extract(int b, int halo, const Positions& V) {
-  for (int reach = 1;; ++reach) {
+  for (int reach = 1;; reach *= 2) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
     Block block = cut(b, halo, V, reach, escaped);
     if (!escaped) return block;

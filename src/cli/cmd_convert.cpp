@@ -17,7 +17,7 @@ void add_convert(CLI::App& root, Globals& g) {
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
     check_outputs({o->input}, {{"-o", o->output, o->in_place}});
-    const MeshWithAttributes m = load_mesh_with_attributes(o->input, g);
+    const MeshWithAttributes m = load_mesh_with_attributes(o->input, g, kReaderNeed);
     save_mesh(o->output, m.mesh, o->encoding, m.attributes, g);
   });
 }

@@ -30,7 +30,7 @@ void add_noise(CLI::App& root, Globals& g) {
   add_quiet_flag(*cmd, g);
   cmd->callback([o, &g] {
     check_outputs({o->input}, {{"-o", o->output, o->in_place}});
-    MeshWithAttributes m = load_mesh_with_attributes(o->input, g);
+    MeshWithAttributes m = load_mesh_with_attributes(o->input, g, kReaderNeed);
     m.mesh.V = add_gaussian_noise(m.mesh, o->sigma, o->seed,
                                   o->direction == "normal" ? NoiseDirection::Normal : NoiseDirection::Isotropic);
     save_mesh(o->output, m.mesh, o->encoding, m.attributes, g);

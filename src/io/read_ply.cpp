@@ -573,6 +573,9 @@ std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* wh
   if (roles.vertex_element > roles.face_element) return no("the faces come before the vertices");
   const Element& faces = header.elements[roles.face_element];
   if (faces.properties.size() != 1) return no("the faces carry other properties");
+  for (size_t e = roles.face_element + 1; e < header.elements.size(); ++e)
+    if (header.elements[e].count > 0 && !header.elements[e].properties.empty())
+      return no(fmt::format("the '{}' element follows the faces", header.elements[e].name));
   const Property& list = faces.properties[0];
   layout.count_type = list.count_type;
   layout.index_type = list.type;

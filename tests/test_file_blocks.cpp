@@ -1,0 +1,144 @@
+// Runs from the file (issue 16): a binary PLY read by offsets gives read_mesh's mesh; a block
+// cut out of the file equals extract_block's on the whole mesh, also when the first region is
+// too small and must be widened; denoise_file_in_blocks writes the bytes write_mesh writes of
+// the in-core result; and a file it cannot run from is refused with NotRunnableFromFile.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "block/blocks.h"
+#include "block/file_blocks.h"
+#include "io/ply_stream.h"
+#include "mrfmesh/blocked.h"
+#include "mrfmesh/denoise.h"
+#include "mrfmesh/errors.h"
+#include "mrfmesh/io.h"
+#include "mrfmesh/noise.h"
+#include "mrfmesh/shapes.h"
+#include "mrfmesh/topology.h"
+
+using namespace mrfmesh;
+
+namespace {
+
+std::string temp(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "mrfmesh-test-file-blocks";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+bool same_bits(const Positions& a, const Positions& b) {
+  return a.rows() == b.rows() && std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+}
+
+// A noisy cube (600 vertices a face side of 10) written as binary PLY.
+Mesh noisy_cube(const std::string& path) {
+  Mesh m = make_cube(10).mesh;
+  m.V = add_gaussian_noise(m, 0.2, 7);
+  write_mesh(path, m);
+  return m;
+}
+
+}  // namespace
+
+TEST(PlyStream, ReadsWhatReadMeshReads) {
+  const std::string path = temp("cube.ply");
+  const Mesh m = noisy_cube(path);
+  const auto layout = io::streamable_ply(path);
+  ASSERT_TRUE(layout);
+  EXPECT_TRUE(same_bits(io::read_ply_positions(*layout), m.V));
+  EXPECT_EQ(io::read_ply_triangles(*layout), m.F);
+  io::write_ply_streamed(temp("copy.ply"), m.V, *layout);
+  EXPECT_EQ(bytes_of(temp("copy.ply")), bytes_of(path));
+}
+
+TEST(PlyStream, SaysWhyAFileDoesNotStream) {
+  const Mesh m = make_cube(3).mesh;
+  std::string why;
+  write_mesh(temp("ascii.ply"), m, Encoding::Ascii);
+  EXPECT_FALSE(io::streamable_ply(temp("ascii.ply"), &why));
+  EXPECT_EQ(why, "ASCII PLY");
+  MeshAttributes colour;
+  colour.vertex.push_back({"red", "uchar", {}, std::vector<double>(static_cast<size_t>(m.num_vertices()), 7.0), {}});
+  write_mesh(temp("red.ply"), m, Encoding::Default, colour);
+  EXPECT_FALSE(io::streamable_ply(temp("red.ply"), &why));
+  EXPECT_NE(why.find("red"), std::string::npos) << why;
+  // A quad where the file's length allows triangles only if another face is shorter.
+  write_mesh(temp("tri.ply"), m);
+  std::string bin = bytes_of(temp("tri.ply"));
+  const size_t faces = bin.size() - static_cast<size_t>(m.num_faces()) * 13;
+  bin[faces] = 4;  // the first face claims 4 corners
+  std::ofstream(temp("quad.ply"), std::ios::binary) << bin;
+  const auto layout = io::streamable_ply(temp("quad.ply"));
+  ASSERT_TRUE(layout);
+  EXPECT_THROW(io::read_ply_triangles(*layout), NotRunnableFromFile);
+}
+
+TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
+  const std::string path = temp("cube_blocks.ply");
+  const Mesh m = noisy_cube(path);
+  const Csr vf = block::checked_vertex_faces(m.F, m.num_vertices());
+  const std::vector<int> owner = block::morton_blocks(m.V, 6);
+  const auto layout = io::streamable_ply(path);
+  ASSERT_TRUE(layout);
+  block::ExtractScratch ex;
+  // Cells of 10 and of 0.5 edge lengths for 8 rings: the small cells start with a region
+  // far narrower than the halo, which must be widened several times.
+  for (const double cell : {10.0, 0.5}) {
+    block::FileBlocks source(*layout, m.V, owner, cell);
+    for (int b = 0; b < 6; ++b) {
+      const block::Block want = block::extract_block(m, vf, owner, b, 8, ex);
+      const block::Block got = source.extract(b, 8, m.V);
+      EXPECT_EQ(want.vertex_ids, got.vertex_ids) << "block " << b << ", cell " << cell;
+      EXPECT_EQ(want.face_ids, got.face_ids) << "block " << b;
+      EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << "block " << b;
+      EXPECT_EQ(want.mesh.F, got.mesh.F) << "block " << b;
+      EXPECT_EQ(want.owned_vertices, got.owned_vertices);
+      EXPECT_EQ(want.owned_faces, got.owned_faces);
+      EXPECT_EQ(want.owned_edges, got.owned_edges);
+    }
+    if (cell < 1) EXPECT_GT(source.face_passes(), 12) << "the small cells never made a region grow";
+    else EXPECT_EQ(source.face_passes(), 6);
+  }
+}
+
+TEST(DenoiseFile, WritesTheBytesOfTheInCoreResult) {
+  const std::string path = temp("cube_in.ply");
+  const Mesh m = noisy_cube(path);
+  const DenoiseResult want = denoise(m, build_topology(m.F, m.num_vertices()));
+  write_mesh(temp("want.ply"), Mesh{want.V, m.F});
+  for (const std::string scratch : {std::string(), temp("")}) {
+    BlockedReport report;
+    const DenoiseResult got = denoise_file_in_blocks(path, temp("got.ply"), {}, {.blocks = 5, .scratch = scratch}, &report);
+    EXPECT_EQ(bytes_of(temp("got.ply")), bytes_of(temp("want.ply"))) << "scratch '" << scratch << "'";
+    EXPECT_TRUE(same_bits(got.V, want.V));
+    EXPECT_EQ(got.model, want.model);
+    EXPECT_TRUE(report.from_file);
+    EXPECT_EQ(report.blocks, 5);
+    EXPECT_GE(report.face_passes, 5);
+  }
+}
+
+TEST(DenoiseFile, RefusesWhatItCannotRunFrom) {
+  const Mesh m = make_cube(10).mesh;
+  write_mesh(temp("ascii_in.ply"), m, Encoding::Ascii);
+  EXPECT_THROW(denoise_file_in_blocks(temp("ascii_in.ply"), temp("out.ply"), {}, {.blocks = 2}), NotRunnableFromFile);
+  // An unused vertex: read_mesh would remove it.
+  Mesh extra = m;
+  extra.V.conservativeResize(m.V.rows() + 1, 3);
+  extra.V.row(m.V.rows()) = Vec3(9, 9, 9).transpose();
+  write_mesh(temp("unused.ply"), extra);
+  EXPECT_THROW(denoise_file_in_blocks(temp("unused.ply"), temp("out.ply"), {}, {.blocks = 2}), NotRunnableFromFile);
+  EXPECT_FALSE(std::filesystem::exists(temp("out.ply")));
+  EXPECT_THROW(denoise_file_in_blocks(temp("missing.ply"), temp("out.ply"), {}, {.blocks = 2}), InputError);
+  EXPECT_FALSE(std::filesystem::exists(temp("out.ply")));
+}
