@@ -1,17 +1,19 @@
 #!/usr/bin/python3
 """The default in blocks and on MPI ranks (issue 16): wall time, peak RSS, bytes written to
-and read from the scratch directory, and whether the output is the in-core run's bytes.
+and read from the scratch directory and from the input file, and whether the output is the
+in-core run's bytes.
 
-On a generated noisy cube (`mrfmesh generate cube --n N`, noise 0.2, seed 1) it runs
+On a generated noisy cube (`mrfmesh generate cube --n N`, noise 0.2, seed 1; a binary PLY) it runs
   - `mrfmesh smooth` in core,
-  - `mrfmesh smooth --memory M` (blocks on disk; M per size, below the in-core need),
+  - `mrfmesh smooth --memory M` (blocks on disk, cut out of the file; M below the in-core need),
   - `mpirun -np P mrfmesh-mpi smooth` for each P of --np (blocks in memory, one per rank),
 and prints one table row per run, with the time ratio to the in-core run (and, for -np > 1,
 to -np 1).
 
   /usr/bin/python3 bench/scale.py [--build build] [--n 408] [--memory 300M] [--np 1 2]
 
-n = 408 is the 1M-vertex cube (about 4 minutes for the four runs), 1291 the 10M one.
+n = 408 is the 1M-vertex cube (about 4 minutes for the four runs), 1291 the 10M one, 1830 the
+20M one (`--n 1830 --memory 2G --np`: about an hour).
 """
 import argparse, filecmp, os, re, subprocess, tempfile, time
 
@@ -52,9 +54,13 @@ def main():
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
     print(f"cube n = {a.n}: {nv} vertices, {2 * (nv - 2)} faces")
+    # A run from the file reads the positions once and the faces once for its checks, once per
+    # pass that cuts blocks, and once to copy them to the output.
+    header = open(noisy, "rb").read(4096).index(b"end_header\n") + len(b"end_header\n")
+    vertex_bytes, face_bytes = 24 * nv, 13 * 2 * (nv - 2)
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
-          "MB written | MB read | same bytes as in core |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "scratch MB written | scratch MB read | input MB read (passes over its faces) | same bytes as in core |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     base, first_np = None, None
     for name, cmd in runs:
         out = os.path.join(work, "out_" + re.sub(r"\W+", "_", name) + ".ply")
@@ -63,6 +69,8 @@ def main():
         blocks = f"{m.group(1)} ({m.group(2)})" if m else "-"
         held = m.group(3) if m and m.group(3) else "-"
         w = re.search(r"([\d.]+) MB written and ([\d.]+) MB read", log)
+        f = re.search(r"cut from the file in (\d+) passes", log)
+        read = f"{(header + vertex_bytes + (int(f.group(1)) + 2) * face_bytes) / 1e6:.0f} ({f.group(1)} + 2)" if f else "-"
         if base is None:
             base = out
             ratio, same = "1", "-"
@@ -76,7 +84,7 @@ def main():
         if base == out:
             base_wall = wall
         print(f"| {name} | {wall:.1f} | {ratio} | {rss / 1e6:.0f} | {blocks} | {held} | "
-              f"{w.group(1) if w else '-'} | {w.group(2) if w else '-'} | {same} |", flush=True)
+              f"{w.group(1) if w else '-'} | {w.group(2) if w else '-'} | {read} | {same} |", flush=True)
     for f in os.listdir(work):
         if f.startswith("out_") or f == "cube_n.ply":
             os.remove(os.path.join(work, f))

@@ -9,8 +9,9 @@
 //
 // Scales: the noise estimate, the reorder decision, the normal field. Not yet: a mesh the
 // normal field does not explain (the smooth low-pass model) is smoothed by the in-core
-// low-pass on the whole mesh (BlockedReport::in_core_low_pass); the input mesh itself is
-// held in memory (V and F, 36 bytes per vertex).
+// low-pass on the whole mesh (BlockedReport::in_core_low_pass). denoise_in_blocks takes the
+// mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead, and holds
+// the whole mesh's positions and the block of every vertex beside its blocks.
 
 #include <cstdint>
 #include <string>

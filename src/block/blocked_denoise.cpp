@@ -81,7 +81,7 @@ class BlockParts {
       for (size_t i = 0; i < block->vertex_ids.size(); ++i) {
         const int v = block->vertex_ids[i];
         movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
-        if (block->owned_vertices[i]) my_vertices_.push_back(v);
+        if (block->owned_vertices[i] && comm_.size() > 1) my_vertices_.push_back(v);  // only sent to other ranks
         if (const int r = block::rank_of_block(owner[v], count, comm_.size()); r != comm_.rank()) halo_from_[r].push_back(v);
       }
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());

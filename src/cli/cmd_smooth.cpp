@@ -191,7 +191,8 @@ void add_smooth(CLI::App& root, Globals& g) {
                   "auto: the memory the run may use, e.g. 2G (K, M, G: powers of 1024). A mesh that needs more is "
                   "smoothed in blocks with halos, one at a time, the others waiting on disk in --scratch: the same "
                   "result bit for bit (docs/scale.md). Without it, a mesh too large for the memory available is "
-                  "smoothed in blocks as well")
+                  "smoothed in blocks as well. A binary PLY written to a binary PLY runs from the file: read and "
+                  "written by offsets, never loaded whole")
       ->type_name("SIZE");
   cmd->add_option("--blocks", o->blocks, "auto: smooth in this many blocks (default: as few as --memory allows)")
       ->type_name("INT")
