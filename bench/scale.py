@@ -40,6 +40,7 @@ def main():
     a = ap.parse_args()
     exe, mpi = os.path.join(a.build, "mrfmesh"), os.path.join(a.build, "mrfmesh-mpi")
     work = a.dir or tempfile.mkdtemp()
+    os.makedirs(work, exist_ok=True)
     env = dict(os.environ, MRFMESH_MEMORY_LIMIT=str(10**12))
     clean, noisy = os.path.join(work, "cube.ply"), os.path.join(work, "cube_n.ply")
     subprocess.run([exe, "generate", "cube", "--n", str(a.n), "-o", clean, "-q"], check=True, env=env)
