@@ -70,7 +70,8 @@ inline constexpr MemoryNeed kBlockedReaderNeed = kReaderNeed;
 /// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh while it
 /// measures the mesh (positions, faces, adjacency, the breadth-first order and the noise's
 /// blocks), and beside its blocks during the rounds (positions, the block of every vertex,
-/// per-vertex marks and the region being cut). Measured at 1M vertices (docs/scale.md).
+/// per-vertex marks and the region being cut), counted from the arrays. With them, the 20M
+/// cube under --memory 2G peaked at 1.994 GiB (docs/scale.md).
 inline constexpr std::uint64_t kFileStartBytesPerVertex = 100;
 inline constexpr std::uint64_t kFileBlockedBytesPerVertex = 40;
 

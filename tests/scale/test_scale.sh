@@ -144,6 +144,9 @@ for m in unused flipped shuffled; do
   same $m.core.ply $m.blk.ply
   echo "ok: $m.ply: $(grep -o 'note: [^;]*' $m.log | cut -c1-150)"
 done
+out=$("$exe" smooth fandisk.bin.ply -o small.ply --memory 100K 2>&1) && fail "no error for --memory 100K from the file"
+grep -q "give at least" <<<"$out" || fail "unclear error for a small --memory from the file: $out"
+[ ! -e small.ply ] || fail "output written despite the error"
 out=$("$exe" smooth nan.ply -o nan.out.ply --blocks 3 2>&1) && fail "a NaN coordinate accepted from the file"
 grep -q "vertex 0 has a NaN" <<<"$out" || fail "unclear error for a NaN coordinate: $out"
 [ ! -e nan.out.ply ] || fail "output written despite the error"
