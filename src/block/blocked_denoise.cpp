@@ -284,11 +284,13 @@ int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 
-// The mean edge length (solve::unit_length): every edge once, summed exactly.
-double mean_edge_length(const Mesh& mesh, const Csr& vf) {
+// The mean edge length (solve::unit_length): every edge once (each_edge(visit) calls
+// visit(a, b) per edge), summed exactly.
+template <class EachEdge>
+double mean_edge_length(const Mesh& mesh, EachEdge&& each_edge) {
   util::ExactSum sum;
   long long edges = 0;
-  for_each_edge(vf, mesh.F, mesh.num_vertices(), [&](int a, int b) {
+  each_edge([&](int a, int b) {
     sum.add((mesh.V.row(a) - mesh.V.row(b)).norm());
     ++edges;
   });
@@ -332,8 +334,10 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
 }
 
 // What the rounds in blocks start from, measured on the whole mesh's faces and adjacency
-// (a run from a file holds them only for this): the checks, the block count, the mean edge
-// length, the noise and the order the rounds run in.
+// (a run from a file holds them only for this): the block count, the mean edge length, the
+// noise and the order the rounds run in. each_edge(visit): every edge once, in the order of
+// build_topology's edges (the run in memory lists them once; a run from a file enumerates
+// them from the adjacency, having no room for the list).
 struct Start {
   int count = 1;
   double l = 0;
@@ -341,15 +345,16 @@ struct Start {
   std::vector<int> order, rank;  // breadth-first order and its inverse; empty: the file's order
 };
 
-Start start_in_blocks(const Mesh& mesh, const Csr& vf, const DenoiseOptions& o, const BlockedOptions& bo, int threads,
-                      block::Communicator& comm) {
+template <class EachEdge>
+Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, const DenoiseOptions& o,
+                      const BlockedOptions& bo, int threads, block::Communicator& comm) {
   if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
   if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
   if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
   Start s;
   const int n = mesh.num_vertices();
   s.count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
-  s.l = mean_edge_length(mesh, vf);
+  s.l = mean_edge_length(mesh, each_edge);
   s.noise = blocked_noise(mesh, vf, std::max(s.count, (n + kNoiseBlockVertices - 1) / kNoiseBlockVertices), threads, comm, s.l);
   if (!(s.noise.sigma > 0)) return s;
   // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise).
@@ -359,7 +364,6 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, const DenoiseOptions& o, 
     for (int u : around) visit(u);
   });
   s.rank = reorder::inverse(s.order);
-  const auto each_edge = [&](auto&& visit) { for_each_edge(vf, mesh.F, n, visit); };
   if (!reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), reorder::median_edge_span(each_edge, s.rank)))
     s.order.clear(), s.rank.clear();
   return s;
@@ -386,14 +390,19 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   // A non-manifold or inconsistently oriented mesh is refused here, as build_topology would
   // refuse it, before any block is built.
   const Csr vf = block::checked_vertex_faces(mesh.F, n);
-  const Start start = start_in_blocks(mesh, vf, o, bo, threads, comm);
+  // The edges of the caller's mesh in build_topology's order (by their ends), listed once: the
+  // mean edge length, the median spans of the order decision and the labels' numbers.
+  std::vector<std::uint64_t> edges;
+  for_each_edge(vf, mesh.F, n, [&](int a, int b) { edges.push_back(edge_key(a, b)); });
+  const auto each_edge = [&](auto&& visit) {
+    for (std::uint64_t key : edges) visit(edge_end(key, 0), edge_end(key, 1));
+  };
+  const Start start = start_in_blocks(mesh, vf, each_edge, o, bo, threads, comm);
   DenoiseResult r;
   r.noise = start.noise;
   if (!(r.noise.sigma > 0)) {
     r.V = mesh.V;
-    long long edges = 0;
-    for_each_edge(vf, mesh.F, n, [&](int, int) { ++edges; });
-    r.labels.assign(static_cast<size_t>(edges), 1.0);
+    r.labels.assign(edges.size(), 1.0);
     if (out) *out = report;
     return r;
   }
@@ -422,8 +431,6 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
     r.normal_field = run_rounds(parts, nf, n, P.F.rows(), start.l);
     // Labels per edge of the caller's topology: its edges in key order.
-    std::vector<std::uint64_t> edges;
-    for_each_edge(vf, mesh.F, n, [&](int a, int b) { edges.push_back(edge_key(a, b)); });
     r.normal_field.labels.assign(edges.size(), 1.0);
     parts.owned_labels([&](int a, int b, double label) {
       const int ca = reordered ? start.order[a] : a, cb = reordered ? start.order[b] : b;
@@ -478,7 +485,8 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     } catch (const InputError& e) {
       throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh repairs it)");
     }
-    start = start_in_blocks(whole, vf, o, bo, threads, comm);
+    start = start_in_blocks(
+        whole, vf, [&](auto&& visit) { for_each_edge(vf, whole.F, n, visit); }, o, bo, threads, comm);
     V = std::move(whole.V);
   }
   DenoiseResult r;

@@ -129,6 +129,22 @@ void add_request_options(CLI::App& cmd, Opts& o) {
 }
 
 // The options the user gave, as the library's request reads them.
+// The blocks of a run that keeps `whole` bytes beside them and needs `least` in all (at least
+// a block of a thousand vertices, kBlockBytesPerVertex each): refused below a --memory budget,
+// with `needs` saying why. On disk with --scratch or --memory, or when the mesh is too large;
+// --blocks alone keeps them in memory.
+BlockedOptions blocked_options(const Opts& o, std::uint64_t budget, std::uint64_t available, std::uint64_t whole,
+                               std::uint64_t least, const std::string& needs) {
+  if (budget > 0 && budget < least)
+    throw UsageError(fmt::format("--memory {}: {}; give at least {:.0f} MB", o.memory, needs, least / 1e6 + 1));
+  BlockedOptions b;
+  b.blocks = o.blocks;
+  b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
+  if (!o.scratch.empty() || budget > 0 || o.blocks == 0)
+    b.scratch = o.scratch.empty() ? std::filesystem::temp_directory_path().string() : o.scratch;
+  return b;
+}
+
 // What a run in blocks did, for the command's last line.
 std::string blocks_summary(const BlockedReport& r, int num_vertices) {
   return fmt::format("{} blocks with {}-ring halos ({:.2f} vertices per vertex, largest {}){}, {:.1f} MB written and "
@@ -232,15 +248,11 @@ void add_smooth(CLI::App& root, Globals& g) {
         if (o->blocks > 0 || n * kInCoreBytesPerVertex > available) {
           const std::uint64_t whole = n * kFileBlockedBytesPerVertex, start = n * kFileStartBytesPerVertex;
           const std::uint64_t least = std::max(start, whole + 1000 * kBlockBytesPerVertex);
-          if (budget > 0 && budget < least)
-            throw UsageError(fmt::format("--memory {}: a run in blocks from {} needs about {:.0f} MB while it measures "
-                                         "the mesh ({} vertices) and {:.0f} MB beside its blocks; give at least {:.0f} MB",
-                                         o->memory, o->input, start / 1e6, n, whole / 1e6, least / 1e6 + 1));
-          BlockedOptions b;
-          b.blocks = o->blocks;
-          b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
-          const bool on_disk = !o->scratch.empty() || budget > 0 || o->blocks == 0;
-          if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;
+          const BlockedOptions b =
+              blocked_options(*o, budget, available, whole, least,
+                              fmt::format("a run in blocks from {} needs about {:.0f} MB while it measures the mesh ({} "
+                                          "vertices) and {:.0f} MB beside its blocks",
+                                          o->input, start / 1e6, n, whole / 1e6));
           const auto start_time = std::chrono::steady_clock::now();
           BlockedReport report;
           try {
@@ -265,20 +277,13 @@ void add_smooth(CLI::App& root, Globals& g) {
     SmoothOutcome r;
     BlockedReport blocks_report;
     if (blocked) {
-      BlockedOptions b;
-      b.blocks = o->blocks;
-      // A block with its halo takes kBlockBytesPerVertex; the arrays over the whole mesh stay
-      // in memory beside it (kBlockedBytesPerVertex: V, F, adjacency, positions, labels).
+      // The arrays over the whole mesh stay in memory beside the blocks (kBlockedBytesPerVertex:
+      // V, F, adjacency, positions, labels).
       const std::uint64_t whole = static_cast<std::uint64_t>(mesh.num_vertices()) * kBlockedBytesPerVertex;
-      const std::uint64_t least = whole + 1000 * kBlockBytesPerVertex;  // and a block of a thousand vertices
-      if (budget > 0 && budget < least)
-        throw UsageError(fmt::format("--memory {}: a run in blocks keeps about {:.0f} MB of arrays over the whole mesh "
-                                     "({} vertices) beside its blocks; give at least {:.0f} MB",
-                                     o->memory, whole / 1e6, mesh.num_vertices(), least / 1e6 + 1));
-      b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
-      // On disk with --scratch or --memory, or when the mesh is too large; --blocks alone keeps them in memory.
-      const bool on_disk = !o->scratch.empty() || budget > 0 || o->blocks == 0;
-      if (on_disk) b.scratch = o->scratch.empty() ? std::filesystem::temp_directory_path().string() : o->scratch;
+      const BlockedOptions b = blocked_options(
+          *o, budget, available, whole, whole + 1000 * kBlockBytesPerVertex,
+          fmt::format("a run in blocks keeps about {:.0f} MB of arrays over the whole mesh ({} vertices) beside its blocks",
+                      whole / 1e6, mesh.num_vertices()));
       r = run_smooth_in_blocks(mesh, q, b, &blocks_report);
     } else {
       topo_storage.emplace(build_topology(mesh.F, mesh.num_vertices()));

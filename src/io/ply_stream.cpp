@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -58,21 +59,12 @@ std::size_t scalar_size(Scalar t) {
   return 1;
 }
 
-double decode_real(Scalar t, const unsigned char* b, bool swap) {
-  switch (t) {
-    case Scalar::Int8: return load<std::int8_t>(b, swap);
-    case Scalar::UInt8: return load<std::uint8_t>(b, swap);
-    case Scalar::Int16: return load<std::int16_t>(b, swap);
-    case Scalar::UInt16: return load<std::uint16_t>(b, swap);
-    case Scalar::Int32: return load<std::int32_t>(b, swap);
-    case Scalar::UInt32: return load<std::uint32_t>(b, swap);
-    case Scalar::Float32: return load<float>(b, swap);
-    case Scalar::Float64: return load<double>(b, swap);
-  }
-  return 0;
-}
+namespace {
 
-std::int64_t decode_integer(Scalar t, const unsigned char* b, bool swap) {
+// One value of type t as R; an integer R takes no float type (the header parser allows none
+// where an integer is read), for which 0 is returned.
+template <class R>
+R decode(Scalar t, const unsigned char* b, bool swap) {
   switch (t) {
     case Scalar::Int8: return load<std::int8_t>(b, swap);
     case Scalar::UInt8: return load<std::uint8_t>(b, swap);
@@ -81,10 +73,19 @@ std::int64_t decode_integer(Scalar t, const unsigned char* b, bool swap) {
     case Scalar::Int32: return load<std::int32_t>(b, swap);
     case Scalar::UInt32: return load<std::uint32_t>(b, swap);
     case Scalar::Float32:
-    case Scalar::Float64: break;
+      if constexpr (std::is_floating_point_v<R>) return load<float>(b, swap);
+      break;
+    case Scalar::Float64:
+      if constexpr (std::is_floating_point_v<R>) return load<double>(b, swap);
+      break;
   }
   return 0;
 }
+
+}  // namespace
+
+double decode_real(Scalar t, const unsigned char* b, bool swap) { return decode<double>(t, b, swap); }
+std::int64_t decode_integer(Scalar t, const unsigned char* b, bool swap) { return decode<std::int64_t>(t, b, swap); }
 
 Positions read_ply_positions(const PlyLayout& L) {
   Reader in(L.path);

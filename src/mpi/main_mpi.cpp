@@ -59,14 +59,23 @@ bool all_ranks_ok(const mpi::MpiCommunicator& comm, const std::string& error) {
   return false;
 }
 
-// One team of threads per rank: the cores shared among the ranks of a machine, and no more
-// than the cores mpirun bound the rank to (by default one per rank when there are at most
-// two ranks: run with --bind-to none to give a rank several).
-int threads_per_rank(const Options& o, const mpi::MpiCommunicator& comm) {
+// The default's options on a rank, and its blocks: one team of threads per rank, the cores
+// shared among the ranks of a machine and no more than the cores mpirun bound the rank to (by
+// default one per rank when there are at most two ranks: run with --bind-to none to give a
+// rank several); one block per rank unless --blocks.
+struct RankRun {
+  DenoiseOptions denoise;
+  BlockedOptions blocks;
+};
+
+RankRun rank_run(const Options& o, const mpi::MpiCommunicator& comm) {
   cpu_set_t mask;
   const int bound = sched_getaffinity(0, sizeof mask, &mask) == 0 ? CPU_COUNT(&mask) : 1 << 20;
   const int shared = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / comm.local_size());
-  return o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
+  RankRun run;
+  run.denoise.threads = o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
+  run.blocks.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  return run;
 }
 
 void report_run(const Options& o, const mpi::MpiCommunicator& comm, const DenoiseResult& r, const BlockedReport& report,
@@ -78,12 +87,12 @@ void report_run(const Options& o, const mpi::MpiCommunicator& comm, const Denois
 }
 
 // A binary PLY to a binary PLY without labels runs from the file (denoise_file_in_blocks):
-// each rank cuts its own blocks out of it. False when the file cannot be run from (the same
-// on every rank): then it is read into memory.
-bool run_from_file(const Options& o, mpi::MpiCommunicator& comm, int& rc) {
+// each rank cuts its own blocks out of it. The exit code, or nullopt when the file cannot be
+// run from (the same on every rank): then it is read into memory.
+std::optional<int> run_from_file(const Options& o, mpi::MpiCommunicator& comm) {
   using io::MeshFormat;
   if (!o.labels.empty() || io::mesh_format_of(o.input) != MeshFormat::Ply || io::mesh_format_of(o.output) != MeshFormat::Ply)
-    return false;
+    return std::nullopt;
   std::string error;
   std::optional<io::PlyLayout> layout;
   try {
@@ -92,31 +101,27 @@ bool run_from_file(const Options& o, mpi::MpiCommunicator& comm, int& rc) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  if (!all_ranks_ok(comm, error)) return rc = 1, true;
-  if (!layout) return false;
+  if (!all_ranks_ok(comm, error)) return 1;
+  if (!layout) return std::nullopt;
   const auto start = std::chrono::steady_clock::now();
-  DenoiseOptions d;
-  d.threads = threads_per_rank(o, comm);
-  BlockedOptions b;
-  b.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  const RankRun run = rank_run(o, comm);
   BlockedReport report;
   DenoiseResult r;
   try {
-    r = block::denoise_file_in_blocks(*layout, o.output, d, b, &report, comm);
+    r = block::denoise_file_in_blocks(*layout, o.output, run.denoise, run.blocks, &report, comm);
   } catch (const NotRunnableFromFile& e) {
     if (comm.leader() && !o.g.quiet) std::cerr << "note: " << e.what() << "; reading the mesh into memory instead\n";
-    return false;
+    return std::nullopt;
   } catch (const std::exception& e) {
     error = e.what();
   }
-  if (!all_ranks_ok(comm, error)) return rc = 1, true;
+  if (!all_ranks_ok(comm, error)) return 1;
   report_run(o, comm, r, report, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  rc = 0;
-  return true;
+  return 0;
 }
 
 int run(const Options& o, mpi::MpiCommunicator& comm) {
-  if (int rc = 0; run_from_file(o, comm, rc)) return rc;
+  if (const std::optional<int> rc = run_from_file(o, comm)) return *rc;
   MeshWithAttributes input;
   std::string error;
   try {
@@ -128,14 +133,11 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
   if (!all_ranks_ok(comm, error)) return 1;
 
   const auto start = std::chrono::steady_clock::now();
-  DenoiseOptions d;
-  d.threads = threads_per_rank(o, comm);
-  BlockedOptions b;
-  b.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  const RankRun run = rank_run(o, comm);
   BlockedReport report;
   DenoiseResult r;
   try {
-    r = block::denoise_in_blocks(input.mesh, d, b, &report, comm);
+    r = block::denoise_in_blocks(input.mesh, run.denoise, run.blocks, &report, comm);
   } catch (const std::exception& e) {
     error = e.what();  // the same on every rank: the mesh and options are
   }
