@@ -60,6 +60,7 @@ add_library(mrfmesh_lib
   src/solve/vertex_fit.cpp
   src/solve/low_pass.cpp
   src/util/threads.cpp
+  src/util/heap.cpp
   src/solve/denoise.cpp
   src/solve/request.cpp
   src/solve/request_options.cpp

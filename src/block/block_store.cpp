@@ -2,14 +2,12 @@
 #include "block/block_store.h"
 
 #include <cerrno>
-#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <memory>
 #include <type_traits>
 
-#include <malloc.h>
 #include <unistd.h>
 
 #include "mrfmesh/errors.h"
@@ -105,23 +103,8 @@ class RawFile {
 
 }  // namespace
 
-namespace {
-
-// Blocks on disk are loaded and freed seven times per round, each time hundreds of MB of
-// arrays. With glibc's defaults every large array is a fresh mmap, so each visit page-faults
-// all of its memory in again and unmaps it at the end: on the 1M cube in 5 blocks that was
-// 115 s of a run that takes 44 s when freed memory is kept in the heap for the next block
-// (same bytes, peak RSS 284 -> 289 MB: the blocks are alike, the heap is reused). So, while a
-// store exists: no mmap for large arrays and no trimming of the heap; glibc's defaults after.
-void keep_freed_memory(bool keep) {
-  mallopt(M_MMAP_MAX, keep ? 0 : 65536);
-  mallopt(M_TRIM_THRESHOLD, keep ? INT_MAX : 128 * 1024);
-}
-
-}  // namespace
 
 BlockStore::BlockStore(const std::string& parent) {
-  keep_freed_memory(true);
   std::error_code ec;
   const std::filesystem::path base = parent.empty() ? std::filesystem::temp_directory_path(ec) : std::filesystem::path(parent);
   for (int attempt = 0; attempt < 1000; ++attempt) {
@@ -132,14 +115,12 @@ BlockStore::BlockStore(const std::string& parent) {
     }
     if (ec) break;
   }
-  keep_freed_memory(false);
   throw InputError(base.string() + ": cannot create a directory for the blocks" + (ec ? ": " + ec.message() : std::string()));
 }
 
 BlockStore::~BlockStore() {
   std::error_code ec;
   std::filesystem::remove_all(dir_, ec);
-  keep_freed_memory(false);
 }
 
 std::string BlockStore::path(int id, const char* kind) const { return dir_ + "/" + std::to_string(id) + "." + kind; }

@@ -12,6 +12,7 @@
 
 #include "block/blocks.h"
 #include "solve/normal_rounds.h"
+#include "util/heap.h"
 
 namespace mrfmesh::block {
 
@@ -38,6 +39,9 @@ class BlockStore {
 
  private:
   std::string path(int id, const char* kind) const;
+  // Blocks are loaded and freed seven times per round, each time hundreds of MB of arrays:
+  // freed memory stays in the heap for the next block (util/heap.h).
+  util::KeepFreedMemory keep_;
   std::string dir_;
   std::uint64_t written_ = 0, read_ = 0;
 };

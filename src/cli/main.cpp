@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "io/atomic_file.h"
 #include "mrfmesh/errors.h"
+#include "util/heap.h"
 
 namespace {
 
@@ -45,6 +46,9 @@ void install_stop_handlers() {
 int main(int argc, char** argv) {
   using namespace mrfmesh;
   install_stop_handlers();
+  // The process is ours: freed arrays stay in the heap for the next step (util/heap.h;
+  // bunny00 0.2 0.65 -> 0.56 s).
+  const util::KeepFreedMemory keep_freed_memory;
   CLI::App app{"mrfmesh " MRFMESH_VERSION
                " - denoise triangle meshes while keeping their sharp features, and detect ridges,\n"
                "with the Markov Random Field model of V. Andersen (2007).\n"

@@ -30,6 +30,7 @@
 #include "mrfmesh/errors.h"
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/topology.h"
+#include "util/heap.h"
 
 namespace {
 
@@ -159,6 +160,7 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const mrfmesh::util::KeepFreedMemory keep_freed_memory;  // as mrfmesh's main (util/heap.h)
   MPI_Init(&argc, &argv);
   int rc = 0;
   {
