@@ -41,7 +41,7 @@ class BlockStore {
   std::string path(int id, const char* kind) const;
   // Blocks are loaded and freed seven times per round, each time hundreds of MB of arrays:
   // freed memory stays in the heap for the next block (util/heap.h).
-  util::KeepFreedMemory keep_;
+  util::KeepFreedMemory keep_{util::HeapPolicy::AllArrays};
   std::string dir_;
   std::uint64_t written_ = 0, read_ = 0;
 };

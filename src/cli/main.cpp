@@ -46,9 +46,9 @@ void install_stop_handlers() {
 int main(int argc, char** argv) {
   using namespace mrfmesh;
   install_stop_handlers();
-  // The process is ours: freed arrays stay in the heap for the next step (util/heap.h;
-  // bunny00 0.2 0.65 -> 0.56 s).
-  const util::KeepFreedMemory keep_freed_memory;
+  // The process is ours: freed arrays up to 16 MB stay in the heap for the next step
+  // (util/heap.h; bunny00 0.2 0.65 -> 0.58 s).
+  const util::KeepFreedMemory keep_freed_memory(util::HeapPolicy::SmallArrays);
   CLI::App app{"mrfmesh " MRFMESH_VERSION
                " - denoise triangle meshes while keeping their sharp features, and detect ridges,\n"
                "with the Markov Random Field model of V. Andersen (2007).\n"

@@ -160,7 +160,7 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const mrfmesh::util::KeepFreedMemory keep_freed_memory;  // as mrfmesh's main (util/heap.h)
+  const mrfmesh::util::KeepFreedMemory keep_freed_memory(mrfmesh::util::HeapPolicy::SmallArrays);  // as mrfmesh's main
   MPI_Init(&argc, &argv);
   int rc = 0;
   {

@@ -3,29 +3,50 @@
 
 #include <malloc.h>
 
-#include <atomic>
 #include <climits>
+#include <mutex>
 
 namespace mrfmesh::util {
 namespace {
 
-// Guards alive; only the first sets and only the last restores.
-std::atomic<int> guards{0};
+constexpr int kSmallArrayBytes = 16 << 20;  // heap.h: the SmallArrays limit
+constexpr int kGlibcStatic = 128 * 1024;    // glibc's static mmap and trim thresholds
 
-}  // namespace
+std::mutex policy_mutex;
+HeapPolicy current = HeapPolicy::Default;
 
-KeepFreedMemory::KeepFreedMemory() {
-  if (guards.fetch_add(1) == 0) {
-    mallopt(M_MMAP_MAX, 0);              // large arrays from the heap, not fresh mappings
-    mallopt(M_TRIM_THRESHOLD, INT_MAX);  // and the heap never handed back
+void apply(HeapPolicy p) {
+  switch (p) {
+    case HeapPolicy::Default:
+      mallopt(M_MMAP_MAX, 65536);
+      mallopt(M_MMAP_THRESHOLD, kGlibcStatic);
+      mallopt(M_TRIM_THRESHOLD, kGlibcStatic);
+      break;
+    case HeapPolicy::SmallArrays:
+      mallopt(M_MMAP_MAX, 65536);
+      mallopt(M_MMAP_THRESHOLD, kSmallArrayBytes);
+      mallopt(M_TRIM_THRESHOLD, INT_MAX);
+      break;
+    case HeapPolicy::AllArrays:
+      mallopt(M_MMAP_MAX, 0);
+      mallopt(M_TRIM_THRESHOLD, INT_MAX);
+      break;
   }
 }
 
+}  // namespace
+
+KeepFreedMemory::KeepFreedMemory(HeapPolicy policy) {
+  const std::lock_guard lock(policy_mutex);
+  previous_ = current;
+  current = policy;
+  apply(policy);
+}
+
 KeepFreedMemory::~KeepFreedMemory() {
-  if (guards.fetch_sub(1) == 1) {
-    mallopt(M_MMAP_MAX, 65536);
-    mallopt(M_TRIM_THRESHOLD, 128 * 1024);
-  }
+  const std::lock_guard lock(policy_mutex);
+  current = previous_;
+  apply(previous_);
 }
 
 }  // namespace mrfmesh::util
