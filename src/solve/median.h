@@ -51,7 +51,9 @@ void count_for_median(int size, Value value, Keep keep, int threads, MedianHisto
   }
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<long long> local(MedianHistogram::kBuckets, 0);
+    // 32-bit counts: one call counts fewer than 2^31 values (an int range), and a thread's
+    // table is then 256 KB instead of 512 (live at the default's peak, docs/limits.md).
+    std::vector<std::uint32_t> local(MedianHistogram::kBuckets, 0);
 #pragma omp for schedule(static) nowait
     for (int i = 0; i < size; ++i)
       if (keep(i)) {

@@ -58,7 +58,7 @@ struct NormalField {
   std::vector<std::uint8_t> unfolded{};            // faces whose data normal this round's unfold turned over
   bool undo_isolated_unfolds = false;            // turn such a face back when it comes out isolated
 
-  std::vector<std::uint8_t> candidate{};  // scratch of join_isolated_faces, kept across rounds
+  std::vector<std::uint8_t> candidate{};  // byte per face: join_isolated_faces' scratch, then the vertex step's folded faces; kept across rounds
 
   // The face across edge k of f (-1 on the border) and that edge's label, read through the
   // topology. Per-face copies of both (36 bytes per face) made the sweeps 10% faster but

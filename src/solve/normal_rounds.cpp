@@ -122,8 +122,9 @@ RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct) {
   for (int i = 0; i < o_.vertex_iterations; ++i) {
     // Scratch shared with the steps that are done by now: the round buffer holds V's rows
     // for the untangling, then the fit's iterate; the field's `next` (free until the next
-    // round's sweeps) holds the face centroids.
-    vertex_fit::untangle_folds(t_, mesh_.F, field_.n, movable_, threads_, V_, folded_, face_folded_, iterate);
+    // round's sweeps) holds the face centroids, and its byte per face for the label step's
+    // join candidates the folded faces (2 bytes per vertex of the peak, docs/limits.md).
+    vertex_fit::untangle_folds(t_, mesh_.F, field_.n, movable_, threads_, V_, folded_, field_.candidate, iterate);
     vertex_fit::fit_vertices(t_, mesh_.F, field_.n, movable_, mesh_.V, o_.alpha, threads_, V_, iterate, field_.next);
     if (std::isfinite(o_.max_vertex_move)) vertex_fit::clamp_moves(mesh_.V, o_.max_vertex_move * l_, threads_, V_);
   }

@@ -109,7 +109,7 @@ class NormalRoundsPart {
   Positions V_;
   normal_field::RoundBuffer buffer_;
   normal_field::NormalField field_;
-  std::vector<std::uint8_t> folded_, face_folded_;
+  std::vector<std::uint8_t> folded_;
   int round_ = 0;
   double mean_area_ = 0;
   Counted counted_ = Counted::Nothing;
@@ -139,12 +139,17 @@ double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist
   const normal_field::MedianBucket top = normal_field::narrow_median({}, hist);
   if (top.count == 0) return 0;
   normal_field::MedianBucket where = top;
-  if (hist.counts[top.prefix] > kHandOver) {
+  long long size = hist.counts[top.prefix];  // the values `where` holds
+  if (size > kHandOver) {
     normal_field::MedianHistogram next;
     parts.refine(top, next);
     where = normal_field::narrow_median(top, next);
+    size = next.counts[where.prefix & 0xFFFF];
   }
+  // Reserved at their count: grown by doubling, the bucket (~250 000 values on the 1M cube)
+  // was the default's peak with a copy and up to twice its size (docs/limits.md).
   std::vector<double> values;
+  values.reserve(static_cast<size_t>(size));
   parts.collect(where, values);
   return normal_field::select_median(where, values);
 }
