@@ -35,6 +35,7 @@ def main():
     ap.add_argument("--dir", default=None, help="work directory (default: a fresh temporary one)")
     a = ap.parse_args()
     work = a.dir or tempfile.mkdtemp()
+    os.makedirs(work, exist_ok=True)
     env = dict(os.environ, MRFMESH_MEMORY_LIMIT=str(10**12))
     print("| cube n | vertices | V + F MB | binary | peak RSS MB | bytes / vertex beyond V, F | wall s | same bytes as baseline |")
     print("|---|---|---|---|---|---|---|---|")
