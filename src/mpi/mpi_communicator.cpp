@@ -94,10 +94,15 @@ void MpiCommunicator::share_rows(std::vector<int>& ids, std::vector<double>& row
   std::vector<int> all_ids(static_cast<size_t>(offsets.back() + counts.back()));
   MPI_Allgatherv(ids.data(), static_cast<int>(ids.size()), MPI_INT, all_ids.data(), counts.data(), offsets.data(), MPI_INT,
                  MPI_COMM_WORLD);
-  for (int r = 0; r < size_; ++r) counts[r] *= 3, offsets[r] *= 3;
+  // The rows as one datatype of 3 doubles: counts and offsets stay in rows, so the int
+  // arguments hold up to 2^31 vertices over all ranks (in doubles they overflowed at 715M).
+  MPI_Datatype row;
+  MPI_Type_contiguous(3, MPI_DOUBLE, &row);
+  MPI_Type_commit(&row);
   std::vector<double> all_rows(3 * all_ids.size());
-  MPI_Allgatherv(rows.data(), static_cast<int>(rows.size()), MPI_DOUBLE, all_rows.data(), counts.data(), offsets.data(),
-                 MPI_DOUBLE, MPI_COMM_WORLD);
+  MPI_Allgatherv(rows.data(), static_cast<int>(ids.size()), row, all_rows.data(), counts.data(), offsets.data(), row,
+                 MPI_COMM_WORLD);
+  MPI_Type_free(&row);
   ids = std::move(all_ids);
   rows = std::move(all_rows);
 }
