@@ -14,6 +14,7 @@
 #include "block/communicator.h"
 #include "block/blocks.h"
 #include "block/file_blocks.h"
+#include "block/write_parts.h"
 #include "io/ply_stream.h"
 #include "mesh/local_fit.h"
 #include "mesh/noise_samples.h"
@@ -192,7 +193,16 @@ class BlockParts {
       visit(static_cast<int>(triples[i]), static_cast<int>(triples[i + 1]), triples[i + 2]);
   }
 
+  // Only the rows of this process's own blocks into the whole mesh's positions (a result
+  // written in parts, write_parts.h: the other rows are not needed here).
+  void publish_own() {
+    if (!store_)
+      for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
+  }
+
   Positions& positions() { return V_; }
+  /// The vertices this process's blocks own (filled when there are several processes).
+  const std::vector<int>& own_vertices() const { return my_vertices_; }
   std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
   std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
 
@@ -369,11 +379,16 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, con
   return s;
 }
 
-// The normal field's rounds on `parts`: every part's positions are the result's at the end.
-NormalMrfResult run_rounds(BlockParts& parts, const NormalMrfOptions& nf, int vertices, long long faces, double l) {
+// The normal field's rounds on `parts`. At the end every process holds the whole result, or
+// with `own_rows_only` only the rows of its own vertices (they are written in parts).
+NormalMrfResult run_rounds(BlockParts& parts, const NormalMrfOptions& nf, int vertices, long long faces, double l,
+                           bool own_rows_only = false) {
   parts.setup_halo_exchange();
   NormalMrfResult r = solve::run_normal_rounds(parts, nf, {vertices, faces}, l);
-  parts.publish(true);
+  if (own_rows_only)
+    parts.publish_own();
+  else
+    parts.publish(true);
   return r;
 }
 
@@ -509,18 +524,24 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   report.blocks = start.count;
   report.halo = halo;
   FileBlocks source(in, V, owner, halo * start.l);
+  std::vector<int> own;  // this process's vertices, when there are several
   {
     BlockParts parts(std::move(V), owner, start.count,
                      [&](int b, const Positions& at) { return source.extract(b, halo, at); }, pinned, nf, threads, start.l,
                      bo.scratch, report, comm);
     report.face_passes = source.face_passes();
-    r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l);
+    // Over several processes each writes its own rows of the result (write_parts.h).
+    r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);
     r.normal_field.V = std::move(parts.positions());
+    own = parts.own_vertices();
     report.bytes_written = parts.bytes_written();
     report.bytes_read = parts.bytes_read();
   }
   if (solve::accept_normal_field(o, r)) {
-    if (comm.rank() == 0) io::write_ply_streamed(output, r.V, in);
+    if (comm.size() > 1)
+      write_ply_in_parts(output, r.V, std::move(own), in, comm);  // r.V: valid on this rank's vertices only
+    else
+      io::write_ply_streamed(output, r.V, in);
   } else {
     // The smooth model, in core (not yet in blocks), on the mesh read_mesh gives.
     const Mesh mesh = read_mesh(in.path);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "util/exact_sum.h"
@@ -30,6 +31,11 @@ class Communicator {
   virtual void max(std::vector<int>&) {}
   /// (index, 3 doubles) rows of each process -> everyone's, in rank order.
   virtual void share_rows(std::vector<int>& ids, std::vector<double>& rows) { (void)ids, (void)rows; }
+  /// Rank 0's text -> every rank (the name of the output's temporary file, write_parts.h).
+  virtual void broadcast(std::string& text) { (void)text; }
+  /// Each process's error (empty: none) -> the error of the lowest process that has one, on
+  /// every process (empty when none has).
+  virtual void agree(std::string& error) { (void)error; }
   /// Point to point, one list per rank: `out[r]` goes to rank r, `in[r]` arrives from it
   /// (indices once, to set up a halo exchange; rows every round).
   virtual void exchange(const std::vector<std::vector<int>>& out, std::vector<std::vector<int>>& in) { in = out; }

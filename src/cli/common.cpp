@@ -2,12 +2,17 @@
 
 #include "mrfmesh/errors.h"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include <fmt/format.h>
+
+#include "io/atomic_file.h"
 
 namespace mrfmesh::cli {
 
@@ -146,6 +151,39 @@ CLI::Validator existing_file() {
         return {};
       },
       "FILE");
+}
+
+namespace {
+
+// SIGINT / SIGTERM (issue 7): outputs are written only once a computation is done, through a
+// temporary file renamed at the end, so stopping here leaves no partial output; a write in
+// progress has its temporary file removed. Exit status 128 + signal (130, 143).
+extern "C" void on_stop_signal(int sig) {
+  mrfmesh::io::remove_pending_temporary_file();
+  static const char int_msg[] = "\nerror: interrupted (SIGINT): stopped before writing any unfinished output\n";
+  static const char term_msg[] = "\nerror: terminated (SIGTERM): stopped before writing any unfinished output\n";
+  if (sig == SIGINT) {
+    (void)!::write(2, int_msg, sizeof int_msg - 1);
+  } else {
+    (void)!::write(2, term_msg, sizeof term_msg - 1);
+  }
+  ::_exit(128 + sig);
+}
+
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaddset(&action.sa_mask, SIGINT);
+  sigaddset(&action.sa_mask, SIGTERM);
+  for (int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    // A signal ignored by the parent (nohup, background job of a non-interactive shell) stays ignored.
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    ::sigaction(sig, &action, nullptr);
+  }
 }
 
 }  // namespace mrfmesh::cli

@@ -67,4 +67,9 @@ void add_in_place_flag(CLI::App& cmd, bool& in_place);
 /// Input file must exist (as CLI::ExistingFile, with our wording).
 CLI::Validator existing_file();
 
+/// SIGINT and SIGTERM remove the temporary file of an output being written and exit with
+/// 128 + the signal (mrfmesh and mrfmesh-mpi; mpirun stops the other ranks with SIGTERM when
+/// one dies).
+void install_stop_handlers();
+
 }  // namespace mrfmesh::cli

@@ -121,7 +121,12 @@ std::string temporary_name(const std::filesystem::path& target) {
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+namespace {
+
+// Creates the temporary file of `path` (published for the signal handler first), lets `fill`
+// write it through its descriptor, then syncs, closes and renames it over `path`. Every way
+// out before the rename (an error, an exception of `fill`) closes and removes it.
+void write_through_temporary(const std::string& path, const std::function<void(TemporaryFile&)>& fill) {
   const std::filesystem::path target(path);
   if (target.filename().empty()) fail(path, "cannot write: the path names a directory");
 
@@ -136,12 +141,7 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   struct stat existing {};
   if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) ::fchmod(temp.fd, existing.st_mode & 07777);
 
-  FdStreamBuf buffer(temp.fd);
-  std::ostream out(&buffer);
-  write(out);
-  out.flush();
-  if (buffer.error() != 0) fail_errno(path, "write failed", buffer.error());
-  if (!out) fail(path, "write failed: the output stream reported an error");
+  fill(temp);
   // Synced before the rename, or a crash could leave the new name on empty content.
   if (::fsync(temp.fd) != 0) fail_errno(path, "write failed", errno);
   const int fd = temp.fd;
@@ -149,6 +149,36 @@ void write_file_atomically(const std::string& path, const std::function<void(std
   if (::close(fd) != 0) fail_errno(path, "write failed", errno);  // NFS reports a full disk here
   if (::rename(temp.name.c_str(), path.c_str()) != 0) fail_errno(path, "cannot replace the file", errno);
   temp.renamed = true;
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  write_through_temporary(path, [&](TemporaryFile& temp) {
+    FdStreamBuf buffer(temp.fd);
+    std::ostream out(&buffer);
+    write(out);
+    out.flush();
+    if (buffer.error() != 0) fail_errno(path, "write failed", buffer.error());
+    if (!out) fail(path, "write failed: the output stream reported an error");
+  });
+}
+
+void write_file_atomically_at(const std::string& path, const std::function<void(int, const std::string&)>& write) {
+  write_through_temporary(path, [&](TemporaryFile& temp) { write(temp.fd, temp.name); });
+}
+
+void write_at(const std::string& path, int fd, std::uint64_t offset, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t done = ::pwrite(fd, data, size, static_cast<off_t>(offset));
+    if (done < 0) {
+      if (errno == EINTR) continue;
+      fail_errno(path, "write failed", errno);
+    }
+    data += done;
+    size -= static_cast<std::size_t>(done);
+    offset += static_cast<std::uint64_t>(done);
+  }
 }
 
 void remove_pending_temporary_file() noexcept {

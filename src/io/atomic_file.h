@@ -3,6 +3,8 @@
 // mrfmesh (meshes, ridge CSV/OBJ, JSON) goes through here, so that a full disk or a crash
 // never leaves a truncated file that looks valid.
 
+#include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string>
@@ -19,6 +21,17 @@ namespace mrfmesh::io {
 /// "<path>: cannot write: Permission denied"). An exception thrown by `write` itself
 /// propagates unchanged, after the same clean-up.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+
+/// \brief The same through the temporary file's descriptor and name, for output written by
+/// offsets: `write(fd, temporary_name)` fills it (write_at), possibly with other processes
+/// writing their parts of it by the name meanwhile (mrfmesh-mpi: each rank writes its own
+/// vertices); it must return only once every part is written. Then the file is synced and
+/// renamed as above, and on any failure removed.
+void write_file_atomically_at(const std::string& path, const std::function<void(int, const std::string&)>& write);
+
+/// All of `data` at `offset` of the open file `fd` (pwrite), InputError naming `path` and
+/// the cause otherwise.
+void write_at(const std::string& path, int fd, std::uint64_t offset, const char* data, std::size_t size);
 
 /// \brief For a SIGINT/SIGTERM handler: removes the temporary file of a write in progress
 /// (if any), so that an interrupted write leaves nothing behind. Async-signal-safe (one

@@ -11,6 +11,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mrfmesh/mesh.h"
 
@@ -64,6 +65,22 @@ Triangles read_ply_triangles(const PlyLayout& layout);
 
 /// \brief Writes `path` (binary PLY, atomically) as write_mesh writes a mesh without
 /// attributes, byte for byte: the positions V and the faces of `faces_from`, copied in chunks.
+/// Built from the three functions below, which also let several processes write one file
+/// (block/write_parts.h).
 void write_ply_streamed(const std::string& path, const Positions& V, const PlyLayout& faces_from);
+
+/// The layout write_ply_streamed writes: its header's bytes, then 24 bytes per vertex (three
+/// little-endian doubles), then 13 per triangle (a count byte and three 32-bit indices).
+constexpr std::uint64_t kPlyVertexBytes = 24, kPlyTriangleBytes = 13;
+std::string ply_streamed_header(std::int64_t vertices, std::int64_t faces);
+/// Rows [first, first + count) of V at their places in such a file open as `fd` (pwrite),
+/// the vertex section starting at `header_bytes`. InputError naming `path` on failure.
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first,
+                       int count);
+/// The rows `ids` (increasing), each run of consecutive ids in one go.
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
+                       const std::vector<int>& ids);
+/// The faces of `faces_from` from `offset` of the file open as `fd`, in chunks.
+void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from);
 
 }  // namespace mrfmesh::io

@@ -10,6 +10,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -499,22 +500,59 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, co
 
 namespace io {
 
+std::string ply_streamed_header(std::int64_t vertices, std::int64_t faces) {
+  std::ostringstream os;
+  Out out(os);
+  write_ply_header(out, vertices, faces, true, {});
+  out.flush();
+  return os.str();
+}
+
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first,
+                       int count) {
+  constexpr int kPiece = 1 << 16;  // rows per write
+  std::ostringstream os;
+  for (int begin = first; begin < first + count; begin += kPiece) {
+    const int end = std::min(first + count, begin + kPiece);
+    os.str(std::string());
+    Out out(os);
+    for (int v = begin; v < end; ++v)
+      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
+    out.flush();
+    const std::string bytes = os.str();
+    write_at(path, fd, header_bytes + kPlyVertexBytes * static_cast<std::uint64_t>(begin), bytes.data(), bytes.size());
+  }
+}
+
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
+                       const std::vector<int>& ids) {
+  for (std::size_t i = 0; i < ids.size();) {  // each run of consecutive ids at once
+    std::size_t end = i + 1;
+    while (end < ids.size() && ids[end] == ids[end - 1] + 1) ++end;
+    write_ply_rows_at(path, fd, header_bytes, V, ids[i], static_cast<int>(end - i));
+    i = end;
+  }
+}
+
+void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from) {
+  std::ostringstream os;
+  for_each_ply_face_chunk(faces_from, [&](int first, const int* c, int count) {
+    os.str(std::string());
+    Out out(os);
+    for (int i = 0; i < count; ++i) binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+    out.flush();
+    const std::string bytes = os.str();
+    write_at(path, fd, offset + kPlyTriangleBytes * static_cast<std::uint64_t>(first), bytes.data(), bytes.size());
+  });
+}
+
 void write_ply_streamed(const std::string& path, const Positions& V, const PlyLayout& faces_from) {
   check_positions_writable(path, V, false);
-  write_file_atomically(path, [&](std::ostream& os) {
-    Out out(os);
-    write_ply_header(out, V.rows(), faces_from.num_faces, true, {});
-    for (Eigen::Index v = 0; v < V.rows(); ++v) {
-      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
-      out.end_record();
-    }
-    for_each_ply_face_chunk(faces_from, [&](int, const int* c, int count) {
-      for (int i = 0; i < count; ++i) {
-        binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
-        out.end_record();
-      }
-    });
-    out.flush();
+  write_file_atomically_at(path, [&](int fd, const std::string&) {
+    const std::string header = ply_streamed_header(V.rows(), faces_from.num_faces);
+    write_at(path, fd, 0, header.data(), header.size());
+    write_ply_rows_at(path, fd, header.size(), V, 0, static_cast<int>(V.rows()));
+    write_ply_faces_at(path, fd, header.size() + kPlyVertexBytes * static_cast<std::uint64_t>(V.rows()), faces_from);
   });
 }
 

@@ -44,18 +44,10 @@ struct Options {
 
 // Whether every rank got here without an error; the first failing rank's message is
 // printed by rank 0, so that a bad file gives one clear line, not one per rank.
-bool all_ranks_ok(const mpi::MpiCommunicator& comm, const std::string& error) {
-  int failed = error.empty() ? 0 : 1, any = 0;
-  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  if (!any) return true;
-  // The lowest failing rank's message goes to rank 0.
-  int first = failed ? comm.rank() : comm.size(), lowest = 0;
-  MPI_Allreduce(&first, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+bool all_ranks_ok(mpi::MpiCommunicator& comm, const std::string& error) {
   std::string message = error;
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, lowest, MPI_COMM_WORLD);
-  message.resize(length);
-  MPI_Bcast(message.data(), length, MPI_CHAR, lowest, MPI_COMM_WORLD);
+  comm.agree(message);
+  if (message.empty()) return true;
   if (comm.leader()) std::cerr << "error: " << message << '\n';
   return false;
 }
@@ -162,6 +154,9 @@ int run(const Options& o, mpi::MpiCommunicator& comm) {
 int main(int argc, char** argv) {
   const mrfmesh::util::KeepFreedMemory keep_freed_memory(mrfmesh::util::HeapPolicy::SmallArrays);  // as mrfmesh's main
   MPI_Init(&argc, &argv);
+  // mpirun stops the other ranks with SIGTERM when one dies: rank 0 then removes the output's
+  // temporary file, which the ranks may be writing in parts (block/write_parts.h).
+  mrfmesh::cli::install_stop_handlers();
   int rc = 0;
   {
     mpi::MpiCommunicator comm;

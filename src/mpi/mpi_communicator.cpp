@@ -107,4 +107,25 @@ void MpiCommunicator::share_rows(std::vector<int>& ids, std::vector<double>& row
   rows = std::move(all_rows);
 }
 
+namespace {
+
+// `text` of rank `root` -> every rank.
+void broadcast_from(int root, std::string& text) {
+  long long length = static_cast<long long>(text.size());
+  MPI_Bcast(&length, 1, MPI_LONG_LONG, root, MPI_COMM_WORLD);
+  text.resize(static_cast<size_t>(length));
+  MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, root, MPI_COMM_WORLD);
+}
+
+}  // namespace
+
+void MpiCommunicator::broadcast(std::string& text) { broadcast_from(0, text); }
+
+void MpiCommunicator::agree(std::string& error) {
+  int mine = error.empty() ? size_ : rank_, lowest = size_;
+  MPI_Allreduce(&mine, &lowest, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  if (lowest == size_) return;  // no rank has one
+  broadcast_from(lowest, error);
+}
+
 }  // namespace mrfmesh::mpi

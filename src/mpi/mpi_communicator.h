@@ -1,6 +1,8 @@
 #pragma once
 // block::Communicator over MPI_COMM_WORLD (mrfmesh-mpi only; the library has no MPI).
 
+#include <string>
+
 #include "block/communicator.h"
 
 namespace mrfmesh::mpi {
@@ -16,6 +18,8 @@ class MpiCommunicator : public block::Communicator {
   void max(std::vector<double>& x) override;
   void max(std::vector<int>& x) override;
   void share_rows(std::vector<int>& ids, std::vector<double>& rows) override;
+  void broadcast(std::string& text) override;
+  void agree(std::string& error) override;
   void exchange(const std::vector<std::vector<int>>& out, std::vector<std::vector<int>>& in) override;
   void exchange(const std::vector<std::vector<double>>& out, std::vector<std::vector<double>>& in) override;
   /// Processes of this run on this machine (for the default thread count).

@@ -191,5 +191,20 @@ if [ -n "$mpi" ]; then
   [ ! -e killed.ply ] || fail "a killed run left an output"
   ls .killed.ply.tmp* 2>/dev/null && fail "a killed run left a temporary file"
   echo "ok: a killed rank ends the run with an error and no output: $(grep -m1 -i 'signal\|killed\|abort' kill.log)"
+
+  # The ranks write their own rows of the result (block/write_parts.h). On a disk that holds
+  # rank 0's part (header, faces, its rows: about 9 MB here) but not rank 1's, every rank
+  # fails with the disk's error and nothing is left. Needs a small tmpfs (root).
+  mkdir -p full
+  if mount -t tmpfs -o size=10M tmpfs full 2>/dev/null; then
+    mpirun_ -np 2 "$mpi" smooth big_n.ply -o full/out.ply -q > full.log 2>&1 && { umount full; fail "a full disk went unnoticed"; }
+    grep -q "full/out.ply: write failed: No space left on device" full.log || { umount full; fail "unclear error for a full disk: $(head -3 full.log)"; }
+    left=$(ls -A full)
+    umount full
+    [ -z "$left" ] || fail "a failed write in parts left files: $left"
+    echo "ok: a rank that cannot write its part: $(grep -m1 'error:' full.log)"
+  else
+    echo "skip: no small tmpfs for the full-disk case (needs root)"
+  fi
 fi
 echo "all scale tests passed"
