@@ -175,6 +175,7 @@ void write_at(const std::string& path, int fd, std::uint64_t offset, const char*
       if (errno == EINTR) continue;
       fail_errno(path, "write failed", errno);
     }
+    if (done == 0) fail(path, "write failed: the file system accepted no bytes");  // would loop forever
     data += done;
     size -= static_cast<std::size_t>(done);
     offset += static_cast<std::uint64_t>(done);
