@@ -152,8 +152,7 @@ class BlockParts {
   // `everything`: every rank gets every row (the end of the run: the whole result),
   // else only the rows of its halos (between rounds).
   void publish(bool everything = false) {
-    if (!store_)
-      for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
+    publish_own();
     if (comm_.size() > 1 && !everything) {
       std::vector<std::vector<double>> out(comm_.size()), in;
       for (int r = 0; r < comm_.size(); ++r)
@@ -193,16 +192,18 @@ class BlockParts {
       visit(static_cast<int>(triples[i]), static_cast<int>(triples[i + 1]), triples[i + 2]);
   }
 
-  // Only the rows of this process's own blocks into the whole mesh's positions (a result
-  // written in parts, write_parts.h: the other rows are not needed here).
+  // The rows of this process's own blocks into the whole mesh's positions (on disk each
+  // block published them when it was put away). Alone at the end of a result written in
+  // parts (write_parts.h): the other rows are not needed there.
   void publish_own() {
     if (!store_)
       for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
   }
 
   Positions& positions() { return V_; }
-  /// The vertices this process's blocks own (filled when there are several processes).
-  const std::vector<int>& own_vertices() const { return my_vertices_; }
+  /// The vertices this process's blocks own (filled when there are several processes),
+  /// handed over at the end of the run.
+  std::vector<int> take_own_vertices() { return std::move(my_vertices_); }
   std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
   std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
 
@@ -533,7 +534,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     // Over several processes each writes its own rows of the result (write_parts.h).
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);
     r.normal_field.V = std::move(parts.positions());
-    own = parts.own_vertices();
+    own = parts.take_own_vertices();
     report.bytes_written = parts.bytes_written();
     report.bytes_read = parts.bytes_read();
   }

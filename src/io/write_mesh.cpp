@@ -10,7 +10,6 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -32,7 +31,9 @@ namespace {
 // many small stream insertions, and independent of the stream's locale and flags.
 class Out {
  public:
-  explicit Out(std::ostream& os) : os_(os) { buffer_.reserve(kBlock + 4096); }
+  explicit Out(std::ostream& os) : os_(&os) { buffer_.reserve(kBlock + 4096); }
+  /// Without a stream, for output written by offsets: the caller takes bytes() and clear()s.
+  Out() { buffer_.reserve(kBlock + 4096); }
 
   Out& text(std::string_view s) {
     buffer_.append(s);
@@ -64,13 +65,15 @@ class Out {
     if (buffer_.size() >= kBlock) flush();
   }
   void flush() {
-    os_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    os_->write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
     buffer_.clear();
   }
+  std::string_view bytes() const { return buffer_; }
+  void clear() { buffer_.clear(); }
 
  private:
   static constexpr std::size_t kBlock = 1 << 20;
-  std::ostream& os_;
+  std::ostream* os_ = nullptr;
   std::string buffer_;
 };
 
@@ -501,48 +504,55 @@ void write_mesh(const std::string& path, const Mesh& mesh, Encoding encoding, co
 namespace io {
 
 std::string ply_streamed_header(std::int64_t vertices, std::int64_t faces) {
-  std::ostringstream os;
-  Out out(os);
+  Out out;
   write_ply_header(out, vertices, faces, true, {});
-  out.flush();
-  return os.str();
+  return std::string(out.bytes());
 }
+
+namespace {
+
+// The encoded bytes of `out` at `offset`, then cleared for the next piece.
+void write_out_at(const std::string& path, int fd, std::uint64_t offset, Out& out) {
+  write_at(path, fd, offset, out.bytes().data(), out.bytes().size());
+  out.clear();
+}
+
+// Rows [first, first + count) of V through `out`, one write per 2^16 rows.
+void write_rows(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first, int count,
+                Out& out) {
+  constexpr int kPiece = 1 << 16;
+  for (int begin = first; begin < first + count; begin += kPiece) {
+    const int end = std::min(first + count, begin + kPiece);
+    for (int v = begin; v < end; ++v)
+      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
+    write_out_at(path, fd, header_bytes + kPlyVertexBytes * static_cast<std::uint64_t>(begin), out);
+  }
+}
+
+}  // namespace
 
 void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first,
                        int count) {
-  constexpr int kPiece = 1 << 16;  // rows per write
-  std::ostringstream os;
-  for (int begin = first; begin < first + count; begin += kPiece) {
-    const int end = std::min(first + count, begin + kPiece);
-    os.str(std::string());
-    Out out(os);
-    for (int v = begin; v < end; ++v)
-      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
-    out.flush();
-    const std::string bytes = os.str();
-    write_at(path, fd, header_bytes + kPlyVertexBytes * static_cast<std::uint64_t>(begin), bytes.data(), bytes.size());
-  }
+  Out out;
+  write_rows(path, fd, header_bytes, V, first, count, out);
 }
 
 void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
                        const std::vector<int>& ids) {
+  Out out;  // one buffer for every run
   for (std::size_t i = 0; i < ids.size();) {  // each run of consecutive ids at once
     std::size_t end = i + 1;
     while (end < ids.size() && ids[end] == ids[end - 1] + 1) ++end;
-    write_ply_rows_at(path, fd, header_bytes, V, ids[i], static_cast<int>(end - i));
+    write_rows(path, fd, header_bytes, V, ids[i], static_cast<int>(end - i), out);
     i = end;
   }
 }
 
 void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from) {
-  std::ostringstream os;
+  Out out;
   for_each_ply_face_chunk(faces_from, [&](int first, const int* c, int count) {
-    os.str(std::string());
-    Out out(os);
     for (int i = 0; i < count; ++i) binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
-    out.flush();
-    const std::string bytes = os.str();
-    write_at(path, fd, offset + kPlyTriangleBytes * static_cast<std::uint64_t>(first), bytes.data(), bytes.size());
+    write_out_at(path, fd, offset + kPlyTriangleBytes * static_cast<std::uint64_t>(first), out);
   });
 }
 

@@ -31,6 +31,7 @@ struct MedianBucket {
   std::uint64_t prefix = 0;
   int shift = 64;       // 64: every value (before the first histogram)
   long long rank = 0;
+  long long size = 0;   // values the bucket holds (set by narrow_median)
   bool holds(double x) const { return shift == 64 || (value_bits(x) >> shift) == prefix; }
   // The histogram bucket of x one level below this one (16 more bits).
   int sub_bucket(double x) const { return static_cast<int>((value_bits(x) >> (shift - 16)) & 0xffff); }
@@ -78,6 +79,7 @@ inline MedianBucket narrow_median(const MedianBucket& where, const MedianHistogr
   }
   int b = 0;
   while (m.rank >= hist.counts[b]) m.rank -= hist.counts[b++];
+  m.size = hist.counts[b];
   m.prefix = (where.shift == 64 ? 0 : where.prefix << 16) | static_cast<std::uint64_t>(b);
   m.shift = where.shift - 16;
   return m;

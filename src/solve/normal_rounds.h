@@ -139,17 +139,15 @@ double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist
   const normal_field::MedianBucket top = normal_field::narrow_median({}, hist);
   if (top.count == 0) return 0;
   normal_field::MedianBucket where = top;
-  long long size = hist.counts[top.prefix];  // the values `where` holds
-  if (size > kHandOver) {
+  if (top.size > kHandOver) {
     normal_field::MedianHistogram next;
     parts.refine(top, next);
     where = normal_field::narrow_median(top, next);
-    size = next.counts[where.prefix & 0xFFFF];
   }
   // Reserved at their count: grown by doubling, the bucket (~250 000 values on the 1M cube)
   // was the default's peak with a copy and up to twice its size (docs/limits.md).
   std::vector<double> values;
-  values.reserve(static_cast<size_t>(size));
+  values.reserve(static_cast<size_t>(where.size));
   parts.collect(where, values);
   return normal_field::select_median(where, values);
 }
