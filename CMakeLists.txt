@@ -56,10 +56,12 @@ add_library(mrfmesh_lib
   src/block/write_parts.cpp
   src/block/block_store.cpp
   src/block/blocked_denoise.cpp
+  src/block/blocked_low_pass.cpp
   src/solve/normal_field.cpp
   src/solve/normal_labels.cpp
   src/solve/vertex_fit.cpp
   src/solve/low_pass.cpp
+  src/solve/low_pass_chain.cpp
   src/util/threads.cpp
   src/util/heap.cpp
   src/solve/denoise.cpp

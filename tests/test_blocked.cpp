@@ -1,14 +1,19 @@
 // The default denoiser in blocks with halos (mrfmesh/blocked.h, issue 16): the same bits as
 // in core, with the blocks in memory or on disk, on a noisy fandisk, on a mesh with
-// boundaries and several components, with pins, with blocks that own nothing; and a halo
-// narrower than the rounds reach does change the result (so the comparison can fail).
+// boundaries and several components, with pins, with blocks that own nothing, for both of
+// its models (the normal field and the low-pass); and a halo narrower than the rounds or a
+// batch reach does change the result (so the comparison can fail).
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 #include <string>
 
+#include "block/blocked_low_pass.h"
+#include "block/blocks.h"
+#include "mesh/reorder.h"
 #include "mrfmesh/blocked.h"
+#include "mrfmesh/geometry.h"
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/io.h"
@@ -30,6 +35,11 @@ void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
   EXPECT_EQ(in_core.noise.sigma, blocked.noise.sigma);
   EXPECT_TRUE(same_bits(in_core.V, blocked.V)) << "positions differ";
   EXPECT_EQ(in_core.labels, blocked.labels);
+  EXPECT_EQ(in_core.low_pass.iterations, blocked.low_pass.iterations);
+  EXPECT_EQ(in_core.low_pass.risk, blocked.low_pass.risk);
+  EXPECT_EQ(in_core.low_pass.weights, blocked.low_pass.weights);
+  EXPECT_EQ(in_core.low_pass.pass_band, blocked.low_pass.pass_band);
+  EXPECT_EQ(in_core.low_pass.normal_move, blocked.low_pass.normal_move);
   ASSERT_EQ(in_core.normal_field.trace.size(), blocked.normal_field.trace.size());
   for (size_t i = 0; i < in_core.normal_field.trace.size(); ++i) {
     const NormalMrfRound &a = in_core.normal_field.trace[i], &b = blocked.normal_field.trace[i];
@@ -127,6 +137,88 @@ TEST(Blocked, BlocksThatOwnNothingChangeNothing) {
   BlockedReport report;
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 650}, &report));
   EXPECT_EQ(report.blocks, 650);
+}
+
+// The low-pass in blocks: the normal field's rounds are short (so its halo is 12 rings and
+// a batch runs 5 lambda|mu pairs) and its result always rejected (a discrepancy bound no
+// result meets), so the blocks cut the sphere and the smooth model runs in many batches.
+DenoiseOptions forced_low_pass() {
+  DenoiseOptions o;
+  o.max_discrepancy = 1e-6;
+  o.normal_field.rounds = 1;
+  o.normal_field.label_updates = 1;
+  o.normal_field.normal_iterations = 1;
+  o.normal_field.vertex_iterations = 1;
+  return o;
+}
+
+TEST(Blocked, LowPassCutsThroughTheMeshAndIsBitIdentical) {
+  const Mesh m = noisy(make_sphere(5).mesh, 0.2, 4);  // 10242 vertices
+  DenoiseOptions o = forced_low_pass();
+  o.pinned = {3, 700, 10000};
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  ASSERT_GT(want.low_pass.iterations, 5) << "a single batch would not test the halo refreshes";
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 8}, &report));
+  EXPECT_EQ(report.halo, 12);
+  EXPECT_LT(report.largest_part, m.num_vertices() / 2) << "the blocks should not each hold most of the mesh";
+  // Six chains of at least patience + 1 iterations, then the kept one again.
+  EXPECT_GE(report.low_pass_batches, 6 * 2 + 1);
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 8, .scratch = dir}, &report));
+  EXPECT_GT(report.bytes_read, 0u);
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "the blocks' files must be removed";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Blocked, LowPassOnBoundariesComponentsAndPinsIsBitIdentical) {
+  const Mesh m = two_components(0.2);
+  DenoiseOptions o = forced_low_pass();
+  o.pinned = {0, 5, static_cast<int>(m.V.rows()) - 1};
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  for (int v : o.pinned) EXPECT_EQ(want.V.row(v), m.V.row(v));
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 5, .scratch = dir}));
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 3}));
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 700}));  // more blocks than vertices
+  std::filesystem::remove_all(dir);
+}
+
+// A batch of (halo - 1) / 2 pairs is exact only with the whole halo: blocks cut with fewer
+// rings than the batch assumes give other bits.
+TEST(Blocked, LowPassBatchNeedsItsHalo) {
+  const Mesh m = noisy(make_sphere(5).mesh, 0.2, 4);
+  const Topology t = build_topology(m.F, m.num_vertices());
+  LowPassOptions o;
+  o.sigma = 0.2;
+  o.threads = 2;
+  const LowPassResult want = low_pass(m, t, o);
+  ASSERT_GT(want.iterations, 5);
+  // The in-core bank runs in breadth-first order (mesh/reorder.h): the blocks are cut from
+  // the mesh in that order.
+  const reorder::Reordered ordered(m, t, {});
+  const Mesh& P = ordered.mesh();
+  const Csr vf = block::checked_vertex_faces(P.F, P.num_vertices());
+  const std::vector<int> owner = block::morton_blocks(P.V, 6);
+  block::ExtractScratch ex;
+  const double l = mean_edge_length(t, m.V);
+  const auto run = [&](int cut) {
+    block::LowPassBlocks in{P.num_vertices(), 6, &owner, 11, [&](int b) { return block::extract_block(P, vf, owner, b, cut, ex); },
+                            {}, l, "", {}};
+    block::Communicator one;
+    BlockedReport report;
+    LowPassResult r = block::low_pass_in_blocks(in, o, one, true, nullptr, report);
+    r.V = ordered.to_caller(r.V);
+    return r;
+  };
+  const LowPassResult whole = run(11), narrow = run(4);
+  EXPECT_EQ(whole.iterations, want.iterations);
+  EXPECT_EQ(whole.weights, want.weights);
+  EXPECT_EQ(whole.pass_band, want.pass_band);
+  EXPECT_TRUE(same_bits(want.V, whole.V)) << "11 rings: the in-core bits";
+  EXPECT_FALSE(same_bits(want.V, narrow.V)) << "4 rings for a batch of 5 pairs";
 }
 
 TEST(Blocked, BadMeshesAreRefusedAsInCore) {

@@ -7,9 +7,9 @@
 // With a scratch directory only one block is in memory at a time; the others wait on disk
 // between the steps of a round.
 //
-// Scales: the noise estimate, the reorder decision, the normal field. Not yet: a mesh the
-// normal field does not explain (the smooth low-pass model) is smoothed by the in-core
-// low-pass on the whole mesh (BlockedReport::in_core_low_pass). denoise_in_blocks takes the
+// Scales: the noise estimate, the reorder decision, the normal field, and the smooth
+// low-pass model for a mesh the normal field does not explain (in batches of iterations
+// between halo refreshes, block/blocked_low_pass.h). denoise_in_blocks takes the
 // mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead, and holds
 // the whole mesh's positions and the block of every vertex beside its blocks.
 
@@ -36,7 +36,7 @@ struct BlockedReport {
   long long largest_part = 0;         ///< vertices of the largest block with its halo
   std::uint64_t bytes_written = 0;    ///< to the scratch directory
   std::uint64_t bytes_read = 0;       ///< from the scratch directory
-  bool in_core_low_pass = false;      ///< the low-pass ran on the whole mesh in memory
+  int low_pass_batches = 0;           ///< batches of the low-pass in blocks (0: the normal field was kept)
   bool from_file = false;             ///< the blocks were cut out of the input file (denoise_file_in_blocks)
   int face_passes = 0;                ///< passes over the file's faces to cut them out
 };

@@ -198,14 +198,18 @@ NormalRoundsPart::Live BlockStore::load_live(int id) {
   return live;
 }
 
-void BlockStore::save_values(int id, const std::vector<double>& values) {
-  RawFile f(path(id, "values"), "wb", written_);
+void BlockStore::save_values(int id, const std::vector<double>& values) { save_doubles(id, "values", values); }
+
+std::vector<double> BlockStore::load_values(int id) { return load_doubles(id, "values"); }
+
+void BlockStore::save_doubles(int id, const std::string& kind, const std::vector<double>& values) {
+  RawFile f(path(id, kind.c_str()), "wb", written_);
   f.put_vector(values);
   f.close();
 }
 
-std::vector<double> BlockStore::load_values(int id) {
-  RawFile f(path(id, "values"), "rb", read_);
+std::vector<double> BlockStore::load_doubles(int id, const std::string& kind) {
+  RawFile f(path(id, kind.c_str()), "rb", read_);
   return f.get_vector<double>();
 }
 

@@ -32,6 +32,10 @@ class BlockStore {
   solve::NormalRoundsPart::Live load_live(int id);
   void save_values(int id, const std::vector<double>& values);
   std::vector<double> load_values(int id);
+  /// Any other array of doubles of a block, under a name of its own (the low-pass's rows of
+  /// each batch, block/blocked_low_pass.h).
+  void save_doubles(int id, const std::string& kind, const std::vector<double>& values);
+  std::vector<double> load_doubles(int id, const std::string& kind);
 
   std::uint64_t bytes_written() const { return written_; }
   std::uint64_t bytes_read() const { return read_; }

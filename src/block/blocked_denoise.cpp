@@ -12,6 +12,7 @@
 #include "block/block_store.h"
 #include "block/blocked_denoise.h"
 #include "block/communicator.h"
+#include "block/blocked_low_pass.h"
 #include "block/blocks.h"
 #include "block/file_blocks.h"
 #include "block/write_parts.h"
@@ -40,6 +41,10 @@ constexpr int kNoiseHalo = 3;
 // whole mesh's faces and adjacency are held, the peak of a run from a file (at 20M vertices
 // a block of the rounds' size would add 450 MB to it). The samples do not depend on the blocks.
 constexpr int kNoiseBlockVertices = 1 << 18;
+
+// Rings of the low-pass's halo at least: one lambda|mu pair per batch and the risk's normals
+// (block/blocked_low_pass.h). The normal field's halo is wider, and the low-pass takes it.
+constexpr int kLowPassHalo = 3;
 
 // Every edge once, as (lower, higher) in increasing order: the order of build_topology's
 // edges, so the running count is the edge's index there.
@@ -464,12 +469,20 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     report.bytes_read = parts.bytes_read();
   }
   if (!solve::accept_normal_field(o, r)) {
-    // The smooth model, in core (not yet in blocks).
-    permuted.reset();
-    const Topology t = build_topology(mesh.F, n);
-    const reorder::Reordered m(mesh, t, o.pinned);
-    solve::finish_with_low_pass(mesh, t, m, o, threads, r);
-    report.in_core_low_pass = true;
+    // The smooth model, in the same blocks (block/blocked_low_pass.h).
+    const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
+    r.normal_field.V = Positions();
+    r.normal_field.labels = std::vector<double>();
+    const LowPassBlocks lb{n, start.count, &owner, std::max(halo, kLowPassHalo),
+                           [&](int b) { return block::extract_block(P, pvf, owner, b, std::max(halo, kLowPassHalo), ex); },
+                           pinned, start.l, bo.scratch, {}};
+    LowPassResult low = low_pass_in_blocks(lb, lp, comm, true, nullptr, report);
+    if (reordered) {
+      Positions V(n, 3);
+      for (int i = 0; i < n; ++i) V.row(start.order[i]) = low.V.row(i);
+      low.V = std::move(V);
+    }
+    solve::take_low_pass(std::move(low), static_cast<long long>(edges.size()), r);
   }
   if (out) *out = report;
   return r;
@@ -524,13 +537,13 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
   report.blocks = start.count;
   report.halo = halo;
-  FileBlocks source(in, V, owner, halo * start.l);
+  std::optional<FileBlocks> source(std::in_place, in, V, owner, halo * start.l);
   std::vector<int> own;  // this process's vertices, when there are several
   {
     BlockParts parts(std::move(V), owner, start.count,
-                     [&](int b, const Positions& at) { return source.extract(b, halo, at); }, pinned, nf, threads, start.l,
+                     [&](int b, const Positions& at) { return source->extract(b, halo, at); }, pinned, nf, threads, start.l,
                      bo.scratch, report, comm);
-    report.face_passes = source.face_passes();
+    report.face_passes = source->face_passes();
     // Over several processes each writes its own rows of the result (write_parts.h).
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);
     r.normal_field.V = std::move(parts.positions());
@@ -544,13 +557,22 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     else
       io::write_ply_streamed(output, r.V, in);
   } else {
-    // The smooth model, in core (not yet in blocks), on the mesh read_mesh gives.
-    const Mesh mesh = read_mesh(in.path);
-    const Topology t = build_topology(mesh.F, n);
-    const reorder::Reordered m(mesh, t, o.pinned);
-    solve::finish_with_low_pass(mesh, t, m, o, threads, r);
-    report.in_core_low_pass = true;
-    if (comm.rank() == 0) write_mesh(output, Mesh{r.V, mesh.F});
+    // The smooth model in the same blocks (block/blocked_low_pass.h), cut out of the file at
+    // its positions; those and the cutting's arrays are freed once every block is cut.
+    const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
+    r.normal_field.V = Positions();
+    std::optional<Positions> X0(io::read_ply_positions(in));
+    const int lhalo = std::max(halo, kLowPassHalo);
+    const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,
+                           start.l, bo.scratch, [&] {
+                             report.face_passes = source->face_passes();
+                             source.reset();
+                             X0.reset();
+                           }};
+    LowPassResult low = low_pass_in_blocks(lb, lp, comm, false, &own, report);
+    solve::take_low_pass(std::move(low), 0, r);
+    if (comm.size() > 1) write_ply_in_parts(output, r.V, std::move(own), in, comm);
+    else io::write_ply_streamed(output, r.V, in);
   }
   r.labels.clear();
   if (out) *out = report;

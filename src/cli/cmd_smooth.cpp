@@ -151,7 +151,7 @@ std::string blocks_summary(const BlockedReport& r, int num_vertices) {
                      "{:.1f} MB read{}",
                      r.blocks, r.halo, static_cast<double>(r.part_vertices) / std::max(1, num_vertices), r.largest_part,
                      r.from_file ? fmt::format(", cut from the file in {} passes over its faces", r.face_passes) : "",
-                     r.bytes_written / 1e6, r.bytes_read / 1e6, r.in_core_low_pass ? "; low-pass in core" : "");
+                     r.bytes_written / 1e6, r.bytes_read / 1e6, r.low_pass_batches > 0 ? fmt::format("; low-pass in {} batches", r.low_pass_batches) : "");
 }
 
 std::vector<GivenOption> given_options(const CLI::App& cmd, const Opts& o) {

@@ -4,10 +4,12 @@
 # write the same bytes, on a noisy fandisk and on a mesh with a boundary and two components;
 # a rank with no block changes nothing; a killed rank ends the run with an error and no
 # output; an unwritable scratch directory is named in the error. A binary PLY runs from the
-# file (read and written by offsets) with the same bytes.
+# file (read and written by offsets) with the same bytes. Both models of the default run in
+# blocks: fandisk keeps the normal field, the bumpy torus takes the low-pass.
 #   test_scale.sh MRFMESH MRFMESH_MPI_OR_EMPTY FANDISK_OFF WORKDIR
 set -uo pipefail
 exe=$1 mpi=$2 fandisk=$3 work=$4
+bench=$(cd "$(dirname "$0")/../../bench" && pwd)
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 fail() { echo "FAIL: $*"; exit 1; }
 same() { cmp -s "$1" "$2" || fail "$1 and $2 differ"; }
@@ -110,6 +112,26 @@ for m in fandisk two_bfs; do
   fi
 done
 echo "ok: from the file: fandisk and two_bfs with --memory, --blocks 5${mpi:+ and mpirun -np 1/2/3}: identical to in core"
+
+# The smooth model in blocks (block/blocked_low_pass.h): a noisy bumpy torus of 50 000
+# vertices, which the default smooths with the low-pass. 8 blocks with their 82-ring halos
+# cut it; on disk, from the file, and over 2 and 3 ranks the bytes are the in-core ones.
+/usr/bin/python3 "$bench/organic.py" torus.ply --vertices 50000 > /dev/null || fail "torus.ply"
+"$exe" smooth torus.ply -o torus.core.ply 2> torus.core.log || fail "torus in core"
+grep -q "low-pass (normal field moved" torus.core.log || fail "the torus did not take the low-pass: $(cat torus.core.log)"
+"$exe" smooth torus.ply -o torus.b8.ply --blocks 8 2> torus.b8.log || fail "torus --blocks 8: $(cat torus.b8.log)"
+grep -q "8 blocks with .* cut from the file.*low-pass in [0-9]* batches" torus.b8.log || fail "torus --blocks 8: $(cat torus.b8.log)"
+same torus.core.ply torus.b8.ply
+"$exe" smooth torus.ply -o torus.disk.ply --blocks 4 --scratch "$work" -q || fail "torus --blocks 4 --scratch"
+same torus.core.ply torus.disk.ply
+[ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "the blocks' directory was left behind"
+if [ -n "$mpi" ]; then
+  for np in 2 3; do
+    mpirun_ -np $np "$mpi" smooth torus.ply -o torus.mpi$np.ply --blocks 6 -q || fail "torus mpirun -np $np"
+    same torus.core.ply torus.mpi$np.ply
+  done
+fi
+echo "ok: the low-pass in blocks: torus --blocks 8 ($(grep -o '[0-9.]* vertices per vertex' torus.b8.log)), --blocks 4 on disk${mpi:+, mpirun -np 2/3 in 6 blocks}: identical to in core"
 /usr/bin/python3 - <<'PY' || fail "odd PLY files"
 import struct
 def ply(path, verts, faces, extra=b""):

@@ -1,0 +1,320 @@
+// The SURE low-pass in blocks with halos (blocked_low_pass.h).
+#include "block/blocked_low_pass.h"
+
+#include <algorithm>
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "block/block_store.h"
+#include "mrfmesh/errors.h"
+#include "solve/low_pass_chain.h"
+#include "util/threads.h"
+
+namespace mrfmesh::block {
+namespace {
+
+namespace lp = solve::lowpass;
+using lp::Pair;
+
+constexpr int kRow = 6;  // doubles per row: position and probe
+
+// One block of this process with what the filter reads of it.
+struct Part {
+  Block block;
+  std::vector<std::uint8_t> movable;
+  Csr neighbours;
+  Pair start;  // positions (l = 1) and probes of every vertex of the part
+};
+
+// A chain of the bank: its weighting and pass band.
+struct Filter {
+  UmbrellaWeights kind;
+  double band;
+};
+
+class LowPassParts {
+ public:
+  LowPassParts(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, int threads)
+      : in_(in), o_(o), comm_(comm), threads_(threads), owner_(*in.owner) {
+    if (!in_.scratch.empty()) store_.emplace(in_.scratch);
+    std::vector<int> pinned = in_.pinned;
+    std::sort(pinned.begin(), pinned.end());
+    pinned.erase(std::unique(pinned.begin(), pinned.end()), pinned.end());
+    free_vertices_ = in_.vertices - static_cast<long long>(pinned.size());
+    // Each vertex's place among its block's own vertices (they are kept in increasing order).
+    slot_.resize(in_.vertices);
+    std::vector<int> filled(in_.count, 0);
+    for (int v = 0; v < in_.vertices; ++v) slot_[v] = filled[owner_[v]]++;
+    halo_from_.resize(comm_.size());
+    parts_.resize(in_.count);
+    rows_[0].resize(in_.count);
+    rows_[1].resize(in_.count);
+    for (int b = 0; b < in_.count; ++b) {
+      if (rank_of_block(b, in_.count, comm_.size()) != comm_.rank()) continue;
+      mine_.push_back(b);
+      Block block = in_.extract(b);
+      std::vector<std::uint8_t> movable(block.vertex_ids.size(), 1);
+      for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
+        const int v = block.vertex_ids[i];
+        movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
+        if (block.owned_vertices[i] && comm_.size() > 1) my_vertices_.push_back(v);
+        if (const int r = rank_of(v); r != comm_.rank()) halo_from_[r].push_back(v);
+      }
+      if (store_) store_->save_static(block, movable);
+      else parts_[b] = make_part(std::move(block), std::move(movable));
+    }
+    if (in_.extracted) in_.extracted();
+    for (auto& ids : halo_from_) {
+      std::sort(ids.begin(), ids.end());
+      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    }
+    comm_.exchange(halo_from_, halo_to_);
+    foreign_.resize(comm_.size());
+  }
+
+  long long free_vertices() const { return free_vertices_; }
+
+  // `pairs` lambda|mu pairs of filter f on every block of this process, from the rows of the
+  // last batch (from the start when `first`); the rows of the own vertices become the
+  // last batch's. With `sums`, iteration i's risk sums over this process's own vertices are
+  // added to sums[i] (the caller combines them over the processes).
+  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums) {
+    const double mu = lp::taubin_mu(o_.lambda, f.band);
+    const int next = 1 - current_;
+    for (int b : mine_) {
+      std::unique_ptr<Part> loaded;
+      Part& p = acquire(b, loaded);
+      const std::vector<double> w = lp::umbrella_weights(p.neighbours, p.start.leftCols<3>(), f.kind);
+      Pair Y = p.start, scratch;
+      if (!first) refresh(p, Y);
+      Positions face_normals;
+      for (int i = 0; i < pairs; ++i) {
+        for (double c : {o_.lambda, mu}) {
+          lp::umbrella_step(p.neighbours, w, p.movable, c, threads_, Y, scratch);
+          Y.swap(scratch);
+        }
+        if (sums)
+          (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), threads_, face_normals));
+      }
+      keep_rows(b, next, own_rows(p, Y));
+    }
+    current_ = next;
+    exchange_halo();
+  }
+
+  // The result: the input's rows, or with `take` the last batch's positions times l; pinned
+  // vertices keep their input rows exactly (as in core). Rows of this process's own vertices.
+  void result(Positions& V, bool take) {
+    V.resize(in_.vertices, 3);
+    for (int b : mine_) {
+      std::unique_ptr<Part> loaded;
+      const Part& p = acquire(b, loaded);
+      const std::vector<double> rows = take ? load_rows(b, current_) : std::vector<double>();
+      int k = 0;
+      for (size_t i = 0; i < p.block.vertex_ids.size(); ++i) {
+        if (!p.block.owned_vertices[i]) continue;
+        const int v = p.block.vertex_ids[i];
+        if (take && p.movable[i])
+          for (int c = 0; c < 3; ++c) V(v, c) = rows[kRow * k + c] * in_.l;
+        else
+          V.row(v) = p.block.mesh.V.row(static_cast<Eigen::Index>(i));
+        ++k;
+      }
+    }
+  }
+
+  std::vector<int> take_own_vertices() { return std::move(my_vertices_); }
+  std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
+  std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
+
+ private:
+  int rank_of(int v) const { return rank_of_block(owner_[v], in_.count, comm_.size()); }
+
+  std::unique_ptr<Part> make_part(Block block, std::vector<std::uint8_t> movable) const {
+    auto p = std::make_unique<Part>();
+    p->block = std::move(block);
+    p->movable = std::move(movable);
+    p->neighbours = lp::neighbour_lists(p->block.t);
+    p->start.resize(static_cast<Eigen::Index>(p->block.vertex_ids.size()), kRow);
+    for (Eigen::Index i = 0; i < p->start.rows(); ++i)
+      lp::start_row(p->start, i, p->block.mesh.V.row(i).transpose(), in_.l, p->movable[i] != 0,
+                    static_cast<std::uint64_t>(p->block.vertex_ids[i]));
+    return p;
+  }
+
+  // Block b in memory: kept, or loaded from the store into `loaded`.
+  Part& acquire(int b, std::unique_ptr<Part>& loaded) {
+    if (!store_) return *parts_[b];
+    Block block;
+    std::vector<std::uint8_t> movable;
+    store_->load_static(b, block, movable);
+    loaded = make_part(std::move(block), std::move(movable));
+    return *loaded;
+  }
+
+  static std::vector<double> own_rows(const Part& p, const Pair& Y) {
+    std::vector<double> rows;
+    for (size_t i = 0; i < p.block.vertex_ids.size(); ++i)
+      if (p.block.owned_vertices[i])
+        for (int c = 0; c < kRow; ++c) rows.push_back(Y(static_cast<Eigen::Index>(i), c));
+    return rows;
+  }
+
+  // The rows of generation `gen` (0 or 1) of block b's own vertices.
+  void keep_rows(int b, int gen, std::vector<double> rows) {
+    if (store_) store_->save_doubles(b, gen ? "rows1" : "rows0", rows);
+    else rows_[gen][b] = std::move(rows);
+  }
+  std::vector<double> load_rows(int b, int gen) {
+    return store_ ? store_->load_doubles(b, gen ? "rows1" : "rows0") : rows_[gen][b];
+  }
+
+  // The rows of ids (vertices of this process) of the current generation into out (kRow
+  // per id, in the order of ids): each owning block's rows are loaded once.
+  void rows_of(const std::vector<int>& ids, std::vector<double>& out) {
+    out.resize(kRow * ids.size());
+    std::vector<int> order(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return owner_[ids[a]] < owner_[ids[c]]; });
+    int loaded_block = -1;
+    std::vector<double> rows;
+    const std::vector<double>* from = nullptr;
+    for (int i : order) {
+      const int c = owner_[ids[i]];
+      if (c != loaded_block) {
+        loaded_block = c;
+        if (store_) {
+          rows = store_->load_doubles(c, current_ ? "rows1" : "rows0");
+          from = &rows;
+        } else {
+          from = &rows_[current_][c];
+        }
+      }
+      std::copy_n(from->data() + kRow * slot_[ids[i]], kRow, out.data() + kRow * i);
+    }
+  }
+
+  // Part p's rows of the last batch into Y: its own blocks' from them, the others' from the
+  // rows exchanged after the batch.
+  void refresh(const Part& p, Pair& Y) {
+    std::vector<int> local_ids;  // vertices of this process
+    std::vector<int> at;         // their rows in Y
+    for (size_t i = 0; i < p.block.vertex_ids.size(); ++i) {
+      const int v = p.block.vertex_ids[i];
+      const int r = rank_of(v);
+      if (r == comm_.rank()) {
+        local_ids.push_back(v);
+        at.push_back(static_cast<int>(i));
+        continue;
+      }
+      const std::vector<int>& ids = halo_from_[r];
+      const size_t k = static_cast<size_t>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
+      for (int c = 0; c < kRow; ++c) Y(static_cast<Eigen::Index>(i), c) = foreign_[r][kRow * k + c];
+    }
+    std::vector<double> rows;
+    rows_of(local_ids, rows);
+    for (size_t j = 0; j < at.size(); ++j)
+      for (int c = 0; c < kRow; ++c) Y(at[j], c) = rows[kRow * j + c];
+  }
+
+  // After a batch each process receives its halo's rows from their owners.
+  void exchange_halo() {
+    if (comm_.size() == 1) return;
+    std::vector<std::vector<double>> out(comm_.size());
+    for (int r = 0; r < comm_.size(); ++r) rows_of(halo_to_[r], out[r]);
+    comm_.exchange(out, foreign_);
+  }
+
+  const LowPassBlocks& in_;
+  const LowPassOptions& o_;
+  Communicator& comm_;
+  int threads_;
+  const std::vector<int>& owner_;
+  std::optional<BlockStore> store_;
+  long long free_vertices_ = 0;
+  std::vector<int> slot_;  // each vertex's place among its block's own vertices
+  std::vector<int> mine_, my_vertices_;
+  std::vector<std::unique_ptr<Part>> parts_;  // in memory (no store)
+  std::vector<std::vector<double>> rows_[2];  // in memory: each block's own rows, two generations
+  int current_ = 0;                           // the generation of the last batch
+  // halo_from_[r]: this process's halo vertices that rank r owns (sorted), foreign_[r] their
+  // rows of the last batch; halo_to_[r]: this process's vertices that rank r's blocks hold.
+  std::vector<std::vector<int>> halo_from_, halo_to_;
+  std::vector<std::vector<double>> foreign_;
+};
+
+}  // namespace
+
+LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, bool everything,
+                                 std::vector<int>* own, BlockedReport& report) {
+  if (in.halo < 3) throw UsageError("the low-pass in blocks needs a halo of at least 3 rings");
+  const int threads = util::resolve_threads(o.threads);
+  const int per_batch = pairs_per_batch(in.halo);
+  LowPassParts parts(in, o, comm, threads);
+  const double s2 = o.sigma * o.sigma;
+
+  // The bank, chain by chain, as in core: the chain of lowest risk (the first on a tie).
+  struct Kept {
+    Filter filter;
+    int iterations;
+    double risk, move;
+  };
+  std::optional<Kept> kept;
+  for (UmbrellaWeights kind : o.weightings)
+    for (double band : o.pass_bands) {
+      const Filter f{kind, band};
+      lp::ChainRisk risk(s2, in.vertices, parts.free_vertices(), o);
+      bool first = true;
+      while (risk.wants_more()) {
+        const int pairs = std::min(per_batch, o.max_iterations - risk.iterations());
+        std::vector<lp::IterationSums> sums(pairs);
+        parts.batch(f, pairs, first, &sums);
+        ++report.low_pass_batches;
+        first = false;
+        for (lp::IterationSums& s : sums) {
+          comm.sum(s.move);
+          comm.sum(s.trace);
+        }
+        for (const lp::IterationSums& s : sums) {
+          if (!risk.wants_more()) break;
+          risk.add(s);
+        }
+      }
+      if (risk.best_iteration() > 0 && (!kept || risk.best_risk() < kept->risk))
+        kept = Kept{f, risk.best_iteration(), risk.best_risk(), risk.best_move()};
+    }
+
+  LowPassResult r;
+  r.sigma = o.sigma;
+  if (kept) {  // the kept chain again, to its best iterate
+    for (int done = 0; done < kept->iterations;) {
+      const int pairs = std::min(per_batch, kept->iterations - done);
+      parts.batch(kept->filter, pairs, done == 0, nullptr);
+      ++report.low_pass_batches;
+      done += pairs;
+    }
+    r.iterations = kept->iterations;
+    r.risk = kept->risk;
+    r.pass_band = kept->filter.band;
+    r.weights = kept->filter.kind;
+    r.normal_move = kept->move;
+  }
+  parts.result(r.V, kept.has_value());
+  std::vector<int> mine = parts.take_own_vertices();
+  if (everything && comm.size() > 1) {
+    std::vector<double> rows(3 * mine.size());
+    for (size_t i = 0; i < mine.size(); ++i)
+      for (int k = 0; k < 3; ++k) rows[3 * i + k] = r.V(mine[i], k);
+    comm.share_rows(mine, rows);
+    for (size_t i = 0; i < mine.size(); ++i)
+      for (int k = 0; k < 3; ++k) r.V(mine[i], k) = rows[3 * i + k];
+  } else if (own) {
+    *own = std::move(mine);
+  }
+  report.bytes_written += parts.bytes_written();
+  report.bytes_read += parts.bytes_read();
+  return r;
+}
+
+}  // namespace mrfmesh::block

@@ -1,0 +1,99 @@
+// The low-pass's filter step, weights, probes and risk on a part of a mesh (low_pass_chain.h).
+#include "solve/low_pass_chain.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mrfmesh::solve::lowpass {
+namespace {
+
+// Shortest edge length the inverse-distance weights divide by (mesh scaled to l = 1): a
+// zero-length edge then ties its two vertices together instead of dividing by zero.
+constexpr double kShortestEdge = 1e-9;
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// A fixed Rademacher sign: +-1 from a SplitMix64 hash of i (no state, so the same for any
+// thread count and on every run).
+double rademacher(std::uint64_t i) {
+  std::uint64_t z = i + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return (z >> 63) ? 1.0 : -1.0;
+}
+
+}  // namespace
+
+Csr neighbour_lists(const Topology& t) {
+  return build_csr(t.num_vertices, [&t](auto&& emit) {
+    for (int v = 0; v < t.num_vertices; ++v)
+      for (int e : t.vertex_edges.row(v)) emit(v, t.edge_vertices[e][0] == v ? t.edge_vertices[e][1] : t.edge_vertices[e][0]);
+  });
+}
+
+std::vector<double> umbrella_weights(const Csr& neighbours, model::PositionsView X0, UmbrellaWeights kind) {
+  std::vector<double> w(neighbours.indices.size(), 1.0);
+  for (int v = 0; v < neighbours.rows(); ++v) {
+    const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
+    double sum = 0;
+    for (int j = begin; j < end; ++j) {
+      if (kind == UmbrellaWeights::InverseDistance)
+        w[j] = 1.0 / std::max((X0.row(v) - X0.row(neighbours.indices[j])).norm(), kShortestEdge);
+      sum += w[j];
+    }
+    for (int j = begin; j < end; ++j) w[j] /= sum;
+  }
+  return w;
+}
+
+void start_row(Pair& start, Eigen::Index v, const Vec3& x, double l, bool movable, std::uint64_t id) {
+  start.block<1, 3>(v, 0) = x.transpose() / l;
+  for (int k = 0; k < 3; ++k) start(v, 3 + k) = movable ? rademacher(3 * id + static_cast<std::uint64_t>(k)) : 0.0;
+}
+
+void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const std::vector<std::uint8_t>& movable, double c,
+                   int threads, const Pair& Y, Pair& out) {
+  out.resize(Y.rows(), 6);
+  const int n = neighbours.rows();
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (int v = 0; v < n; ++v) {
+    const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
+    if (!movable[v] || begin == end) {
+      out.row(v) = Y.row(v);
+      continue;
+    }
+    Vec6 mean = Vec6::Zero();
+    for (int j = begin; j < end; ++j) mean += w[j] * Y.row(neighbours.indices[j]).transpose();
+    out.row(v) = Y.row(v) + c * (mean.transpose() - Y.row(v));
+  }
+}
+
+IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
+                             int threads, Positions& face_scratch) {
+  IterationSums s;
+  s.move = model::normal_residual_sum(t, F, Y.leftCols<3>(), start.leftCols<3>(), threads, face_scratch, owned);
+  s.trace = util::exact_sum_of(
+      Y.rows(),
+      [&](long long v) { return owned.vertex(static_cast<int>(v)) ? start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3)) : 0.0; },
+      threads);
+  return s;
+}
+
+bool ChainRisk::add(const IterationSums& s) {
+  ++iterations_;
+  const double rss = s.move.value();
+  const double trace = s.trace.value() / 3;  // the mean of the three probes
+  const double risk = (rss + 2 * s2_ * trace) / static_cast<double>(free_) - s2_;
+  if (risk < best_risk_) {
+    since_best_ = 0;
+    best_iteration_ = iterations_;
+    best_risk_ = risk;
+    best_move_ = std::sqrt(rss / static_cast<double>(vertices_));
+    return true;
+  }
+  ++since_best_;
+  return false;
+}
+
+}  // namespace mrfmesh::solve::lowpass

@@ -1,0 +1,86 @@
+#pragma once
+// The pieces of the SURE low-pass (mrfmesh/low_pass.h) that act on a part of a mesh: the
+// whole mesh in core, or one block with its halo (block/blocked_low_pass.h). One place for
+// the filter's step, its weights and probes, and the risk with its stopping rule, so that a
+// mesh smoothed in blocks gives the in-core bits. Internal to src/.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "mesh/ownership.h"
+#include "model/discrepancy.h"
+#include "mrfmesh/low_pass.h"
+#include "mrfmesh/topology.h"
+#include "util/exact_sum.h"
+
+namespace mrfmesh::solve::lowpass {
+
+/// Positions (columns 0-2, mesh scaled to mean edge length 1) and the probe's image
+/// (columns 3-5) side by side: the filter is linear and the same for both, and one row holds
+/// everything a neighbour contributes (the step is memory-bound).
+using Pair = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
+
+/// The neighbours of every vertex in vertex_edges order (the same sums as through the edges).
+Csr neighbour_lists(const Topology& t);
+
+/// The neighbour weights of one weighting, aligned with neighbours.indices, normalised to sum
+/// 1 over each vertex's neighbours. X0: the positions the weights are measured on.
+std::vector<double> umbrella_weights(const Csr& neighbours, model::PositionsView X0, UmbrellaWeights kind);
+
+/// Row v of the start: V.row(v) / l and, when movable, the three Rademacher probes of the
+/// vertex with global index `id` (a fixed hash of it: the same on every run, thread count and
+/// block), else zeros.
+void start_row(Pair& start, Eigen::Index v, const Vec3& x, double l, bool movable, std::uint64_t id);
+
+/// One step Y <- Y + c (L Y) of the umbrella Laplacian on both halves of Y. Jacobi: every
+/// vertex reads the previous values only. Vertices not movable, or without neighbours, stay.
+void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const std::vector<std::uint8_t>& movable, double c,
+                   int threads, const Pair& Y, Pair& out);
+
+/// mu of the lambda|mu pair with pass band k_pb = 1/lambda + 1/mu (negative: the inflating step).
+inline double taubin_mu(double lambda, double band) { return 1.0 / (band - 1.0 / lambda); }
+
+/// What one iteration of a chain adds to its risk, summed exactly over the owned vertices
+/// (the parts' sums add up to the whole mesh's): the squared move along the iterate's own
+/// normals (model/discrepancy.h) and z^T s_k(W) z of the three probes.
+struct IterationSums {
+  util::ExactSum move, trace;
+  void add(const IterationSums& o) {
+    move.add(o.move);
+    trace.add(o.trace);
+  }
+};
+
+/// The sums of iterate Y (start: the part's start rows) over the vertices `owned` reports.
+/// `face_scratch`: #F by 3, resized.
+IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
+                             int threads, Positions& face_scratch);
+
+/// One chain's risk over its iterations and its stop (thesis-free: C. Stein 1981, SURE):
+///   R(k) / n = (|N^T (X_k - X_0)|^2 + 2 sigma^2 tr s_k(W)) / n_free - sigma^2,
+/// tr s_k(W) as the mean of the three probes. The chain stops after `patience` iterations
+/// without a lower risk, or at max_iterations. Fed the sums of iterations 1, 2, ... in turn.
+class ChainRisk {
+ public:
+  ChainRisk(double s2, long long vertices, long long free_vertices, const LowPassOptions& o)
+      : s2_(s2), vertices_(vertices), free_(free_vertices), patience_(o.patience), max_(o.max_iterations) {}
+
+  /// Whether the chain takes another iteration.
+  bool wants_more() const { return iterations_ < max_ && since_best_ < patience_; }
+  /// Takes iteration iterations() + 1; true when it is the best so far.
+  bool add(const IterationSums& s);
+  int iterations() const { return iterations_; }
+  int best_iteration() const { return best_iteration_; }  ///< 0 when none beat infinity
+  double best_risk() const { return best_risk_; }
+  double best_move() const { return best_move_; }  ///< RMS move along the normals of the best iterate
+
+ private:
+  double s2_;
+  long long vertices_, free_;
+  int patience_, max_;
+  int iterations_ = 0, since_best_ = 0, best_iteration_ = 0;
+  double best_risk_ = std::numeric_limits<double>::infinity(), best_move_ = 0;
+};
+
+}  // namespace mrfmesh::solve::lowpass
