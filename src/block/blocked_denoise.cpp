@@ -300,18 +300,24 @@ int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 
+// Heap bytes per vertex a block of the normal field holds at its peak, measured (heaptrack, 4
+// blocks on disk: 530 on the 250k cube and on the 250k bumpy torus); kBlockBytesPerVertex
+// plans with a margin over it for the allocator.
+constexpr double kMeasuredBlockBytesPerVertex = 530;
+
 // Whether blocks of `count` should be doubled: with a budget and no count asked for, the
 // largest block with its halo (over all processes) needs more than the budget, and doubling
 // can still make it smaller. block_count assumes compact blocks (c = 6 held for the cubes);
 // the Morton blocks of a thin bumpy torus held 20% more than it (1M vertices, --memory 300M:
-// 600 000 in the largest block against 500 000 planned, a 368 MB peak).
+// 600 000 in the largest block against 500 000 planned, a 368 MB peak). The 20M cube's
+// largest block under --memory 2G (2 388 272 vertices, a 1.994 GiB peak) fits as it is.
 bool double_blocks(const BlockedOptions& b, BlockedReport& report, int count, int vertices, long long& previous,
                    block::Communicator& comm) {
   std::vector<double> largest{static_cast<double>(report.largest_part)};
   comm.max(largest);
   report.largest_part = static_cast<long long>(largest[0]);
   const bool too_large = b.blocks == 0 && b.memory > 0 &&
-                         static_cast<double>(report.largest_part) * kBlockBytesPerVertex > static_cast<double>(b.memory);
+                         static_cast<double>(report.largest_part) * kMeasuredBlockBytesPerVertex > static_cast<double>(b.memory);
   const bool shrinks = previous == 0 || report.largest_part < previous;
   previous = report.largest_part;
   if (!too_large || !shrinks || 2LL * count > std::min(vertices, kMaxBlocks)) return false;

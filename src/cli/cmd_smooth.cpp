@@ -182,8 +182,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       "the noise, else a Taubin low-pass whose filter and iterations minimise SURE (docs/defaults.md). --method metropolis runs the thesis's vertex process (ch. 6) with the "
       "typical parameters of 7.1 as defaults; lengths are in mean edge lengths of the input, alpha is for the "
       "mesh scaled to mean edge length 1. Only the default scales beyond memory (--memory, --blocks; "
-      "mpirun -np N mrfmesh-mpi smooth across machines; docs/scale.md): its normal field runs in blocks, its "
-      "low-pass and the other methods in core");
+      "mpirun -np N mrfmesh-mpi smooth across machines; docs/scale.md): both its models (the normal field and the "
+      "low-pass) run in blocks; the other methods in core");
   cmd->add_option("input", o->input, "Input mesh")->required()->check(existing_file());
   cmd->add_option("-o,--output", o->output, "Output mesh")->required();
   cmd->add_option("--method", o->method,
