@@ -7,7 +7,6 @@
 
 #include "mrfmesh/geometry.h"
 #include "util/exact_sum.h"
-#include "util/ordered_sum.h"
 
 namespace mrfmesh::model {
 namespace {
@@ -33,20 +32,6 @@ void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, i
 }
 
 }  // namespace
-
-double normal_residual_rms(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
-                           Positions& face_scratch) {
-  if (t.num_vertices == 0) return 0;
-  face_area_normals(t, F, X, threads, face_scratch);
-  // Added in vertex order (util::ordered_sum): the low-pass calls this once per iteration
-  // of every chain and runs in core only, where an exact sum (3 ns a term) cost 15% of its
-  // time on bunny00; the blocks' rounds use normal_residual_sum.
-  std::vector<double> buffer;
-  const double sum = util::ordered_sum(
-      t.num_vertices, [&](long long v) { return residual_term(t, face_scratch, X, X0, static_cast<int>(v)); }, threads,
-      buffer);
-  return std::sqrt(sum / t.num_vertices);
-}
 
 util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
                                    Positions& face_scratch, const Ownership& owned) {
