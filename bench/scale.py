@@ -3,14 +3,16 @@
 and read from the scratch directory and from the input file, and whether the output is the
 in-core run's bytes.
 
-On a generated noisy cube (`mrfmesh generate cube --n N`, noise 0.2, seed 1; a binary PLY) it runs
+On a generated noisy cube (`mrfmesh generate cube --n N`, noise 0.2, seed 1; a binary PLY: the
+default keeps its normal field), or with --torus V a noisy bumpy torus of about V vertices
+(bench/organic.py: the default smooths it with the low-pass), it runs
   - `mrfmesh smooth` in core,
   - `mrfmesh smooth --memory M` (blocks on disk, cut out of the file; M below the in-core need),
   - `mpirun -np P mrfmesh-mpi smooth` for each P of --np (blocks in memory, one per rank),
 and prints one table row per run, with the time ratio to the in-core run (and, for -np > 1,
 to -np 1).
 
-  /usr/bin/python3 bench/scale.py [--build build] [--n 408] [--memory 300M] [--np 1 2]
+  /usr/bin/python3 bench/scale.py [--build build] [--n 408 | --torus 1000000] [--memory 300M] [--np 1 2]
 
 n = 408 is the 1M-vertex cube (about 4 minutes for the four runs), 1291 the 10M one, 1830 the
 20M one (`--n 1830 --memory 2G --np`: about an hour).
@@ -34,6 +36,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--build", default=os.path.join(os.path.dirname(HERE), "build"))
     ap.add_argument("--n", type=int, default=408)
+    ap.add_argument("--torus", type=int, default=0, help="a bumpy torus of about this many vertices instead of the cube")
     ap.add_argument("--memory", default="300M", help="budget of the out-of-core run ('none': no such run)")
     ap.add_argument("--np", type=int, nargs="*", default=[1, 2])
     ap.add_argument("--dir", default=None, help="work directory (default: a fresh temporary one)")
@@ -43,10 +46,17 @@ def main():
     os.makedirs(work, exist_ok=True)
     env = dict(os.environ, MRFMESH_MEMORY_LIMIT=str(10**12))
     clean, noisy = os.path.join(work, "cube.ply"), os.path.join(work, "cube_n.ply")
-    subprocess.run([exe, "generate", "cube", "--n", str(a.n), "-o", clean, "-q"], check=True, env=env)
-    subprocess.run([exe, "noise", clean, "-o", noisy, "--sigma", "0.2", "--seed", "1", "-q"], check=True, env=env)
-    os.remove(clean)
-    nv = 6 * a.n * a.n + 2
+    if a.torus:
+        subprocess.run(["/usr/bin/python3", os.path.join(HERE, "organic.py"), noisy, "--vertices", str(a.torus)], check=True,
+                       stdout=subprocess.DEVNULL)
+        nv = int(re.search(rb"element vertex (\d+)", open(noisy, "rb").read(4096)).group(1))
+        nf = 2 * nv
+    else:
+        subprocess.run([exe, "generate", "cube", "--n", str(a.n), "-o", clean, "-q"], check=True, env=env)
+        subprocess.run([exe, "noise", clean, "-o", noisy, "--sigma", "0.2", "--seed", "1", "-q"], check=True, env=env)
+        os.remove(clean)
+        nv = 6 * a.n * a.n + 2
+        nf = 2 * (nv - 2)
     runs = [("in core", [exe, "smooth", noisy, "-o"])]
     if a.memory != "none":
         runs.append((f"--memory {a.memory}", [exe, "smooth", noisy, "--memory", a.memory, "--scratch", work, "-o"]))
@@ -54,11 +64,11 @@ def main():
         for p in a.np:
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
-    print(f"cube n = {a.n}: {nv} vertices, {2 * (nv - 2)} faces")
+    print(f"bumpy torus: {nv} vertices, {nf} faces" if a.torus else f"cube n = {a.n}: {nv} vertices, {nf} faces")
     # A run from the file reads the positions once and the faces once for its checks, once per
     # pass that cuts blocks, and once to copy them to the output.
     header = open(noisy, "rb").read(4096).index(b"end_header\n") + len(b"end_header\n")
-    vertex_bytes, face_bytes = 24 * nv, 13 * 2 * (nv - 2)
+    vertex_bytes, face_bytes = 24 * nv, 13 * nf
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
           "scratch MB written | scratch MB read | input MB read (passes over its faces) | same bytes as in core |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -67,7 +77,10 @@ def main():
         out = os.path.join(work, "out_" + re.sub(r"\W+", "_", name) + ".ply")
         wall, rss, log = timed(cmd + [out], env)
         m = re.search(r"(\d+) blocks with (\d+)-ring halos(?: \(([\d.]+) vertices per vertex)?", log)
+        batches = re.search(r"low-pass in (\d+) batches", log)
         blocks = f"{m.group(1)} ({m.group(2)})" if m else "-"
+        if batches:
+            blocks += f", low-pass in {batches.group(1)} batches"
         held = m.group(3) if m and m.group(3) else "-"
         w = re.search(r"([\d.]+) MB written and ([\d.]+) MB read", log)
         f = re.search(r"cut from the file in (\d+) passes", log)

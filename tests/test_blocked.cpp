@@ -186,23 +186,6 @@ TEST(Blocked, LowPassOnBoundariesComponentsAndPinsIsBitIdentical) {
   std::filesystem::remove_all(dir);
 }
 
-// A budget the first estimate of the block count misses (it assumes compact blocks, and its
-// floor keeps blocks at least as large as their halo): the count is doubled until the largest
-// block with its halo fits, with the same bits.
-TEST(Blocked, BlocksAreDoubledUntilTheyFitTheBudget) {
-  const Mesh m = noisy(make_sphere(5).mesh, 0.2, 4);
-  const DenoiseOptions o = forced_low_pass();
-  const DenoiseResult want = in_core(m, o);
-  const std::uint64_t memory = 3000 * kBlockBytesPerVertex;  // 3400 at the 530 bytes the check counts
-  BlockedReport report;
-  expect_same(want, denoise_in_blocks(m, o, {.memory = memory}, &report));
-  EXPECT_GE(report.blocks, 4);
-  EXPECT_LE(report.largest_part, 3400);
-  // An explicit count is kept as it is.
-  expect_same(want, denoise_in_blocks(m, o, {.blocks = 2, .memory = memory}, &report));
-  EXPECT_EQ(report.blocks, 2);
-}
-
 // A batch of (halo - 1) / 2 pairs is exact only with the whole halo: blocks cut with fewer
 // rings than the batch assumes give other bits.
 TEST(Blocked, LowPassBatchNeedsItsHalo) {

@@ -300,32 +300,6 @@ int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
 }
 
-// Heap bytes per vertex a block of the normal field holds at its peak, measured (heaptrack, 4
-// blocks on disk: 530 on the 250k cube and on the 250k bumpy torus); kBlockBytesPerVertex
-// plans with a margin over it for the allocator.
-constexpr double kMeasuredBlockBytesPerVertex = 530;
-
-// Whether blocks of `count` should be doubled: with a budget and no count asked for, the
-// largest block with its halo (over all processes) needs more than the budget, and doubling
-// can still make it smaller. block_count assumes compact blocks (c = 6 held for the cubes);
-// the Morton blocks of a thin bumpy torus held 20% more than it (1M vertices, --memory 300M:
-// 600 000 in the largest block against 500 000 planned, a 368 MB peak). The 20M cube's
-// largest block under --memory 2G (2 388 272 vertices, a 1.994 GiB peak) fits as it is.
-bool double_blocks(const BlockedOptions& b, BlockedReport& report, int count, int vertices, long long& previous,
-                   block::Communicator& comm) {
-  std::vector<double> largest{static_cast<double>(report.largest_part)};
-  comm.max(largest);
-  report.largest_part = static_cast<long long>(largest[0]);
-  const bool too_large = b.blocks == 0 && b.memory > 0 &&
-                         static_cast<double>(report.largest_part) * kMeasuredBlockBytesPerVertex > static_cast<double>(b.memory);
-  const bool shrinks = previous == 0 || report.largest_part < previous;
-  previous = report.largest_part;
-  if (!too_large || !shrinks || 2LL * count > std::min(vertices, kMaxBlocks)) return false;
-  report.part_vertices = 0;
-  report.largest_part = 0;
-  return true;
-}
-
 // The mean edge length (solve::unit_length): every edge once (each_edge(visit) calls
 // visit(a, b) per edge), summed exactly.
 template <class EachEdge>
@@ -468,21 +442,14 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
 
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
   nf.pinned.clear();
-  std::vector<int> owner;
+  const std::vector<int> owner = block::morton_blocks(P.V, start.count);
   ExtractScratch ex;
   const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  report.blocks = start.count;
   report.halo = halo;
   {
-    std::optional<BlockParts> held;
-    for (long long count = start.count, previous = 0;; count *= 2) {
-      owner = block::morton_blocks(P.V, static_cast<int>(count));
-      report.blocks = static_cast<int>(count);
-      held.emplace(P.V, owner, report.blocks,
-                   [&](int b, const Positions&) { return block::extract_block(P, pvf, owner, b, halo, ex); }, pinned, nf,
-                   threads, start.l, bo.scratch, report, comm);
-      if (!double_blocks(bo, report, report.blocks, n, previous, comm)) break;
-    }
-    BlockParts& parts = *held;
+    BlockParts parts(P.V, owner, start.count, [&](int b, const Positions&) { return block::extract_block(P, pvf, owner, b, halo, ex); },
+                     pinned, nf, threads, start.l, bo.scratch, report, comm);
     r.normal_field = run_rounds(parts, nf, n, P.F.rows(), start.l);
     // Labels per edge of the caller's topology: its edges in key order.
     r.normal_field.labels.assign(edges.size(), 1.0);
@@ -506,7 +473,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
     r.normal_field.V = Positions();
     r.normal_field.labels = std::vector<double>();
-    const LowPassBlocks lb{n, report.blocks, &owner, std::max(halo, kLowPassHalo),
+    const LowPassBlocks lb{n, start.count, &owner, std::max(halo, kLowPassHalo),
                            [&](int b) { return block::extract_block(P, pvf, owner, b, std::max(halo, kLowPassHalo), ex); },
                            pinned, start.l, bo.scratch, {}};
     LowPassResult low = low_pass_in_blocks(lb, lp, comm, true, nullptr, report);
@@ -566,28 +533,17 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   std::sort(pinned.begin(), pinned.end());
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
   nf.pinned.clear();
-  std::vector<int> owner;
+  const std::vector<int> owner = block::morton_blocks(V, start.count);
   const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
+  report.blocks = start.count;
   report.halo = halo;
-  std::optional<FileBlocks> source;
+  std::optional<FileBlocks> source(std::in_place, in, V, owner, halo * start.l);
   std::vector<int> own;  // this process's vertices, when there are several
   {
-    std::optional<BlockParts> held;
-    int passes = 0;
-    for (long long count = start.count, previous = 0;; count *= 2) {
-      owner = block::morton_blocks(V, static_cast<int>(count));
-      report.blocks = static_cast<int>(count);
-      source.emplace(in, V, owner, halo * start.l);
-      held.emplace(std::move(V), owner, report.blocks,
-                   [&](int b, const Positions& at) { return source->extract(b, halo, at); }, pinned, nf, threads, start.l,
-                   bo.scratch, report, comm);
-      passes += source->face_passes();
-      if (!double_blocks(bo, report, report.blocks, n, previous, comm)) break;
-      V = std::move(held->positions());  // the positions back for the next cut
-      held.reset();
-    }
-    BlockParts& parts = *held;
-    report.face_passes = passes;
+    BlockParts parts(std::move(V), owner, start.count,
+                     [&](int b, const Positions& at) { return source->extract(b, halo, at); }, pinned, nf, threads, start.l,
+                     bo.scratch, report, comm);
+    report.face_passes = source->face_passes();
     // Over several processes each writes its own rows of the result (write_parts.h).
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);
     r.normal_field.V = std::move(parts.positions());
@@ -607,9 +563,9 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     r.normal_field.V = Positions();
     std::optional<Positions> X0(io::read_ply_positions(in));
     const int lhalo = std::max(halo, kLowPassHalo);
-    const LowPassBlocks lb{n, report.blocks, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,
+    const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,
                            start.l, bo.scratch, [&] {
-                             report.face_passes += source->face_passes();
+                             report.face_passes = source->face_passes();
                              source.reset();
                              X0.reset();
                            }};
