@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """A large noisy *curved* mesh for the scale benchmarks and tests (issue 16): a torus whose
-tube carries smooth bumps, no ridge anywhere, so the default rejects the piecewise-flat normal
-field and smooths it with the low-pass (the generated cube exercises the normal field).
+tube carries smooth bumps of a fixed size in edge lengths, no ridge anywhere, so the default
+rejects the piecewise-flat normal field and smooths it with the low-pass at every size (the
+generated cube exercises the normal field).
 
 The torus is a grid of rows x columns vertices (the tube's circumference along the columns),
 written row after row: a spatially coherent order, so a binary PLY of it runs from the file.
@@ -22,8 +23,12 @@ def torus(vertices):
     u = 2 * np.pi * np.arange(rows) / rows
     v = 2 * np.pi * np.arange(cols) / cols
     U, W = np.meshgrid(u, v, indexing="ij")
-    # Bumps of a few dozen edges across: curved everywhere, shape at every vertex.
-    r = 1 + 0.15 * np.sin(7 * U) * np.sin(3 * W) + 0.05 * np.sin(23 * U + 11 * W)
+    # Bumps of a few dozen edges across and a few edges high, fixed in edge lengths (l = 2 pi /
+    # columns), so the mesh looks alike at every size: curved everywhere, shape at every vertex.
+    # (Bumps fixed in size became flat per edge at 2M vertices, and the normal field took them.)
+    l = 2 * np.pi / cols
+    k = lambda count, edges: max(1, int(round(count / edges)))  # whole periods around the torus
+    r = 1 + l * (3 * np.sin(k(rows, 55) * U) * np.sin(k(cols, 43) * W) + np.sin(k(rows, 17) * U + k(cols, 12) * W))
     X = np.stack([(3 + r * np.cos(W)) * np.cos(U), (3 + r * np.cos(W)) * np.sin(U), r * np.sin(W)], -1).reshape(-1, 3)
     i, j = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
     a = i * cols + j
