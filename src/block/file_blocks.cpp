@@ -9,6 +9,13 @@ namespace {
 
 // 21 bits per axis: a grid of 2^21 cells a side is finer than any cell this is used with.
 constexpr int kAxisBits = 21;
+// Cells of a quarter of the halo's length, the region reaching four of them each way: the
+// same reach (H l) as one whole cell, but the region follows the block's shape within a
+// quarter cell instead of a whole one. A region the rings escape is cut again with cells
+// twice as large (the same number of cells each way, so its list of cells stays short). With cells of H l the region around a block of the 2M
+// bumpy torus (a tube 260 l across, cells of 82 l) took in much of the tube: 310 MB of the
+// run's 523 MB peak under --memory 250M.
+constexpr int kCellsPerHalo = 4;
 constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
 
 std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
@@ -23,30 +30,31 @@ FileBlocks::FileBlocks(const io::PlyLayout& layout, const Positions& V, const st
   lo_ = V.rows() > 0 ? Vec3(V.colwise().minCoeff()) : Vec3::Zero();
   const double extent = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff() : 0.0;
   // A cell no smaller than the grid allows (the superset only grows with the cell).
-  cell_ = std::max({cell_, extent / static_cast<double>(kAxisCells - 2), 1e-300});
+  cell_ = std::max({cell_ / kCellsPerHalo, extent / static_cast<double>(kAxisCells - 2), 1e-300});
 }
 
-std::uint64_t FileBlocks::cell_key(const Positions& V, int v) const {
+std::uint64_t FileBlocks::cell_key(const Positions& V, int v, double cell) const {
   std::int64_t c[3];
   for (int k = 0; k < 3; ++k)
-    c[k] = std::clamp(static_cast<std::int64_t>(std::floor((V(v, k) - lo_[k]) / cell_)), std::int64_t{0}, kAxisCells - 1);
+    c[k] = std::clamp(static_cast<std::int64_t>(std::floor((V(v, k) - lo_[k]) / cell)), std::int64_t{0}, kAxisCells - 1);
   return pack(c[0], c[1], c[2]);
 }
 
 Block FileBlocks::extract(int b, int halo, const Positions& V) {
-  for (int reach = 1;; reach *= 2) {  // doubled: a region a few times too small costs a few passes
+  for (double cell = cell_;; cell *= 2) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
-    Block block = cut(b, halo, V, reach, escaped);
+    Block block = cut(b, halo, V, cell, escaped);
     if (!escaped) return block;
   }
 }
 
-Block FileBlocks::cut(int b, int halo, const Positions& V, int reach, bool& escaped) {
+Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool& escaped) {
   const int n = static_cast<int>(V.rows());
-  // The cells of b's own vertices, widened by `reach` cells each way.
+  // The cells of b's own vertices, widened by kCellsPerHalo cells each way.
+  constexpr int reach = kCellsPerHalo;
   std::vector<std::uint64_t> own;
   for (int v = 0; v < n; ++v)
-    if (owner_[v] == b) own.push_back(cell_key(V, v));
+    if (owner_[v] == b) own.push_back(cell_key(V, v, cell));
   std::sort(own.begin(), own.end());
   own.erase(std::unique(own.begin(), own.end()), own.end());
   std::vector<std::uint64_t> near;
@@ -62,7 +70,7 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, int reach, bool& esca
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
   candidate_.assign(n, 0);
-  for (int v = 0; v < n; ++v) candidate_[v] = std::binary_search(near.begin(), near.end(), cell_key(V, v));
+  for (int v = 0; v < n; ++v) candidate_[v] = std::binary_search(near.begin(), near.end(), cell_key(V, v, cell));
 
   // Every face that touches a candidate, in file order, and the vertices they use.
   std::vector<int> face_ids, corners;

@@ -5,7 +5,7 @@
 // cells of b's own vertices ("candidates"), read with every face that touches one of them in a
 // pass over the file's faces. extract_block then grows the H rings in that region. A
 // candidate has all its faces in the region, so the rings are the whole mesh's rings as long
-// as they stay on candidates; when they reach past them the region is widened by a cell and cut
+// as they stay on candidates; when they reach past them the region is widened (coarser cells) and cut
 // again. The result is extract_block's on the whole mesh, element for element.
 
 #include <cstdint>
@@ -31,8 +31,8 @@ class FileBlocks {
   int face_passes() const { return passes_; }
 
  private:
-  std::uint64_t cell_key(const Positions& V, int v) const;
-  Block cut(int b, int halo, const Positions& V, int reach, bool& escaped);
+  std::uint64_t cell_key(const Positions& V, int v, double cell) const;
+  Block cut(int b, int halo, const Positions& V, double cell, bool& escaped);
 
   const io::PlyLayout& layout_;
   const std::vector<int>& owner_;
