@@ -130,8 +130,10 @@ if [ -n "$mpi" ]; then
     mpirun_ -np $np "$mpi" smooth torus.ply -o torus.mpi$np.ply --blocks 6 -q || fail "torus mpirun -np $np"
     same torus.core.ply torus.mpi$np.ply
   done
+  mpirun_ -np 3 "$mpi" smooth torus.ply -o torus.mpi1b.ply --blocks 1 -q || fail "torus: one block on three ranks"
+  same torus.core.ply torus.mpi1b.ply
 fi
-echo "ok: the low-pass in blocks: torus --blocks 8 ($(grep -o '[0-9.]* vertices per vertex' torus.b8.log)), --blocks 4 on disk${mpi:+, mpirun -np 2/3 in 6 blocks}: identical to in core"
+echo "ok: the low-pass in blocks: torus --blocks 8 ($(grep -o '[0-9.]* vertices per vertex' torus.b8.log)), --blocks 4 on disk${mpi:+, mpirun -np 2/3 in 6 blocks, one block on 3 ranks}: identical to in core"
 /usr/bin/python3 - <<'PY' || fail "odd PLY files"
 import struct
 def ply(path, verts, faces, extra=b""):
