@@ -473,8 +473,8 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
     r.normal_field.V = Positions();
     r.normal_field.labels = std::vector<double>();
-    const LowPassBlocks lb{n, start.count, &owner, std::max(halo, kLowPassHalo),
-                           [&](int b) { return block::extract_block(P, pvf, owner, b, std::max(halo, kLowPassHalo), ex); },
+    const int lhalo = std::max(halo, kLowPassHalo);
+    const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return block::extract_block(P, pvf, owner, b, lhalo, ex); },
                            pinned, start.l, bo.scratch, {}};
     LowPassResult low = low_pass_in_blocks(lb, lp, comm, true, nullptr, report);
     if (reordered) {
