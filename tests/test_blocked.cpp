@@ -186,6 +186,29 @@ TEST(Blocked, LowPassOnBoundariesComponentsAndPinsIsBitIdentical) {
   std::filesystem::remove_all(dir);
 }
 
+// The tie rule (solve/low_pass_chain.h, choose_chain) in blocks: on noisy elephant the
+// inverse-distance bank reaches the lowest risk, the uniform chain is kept within its
+// standard error, and the error (the lowest chain rerun with its square sums) adds up over
+// the blocks to the in-core bits.
+TEST(Blocked, LowPassTieRuleIsBitIdentical) {
+  const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/elephant.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
+  const Mesh m = noisy(read_mesh(path), 0.3, 1);
+  const DenoiseOptions o = forced_low_pass();
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Uniform);
+  LowPassOptions inverse;
+  inverse.sigma = want.low_pass.sigma;
+  inverse.weightings = {UmbrellaWeights::InverseDistance};
+  const LowPassResult alone = low_pass(m, build_topology(m.F, m.num_vertices()), inverse);
+  ASSERT_LT(alone.risk, want.low_pass.risk) << "the uniform chain was the lowest: the tie rule was not exercised";
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
+  // 12-ring halos on 2775 vertices: each block holds most of the mesh, but none all of it.
+  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
+}
+
 // A batch of (halo - 1) / 2 pairs is exact only with the whole halo: blocks cut with fewer
 // rings than the batch assumes give other bits.
 TEST(Blocked, LowPassBatchNeedsItsHalo) {

@@ -23,6 +23,7 @@
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/shapes.h"
+#include "solve/low_pass_chain.h"
 
 using namespace mrfmesh;
 
@@ -220,6 +221,39 @@ TEST(LowPass, InverseDistanceDriftsLessOnIrregularMeshes) {
               drift[1], normal_error[0], normal_error[1]);
   EXPECT_LT(drift[1], 0.5 * drift[0]);
   EXPECT_LT(normal_error[1], 0.75 * normal_error[0]);
+}
+
+// The bank keeps the lowest risk, except that the uniform umbrella wins a tie within one
+// standard error of the lowest (docs/defaults.md, step 4): its SURE is exact, the
+// inverse-distance filter's reads low. The error is asked for once, for the lowest chain,
+// and only when that is not uniform.
+TEST(LowPass, UniformWinsATieWithinTheRisksError) {
+  using solve::lowpass::ChainChoice;
+  using solve::lowpass::choose_chain;
+  const auto U = UmbrellaWeights::Uniform, D = UmbrellaWeights::InverseDistance;
+  const std::vector<ChainChoice> chains{{U, 0.1, 12, 1.00, 0}, {U, 0.05, 9, 0.98, 0}, {D, 0.1, 7, 0.95, 0}, {D, 0.05, 0, 0.5, 0}};
+  std::vector<int> asked;
+  const auto error = [&](double e) {
+    return [&asked, e](int i) {
+      asked.push_back(i);
+      return e;
+    };
+  };
+  EXPECT_EQ(choose_chain(chains, error(0.05)), 1);  // 0.98 <= 0.95 + 0.05; the chain without iterations never counts
+  EXPECT_EQ(asked, std::vector<int>{2});
+  asked.clear();
+  EXPECT_EQ(choose_chain(chains, error(0.02)), 2);  // 0.98 > 0.95 + 0.02
+  EXPECT_EQ(asked, std::vector<int>{2});
+  asked.clear();
+  const std::vector<ChainChoice> uniform_lowest{{U, 0.1, 3, 0.9, 0}, {D, 0.1, 5, 0.9, 0}, {D, 0.05, 5, 0.95, 0}};
+  EXPECT_EQ(choose_chain(uniform_lowest, error(1)), 0);  // the first on a tie, and no error needed
+  EXPECT_TRUE(asked.empty());
+  EXPECT_EQ(choose_chain({{U, 0.1, 0, 0, 0}}, error(1)), -1);
+  // The standard error of terms 1, 2, 3, 4 (risk = their mean 2.5 minus sigma^2 0.5): the
+  // population deviation sqrt(1.25) over sqrt(4).
+  util::ExactSum square;
+  for (double r : {1.0, 2.0, 3.0, 4.0}) square.add(r * r);
+  EXPECT_NEAR(solve::lowpass::risk_error(square, 2.0, 0.5, 4), std::sqrt(1.25 / 4), 1e-15);
 }
 
 // Results do not depend on the thread count.

@@ -36,7 +36,7 @@ struct Filter {
 class LowPassParts {
  public:
   LowPassParts(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, int threads)
-      : in_(in), o_(o), comm_(comm), threads_(threads), owner_(*in.owner) {
+      : in_(in), o_(o), comm_(comm), threads_(threads), s2_(o.sigma * o.sigma), owner_(*in.owner) {
     if (!in_.scratch.empty()) store_.emplace(in_.scratch);
     std::vector<int> pinned = in_.pinned;
     std::sort(pinned.begin(), pinned.end());
@@ -78,8 +78,9 @@ class LowPassParts {
   // `pairs` lambda|mu pairs of filter f on every block of this process, from the rows of the
   // last batch (from the start when `first`); the rows of the own vertices become the
   // last batch's. With `sums`, iteration i's risk sums over this process's own vertices are
-  // added to sums[i] (the caller combines them over the processes).
-  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums) {
+  // added to sums[i] (the caller combines them over the processes), the last one's with its
+  // square when `square`.
+  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums, bool square = false) {
     const double mu = lp::taubin_mu(o_.lambda, f.band);
     const int next = 1 - current_;
     for (int b : mine_) {
@@ -95,7 +96,7 @@ class LowPassParts {
           Y.swap(scratch);
         }
         if (sums)
-          (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), threads_, face_normals));
+          (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_, square && i + 1 == pairs, threads_, face_normals));
       }
       keep_rows(b, next, own_rows(p, Y));
     }
@@ -230,6 +231,7 @@ class LowPassParts {
   const LowPassOptions& o_;
   Communicator& comm_;
   int threads_;
+  double s2_;  // sigma^2
   const std::vector<int>& owner_;
   std::optional<BlockStore> store_;
   long long free_vertices_ = 0;
@@ -254,13 +256,8 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
   LowPassParts parts(in, o, comm, threads);
   const double s2 = o.sigma * o.sigma;
 
-  // The bank, chain by chain, as in core: the chain of lowest risk (the first on a tie).
-  struct Kept {
-    Filter filter;
-    int iterations;
-    double risk, move;
-  };
-  std::optional<Kept> kept;
+  // The bank, chain by chain, as in core, and the chain kept by the same rule.
+  std::vector<lp::ChainChoice> chains;
   for (UmbrellaWeights kind : o.weightings)
     for (double band : o.pass_bands) {
       const Filter f{kind, band};
@@ -281,26 +278,42 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
           risk.add(s);
         }
       }
-      if (risk.best_iteration() > 0 && (!kept || risk.best_risk() < kept->risk))
-        kept = Kept{f, risk.best_iteration(), risk.best_risk(), risk.best_move()};
+      chains.push_back({kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()});
     }
-
-  LowPassResult r;
-  r.sigma = o.sigma;
-  if (kept) {  // the kept chain again, to its best iterate
-    for (int done = 0; done < kept->iterations;) {
-      const int pairs = std::min(per_batch, kept->iterations - done);
-      parts.batch(kept->filter, pairs, done == 0, nullptr);
+  // Chain i again to its best iterate (the rows of the last batch); with `error`, the standard
+  // error of its risk.
+  int rerun = -1;
+  const auto run_again = [&](int i, bool error) {
+    rerun = i;
+    const lp::ChainChoice& c = chains[i];
+    const Filter f{c.weights, c.band};
+    std::vector<lp::IterationSums> sums;
+    for (int done = 0; done < c.iterations;) {
+      const int pairs = std::min(per_batch, c.iterations - done);
+      const bool last = done + pairs == c.iterations;
+      sums.assign(error && last ? pairs : 0, {});
+      parts.batch(f, pairs, done == 0, error && last ? &sums : nullptr, error && last);
       ++report.low_pass_batches;
       done += pairs;
     }
-    r.iterations = kept->iterations;
-    r.risk = kept->risk;
-    r.pass_band = kept->filter.band;
-    r.weights = kept->filter.kind;
-    r.normal_move = kept->move;
+    if (!error) return 0.0;
+    comm.sum(sums.back().square);
+    return lp::risk_error(sums.back().square, c.risk, s2, parts.free_vertices());
+  };
+  const int kept = lp::choose_chain(chains, [&](int i) { return run_again(i, true); });
+
+  LowPassResult r;
+  r.sigma = o.sigma;
+  if (kept >= 0) {  // the kept chain's rows, to its best iterate
+    if (kept != rerun) run_again(kept, false);
+    const lp::ChainChoice& c = chains[kept];
+    r.iterations = c.iterations;
+    r.risk = c.risk;
+    r.pass_band = c.band;
+    r.weights = c.weights;
+    r.normal_move = c.move;
   }
-  parts.result(r.V, kept.has_value());
+  parts.result(r.V, kept >= 0);
   std::vector<int> mine = parts.take_own_vertices();
   if (everything && comm.size() > 1) {
     std::vector<double> rows(3 * mine.size());

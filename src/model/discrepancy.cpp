@@ -9,8 +9,6 @@
 #include "util/exact_sum.h"
 
 namespace mrfmesh::model {
-namespace {
-
 // The area normal of each face once (each was computed three times, once per corner).
 void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face) {
   face.resize(t.num_faces, 3);
@@ -18,20 +16,6 @@ void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, i
   for (int f = 0; f < t.num_faces; ++f)
     face.row(f) = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))).transpose();
 }
-
-// ((x_v - x0_v) . n_v)^2 with n_v the unit area-weighted normal of v's faces (its whole move
-// squared when it has none).
-[[gnu::always_inline]] inline double residual_term(const Topology& t, const Positions& face, PositionsView X, PositionsView X0,
-                                                 int v) {
-  Vec3 n = Vec3::Zero();
-  for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
-  const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
-  const double len = n.norm();
-  const double along = len > 0 ? d.dot(n / len) : 0;
-  return len > 0 ? along * along : d.squaredNorm();
-}
-
-}  // namespace
 
 util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
                                    Positions& face_scratch, const Ownership& owned) {
@@ -41,7 +25,7 @@ util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, Positi
       t.num_vertices,
       [&](long long i) {
         const int v = static_cast<int>(i);
-        return owned.vertex(v) ? residual_term(t, face_scratch, X, X0, v) : 0.0;
+        return owned.vertex(v) ? normal_residual_term(t, face_scratch, X, X0, v) : 0.0;
       },
       threads);
 }

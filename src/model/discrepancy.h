@@ -24,4 +24,18 @@ using PositionsView = Eigen::Ref<const Positions, 0, Eigen::OuterStride<>>;
 util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,
                                    Positions& face_scratch, const Ownership& owned);
 
+/// The pieces of that sum, for a caller that needs more than the sum (the low-pass's standard
+/// error): the area normal of every face of X into `face` (#F by 3, resized), and then vertex
+/// v's term ((x_v - x0_v) . n_v)^2 (its whole move squared when it has no normal).
+void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face);
+[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const Positions& face, PositionsView X,
+                                                          PositionsView X0, int v) {
+  Vec3 n = Vec3::Zero();
+  for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
+  const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
+  const double len = n.norm();
+  const double along = len > 0 ? d.dot(n / len) : 0;
+  return len > 0 ? along * along : d.squaredNorm();
+}
+
 }  // namespace mrfmesh::model

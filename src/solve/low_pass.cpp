@@ -40,12 +40,10 @@ struct ChainInput {
 };
 
 // One filter of the bank (a weighting and a pass band) from the input until its risk stops
-// improving (lowpass::ChainRisk): its best iterate (iterations 0 when none beat infinity).
-LowPassResult run_chain(const ChainInput& in, const std::vector<double>& weights, double band) {
+// improving (lowpass::ChainRisk): the risk of its best iterate.
+lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& weights, UmbrellaWeights kind, double band) {
   const double mu = lowpass::taubin_mu(in.o.lambda, band);
   lowpass::ChainRisk risk(in.s2, in.start.rows(), in.free_vertices, in.o);
-  LowPassResult best;
-  best.pass_band = band;
   Pair Y = in.start, scratch;  // scratch: the step's output, swapped in
   Positions face_normals;      // scratch of the normal move
   while (risk.wants_more()) {
@@ -56,13 +54,27 @@ LowPassResult run_chain(const ChainInput& in, const std::vector<double>& weights
     // The move along the iterate's own normals (the input's noisy normals made SURE stop far
     // too early on bunny 0.3: 17.95 deg against 3.22) and the probes' trace. Pinned vertices
     // neither move nor carry probe, so the risk counts the free ones.
-    if (risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.threads, face_normals)))
-      best.V = Y.leftCols<3>();
+    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, false, in.threads, face_normals));
   }
-  best.iterations = risk.best_iteration();
-  best.risk = risk.best_risk();
-  best.normal_move = risk.best_move();
-  return best;
+  return {kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()};
+}
+
+// Chain c again to its best iterate: the positions into V (mesh scaled to l = 1), and the
+// standard error of its risk (lowpass::risk_error).
+double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, Positions& V) {
+  const std::vector<double> weights = lowpass::umbrella_weights(in.neighbours, in.start.leftCols<3>(), c.weights);
+  const double mu = lowpass::taubin_mu(in.o.lambda, c.band);
+  Pair Y = in.start, scratch;
+  for (int k = 0; k < c.iterations; ++k)
+    for (double step : {in.o.lambda, mu}) {
+      umbrella_step(in.neighbours, weights, in.movable, step, in.threads, Y, scratch);
+      Y.swap(scratch);
+    }
+  V = Y.leftCols<3>();
+  Positions face_normals;
+  const lowpass::IterationSums sums =
+      lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, face_normals);
+  return lowpass::risk_error(sums.square, c.risk, in.s2, in.free_vertices);
 }
 
 }  // namespace
@@ -119,26 +131,31 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   const Csr neighbours = lowpass::neighbour_lists(t);
   const model::PositionsView X0 = start.leftCols<3>();
   // The bank: one chain per weighting and pass band, each run to its own stop, one after the
-  // other: one chain's iterate stays in cache, and only the best result so far is kept (not
-  // every chain's), for the same choice as stepping them together.
+  // other (one chain's iterate stays in cache), then the kept one (lowpass::choose_chain)
+  // again to its best iterate: no chain's iterate is held meanwhile.
   const ChainInput in{neighbours, movable, start, t, mesh.F, s2, free_vertices, o, threads};
-  std::optional<LowPassResult> kept;  // the chain of lowest risk (the first on a tie)
-  for (size_t i = 0; i < o.weightings.size(); ++i) {
+  std::vector<lowpass::ChainChoice> chains;
+  for (UmbrellaWeights kind : o.weightings) {
     // One weighting's weights at a time (6 doubles per vertex each).
-    const std::vector<double> weights = lowpass::umbrella_weights(neighbours, X0, o.weightings[i]);
-    for (double band : o.pass_bands) {
-      LowPassResult best = run_chain(in, weights, band);
-      best.weights = o.weightings[i];
-      if (best.iterations > 0 && (!kept || best.risk < kept->risk)) kept = std::move(best);
-    }
+    const std::vector<double> weights = lowpass::umbrella_weights(neighbours, X0, kind);
+    for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
   }
-  if (!kept) {  // no chain took an iterate
+  int rerun = -1;  // the chain whose iterate r.V holds
+  const int kept = lowpass::choose_chain(chains, [&](int i) {
+    rerun = i;
+    return rerun_chain(in, chains[i], r.V);
+  });
+  if (kept < 0) {  // no chain took an iterate
     r.V = mesh.V;
     return r;
   }
-  const double sigma = r.sigma;
-  r = std::move(*kept);
-  r.sigma = sigma;
+  const lowpass::ChainChoice& c = chains[kept];
+  if (kept != rerun) rerun_chain(in, c, r.V);
+  r.iterations = c.iterations;
+  r.risk = c.risk;
+  r.pass_band = c.band;
+  r.weights = c.weights;
+  r.normal_move = c.move;
   r.V *= l;
   return r;
 }

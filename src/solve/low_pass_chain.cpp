@@ -70,14 +70,31 @@ void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const st
 }
 
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             int threads, Positions& face_scratch) {
-  IterationSums s;
-  s.move = model::normal_residual_sum(t, F, Y.leftCols<3>(), start.leftCols<3>(), threads, face_scratch, owned);
-  s.trace = util::exact_sum_of(
-      Y.rows(),
-      [&](long long v) { return owned.vertex(static_cast<int>(v)) ? start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3)) : 0.0; },
-      threads);
-  return s;
+                             double s2, bool square, int threads, Positions& face_scratch) {
+  const model::PositionsView X = Y.leftCols<3>(), X0 = start.leftCols<3>();
+  model::face_area_normals(t, F, X, threads, face_scratch);
+  // Each sum exact (util::ExactSum), so that a mesh split into blocks adds up to the same bits.
+  IterationSums total;
+  const int n = static_cast<int>(Y.rows());
+#pragma omp parallel num_threads(threads)
+  {
+    IterationSums local;
+#pragma omp for schedule(static) nowait
+    for (int v = 0; v < n; ++v) {
+      if (!owned.vertex(v)) continue;
+      const double move = model::normal_residual_term(t, face_scratch, X, X0, v);
+      const double probe = start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3));
+      local.move.add(move);
+      local.trace.add(probe);
+      if (square) {
+        const double r = move + 2 * s2 * probe / 3;
+        local.square.add(r * r);
+      }
+    }
+#pragma omp critical
+    total.add(local);
+  }
+  return total;
 }
 
 bool ChainRisk::add(const IterationSums& s) {
@@ -94,6 +111,24 @@ bool ChainRisk::add(const IterationSums& s) {
   }
   ++since_best_;
   return false;
+}
+
+double risk_error(const util::ExactSum& square, double risk, double s2, long long free_vertices) {
+  // The terms r_v have mean risk + sigma^2 (the risk is their mean minus sigma^2).
+  const double n = static_cast<double>(free_vertices), mean = risk + s2;
+  return std::sqrt(std::max(0.0, square.value() / n - mean * mean) / n);
+}
+
+int choose_chain(const std::vector<ChainChoice>& chains, const std::function<double(int)>& error) {
+  int best = -1, uniform = -1;
+  for (int i = 0; i < static_cast<int>(chains.size()); ++i) {
+    const ChainChoice& c = chains[i];
+    if (c.iterations == 0) continue;
+    if (best < 0 || c.risk < chains[best].risk) best = i;
+    if (c.weights == UmbrellaWeights::Uniform && (uniform < 0 || c.risk < chains[uniform].risk)) uniform = i;
+  }
+  if (best >= 0 && uniform >= 0 && uniform != best && chains[uniform].risk <= chains[best].risk + error(best)) return uniform;
+  return best;
 }
 
 }  // namespace mrfmesh::solve::lowpass

@@ -5,6 +5,7 @@
 // mesh smoothed in blocks gives the in-core bits. Internal to src/.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -43,19 +44,23 @@ inline double taubin_mu(double lambda, double band) { return 1.0 / (band - 1.0 /
 
 /// What one iteration of a chain adds to its risk, summed exactly over the owned vertices
 /// (the parts' sums add up to the whole mesh's): the squared move along the iterate's own
-/// normals (model/discrepancy.h) and z^T s_k(W) z of the three probes.
+/// normals (model/discrepancy.h), z^T s_k(W) z of the three probes, and, when asked for, the
+/// sum of squares of the vertices' risk terms r_v = move_v^2 + 2 sigma^2 (z^T s_k(W) z)_v / 3
+/// (the risk's standard error, ChainRisk::error).
 struct IterationSums {
-  util::ExactSum move, trace;
+  util::ExactSum move, trace, square;
   void add(const IterationSums& o) {
     move.add(o.move);
     trace.add(o.trace);
+    square.add(o.square);
   }
 };
 
-/// The sums of iterate Y (start: the part's start rows) over the vertices `owned` reports.
+/// The sums of iterate Y (start: the part's start rows) over the vertices `owned` reports;
+/// the square only with `square` (it costs a third exact sum per vertex), s2 = sigma^2.
 /// `face_scratch`: #F by 3, resized.
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             int threads, Positions& face_scratch);
+                             double s2, bool square, int threads, Positions& face_scratch);
 
 /// One chain's risk over its iterations and its stop (thesis-free: C. Stein 1981, SURE):
 ///   R(k) / n = (|N^T (X_k - X_0)|^2 + 2 sigma^2 tr s_k(W)) / n_free - sigma^2,
@@ -82,5 +87,29 @@ class ChainRisk {
   int iterations_ = 0, since_best_ = 0, best_iteration_ = 0;
   double best_risk_ = std::numeric_limits<double>::infinity(), best_move_ = 0;
 };
+
+/// The standard error of a chain's risk `risk` (ChainRisk::best_risk) from the square sum of
+/// the same iterate (iteration_sums): the standard deviation of the vertices' terms r_v over
+/// sqrt(n_free). Neighbours' terms are correlated, so it is a lower bound.
+double risk_error(const util::ExactSum& square, double risk, double s2, long long free_vertices);
+
+/// What the bank keeps of one chain: its filter and its best iterate's risk.
+struct ChainChoice {
+  UmbrellaWeights weights = UmbrellaWeights::Uniform;
+  double band = 0;
+  int iterations = 0;  ///< 0: the chain beat no risk (never kept)
+  double risk = 0, move = 0;
+};
+
+/// The chain the bank keeps, as an index into `chains` (in the bank's order), or -1 when none
+/// took an iterate: the lowest risk (the first on a tie), except that the uniform umbrella is
+/// preferred when its lowest risk is within one standard error of the lowest. Its filter is
+/// linear in the data, so SURE is unbiased for it; the inverse-distance weights follow the
+/// noise, and the fixed-weight probes leave their part of the divergence out (by finite
+/// differences it is larger, docs/defaults.md, step 4), so that filter's risk reads low. A tie
+/// within the estimate's own error goes to the filter whose risk is exact.
+/// `error(i)`: the standard error of chain i's risk (risk_error; the caller reruns the chain),
+/// asked for at most once, for the lowest chain, and only when that is not uniform.
+int choose_chain(const std::vector<ChainChoice>& chains, const std::function<double(int)>& error);
 
 }  // namespace mrfmesh::solve::lowpass
