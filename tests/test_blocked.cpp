@@ -163,8 +163,8 @@ TEST(Blocked, LowPassCutsThroughTheMeshAndIsBitIdentical) {
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 8}, &report));
   EXPECT_EQ(report.halo, 12);
   EXPECT_LT(report.largest_part, m.num_vertices() / 2) << "the blocks should not each hold most of the mesh";
-  // Six chains of at least patience + 1 iterations, then the kept one again.
-  EXPECT_GE(report.low_pass_batches, 6 * 2 + 1);
+  // Six chains of at least patience + 1 iterations, the pilot and the kept one again.
+  EXPECT_GE(report.low_pass_batches, 6 * 2 + 2);
   const std::string dir = scratch_dir();
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 8, .scratch = dir}, &report));
   EXPECT_GT(report.bytes_read, 0u);
@@ -207,6 +207,26 @@ TEST(Blocked, LowPassTieRuleIsBitIdentical) {
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
   // 12-ring halos on 2775 vertices: each block holds most of the mesh, but none all of it.
   EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
+}
+
+// The cotangent chains in blocks: on noisy turbine (long thin triangles and fans) the
+// bank keeps a cotangent chain, whose weights are measured on the pilot's rows (the best
+// iterate of the other chains, kept per block with its halo rows): the in-core bits.
+TEST(Blocked, LowPassCotangentOnThePilotIsBitIdentical) {
+  const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/turbine.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
+  const Mesh m = noisy(read_mesh(path), 0.2, 1);
+  const DenoiseOptions o = forced_low_pass();
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Cotangent);
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
+  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
+  EXPECT_GT(report.bytes_read, 0u);
+  std::filesystem::remove_all(dir);
 }
 
 // A batch of (halo - 1) / 2 pairs is exact only with the whole halo: blocks cut with fewer

@@ -223,6 +223,44 @@ TEST(LowPass, InverseDistanceDriftsLessOnIrregularMeshes) {
   EXPECT_LT(normal_error[1], 0.75 * normal_error[0]);
 }
 
+// The cotangent weights (low_pass.h): on a flat grid of equilateral triangles every angle is
+// 60 deg, so an inner vertex's six weights are equal (the uniform umbrella); an edge facing
+// two obtuse angles (cot a + cot b < 0) gets no weight beyond the floor, not a negative one.
+TEST(LowPass, CotangentWeightsOfEquilateralAndObtuseTriangles) {
+  // Rows of an equilateral grid, 5 x 5 vertices, the middle vertex (12) inner.
+  Mesh grid;
+  grid.V.resize(25, 3);
+  for (int r = 0; r < 5; ++r)
+    for (int c = 0; c < 5; ++c) grid.V.row(5 * r + c) << c + 0.5 * r, r * std::sqrt(3.0) / 2, 0;
+  std::vector<std::array<int, 3>> faces;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const int a = 5 * r + c;
+      faces.push_back({a, a + 1, a + 5});
+      faces.push_back({a + 1, a + 6, a + 5});
+    }
+  grid.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) grid.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  const Topology t = build_topology(grid.F, grid.num_vertices());
+  const Csr nb = solve::lowpass::neighbour_lists(t);
+  const std::vector<double> w = solve::lowpass::umbrella_weights(t, nb, grid.V, UmbrellaWeights::Cotangent);
+  ASSERT_EQ(nb.row_size(12), 6);
+  for (int j = nb.offsets[12]; j < nb.offsets[13]; ++j) EXPECT_NEAR(w[j], 1.0 / 6, 1e-12);
+  // A rhombus folded flat the other way: the diagonal 0-1 faces two 150 deg angles.
+  Mesh kite;
+  kite.V.resize(4, 3);
+  kite.V << 0, 0, 0, 1, 0, 0, 0.5, 0.1, 0, 0.5, -0.1, 0;
+  kite.F.resize(2, 3);
+  kite.F << 0, 1, 2, 1, 0, 3;
+  const Topology tk = build_topology(kite.F, 4);
+  const Csr nk = solve::lowpass::neighbour_lists(tk);
+  const std::vector<double> wk = solve::lowpass::umbrella_weights(tk, nk, kite.V, UmbrellaWeights::Cotangent);
+  for (int j = nk.offsets[0]; j < nk.offsets[1]; ++j) {
+    EXPECT_GE(wk[j], 0);
+    if (nk.indices[j] == 1) EXPECT_LT(wk[j], 1e-6);
+  }
+}
+
 // The bank keeps the lowest risk, except that the uniform umbrella wins a tie within one
 // standard error of the lowest (docs/defaults.md, step 4): its SURE is exact, the
 // inverse-distance filter's reads low. The error is asked for once, for the lowest chain,

@@ -9,11 +9,15 @@
 // surface; tr S_k (the normals drop out of the trace: S_k acts on each coordinate alike) is
 // estimated with three Rademacher probes (Hutchinson).
 //
-// The bank of filters: two Laplacians times three pass bands. The uniform umbrella
+// The bank of filters: three Laplacians times three pass bands. The uniform umbrella
 // (Taubin's) suits regular meshes; the scale-dependent umbrella (neighbours weighted by
 // 1/|x_u - x_v|: Fujiwara 1995, Desbrun et al. SIGGRAPH 1999) does not drift along long
 // thin triangles and fans, where the uniform one pulls vertices towards far neighbours and
-// bends creases. SURE compares all of them on the same scale and keeps the lowest.
+// bends creases. The cotangent weights (Pinkall and Polthier 1993; Desbrun et al. 1999:
+// the discrete mean-curvature normal) move a vertex along the surface's normal whatever the
+// triangles' shapes; their angles are measured on a pilot, the iterate the other filters'
+// risk prefers (a noisy mesh's angles are noise). SURE compares all of them on the same scale
+// and keeps the lowest, the uniform umbrella on a tie within the risk's standard error.
 //
 // The default (denoise.h) uses it for surfaces that the piecewise-flat normal field cannot
 // explain within the noise (organic, coarse curved meshes, irregular CAD exports).
@@ -30,6 +34,9 @@ namespace mrfmesh {
 enum class UmbrellaWeights {
   Uniform,          ///< w = 1 (Taubin 1995)
   InverseDistance,  ///< w = 1 / |x_u - x_v| of the input (scale-dependent umbrella)
+  /// w = (cot a + cot b) / 2 of the two angles facing the edge, clamped at 0, on the pilot:
+  /// the best iterate of the other weightings' chains (run after them; needs one of them)
+  Cotangent,
 };
 
 struct LowPassOptions {
@@ -38,8 +45,8 @@ struct LowPassOptions {
   double lambda = 0.5;  ///< smoothing step in (0, 1); mu follows from the pass band
   /// Pass bands k_pb = 1/lambda + 1/mu; 0.1 is Taubin's usual value, smaller ones smooth more
   /// per iteration. Every pass band is run with every weighting (a bank stepped together).
-  std::vector<double> pass_bands{0.1, 0.05, 0.02};
-  std::vector<UmbrellaWeights> weightings{UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance};
+  std::vector<double> pass_bands{0.1, 0.02};
+  std::vector<UmbrellaWeights> weightings{UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance, UmbrellaWeights::Cotangent};
   int max_iterations = 300;  ///< lambda|mu pairs at most
   int patience = 5;          ///< a filter stops after this many iterations without a lower risk
   std::vector<int> pinned;  ///< vertices that never move
@@ -61,7 +68,7 @@ struct LowPassResult {
 /// without edge length. With no measurable noise the input comes back unchanged.
 LowPassResult low_pass(const Mesh& mesh, const Topology& topology, const LowPassOptions& options = {});
 
-/// "uniform" or "inverse-distance".
+/// "uniform", "inverse-distance" or "cotangent".
 const char* weights_name(UmbrellaWeights weights);
 
 }  // namespace mrfmesh

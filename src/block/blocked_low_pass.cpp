@@ -2,6 +2,7 @@
 #include "block/blocked_low_pass.h"
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -17,7 +18,8 @@ namespace {
 namespace lp = solve::lowpass;
 using lp::Pair;
 
-constexpr int kRow = 6;  // doubles per row: position and probe
+constexpr int kRow = 6;    // doubles per row: position and probe
+constexpr int kPilot = 2;  // the rows' slot of the cotangent weights' pilot
 
 // One block of this process with what the filter reads of it.
 struct Part {
@@ -48,8 +50,7 @@ class LowPassParts {
     for (int v = 0; v < in_.vertices; ++v) slot_[v] = filled[owner_[v]]++;
     halo_from_.resize(comm_.size());
     parts_.resize(in_.count);
-    rows_[0].resize(in_.count);
-    rows_[1].resize(in_.count);
+    for (auto& generation : rows_) generation.resize(in_.count);
     for (int b = 0; b < in_.count; ++b) {
       if (rank_of_block(b, in_.count, comm_.size()) != comm_.rank()) continue;
       mine_.push_back(b);
@@ -86,9 +87,11 @@ class LowPassParts {
     for (int b : mine_) {
       std::unique_ptr<Part> loaded;
       Part& p = acquire(b, loaded);
-      const std::vector<double> w = lp::umbrella_weights(p.neighbours, p.start.leftCols<3>(), f.kind);
       Pair Y = p.start, scratch;
-      if (!first) refresh(p, Y);
+      if (f.kind == UmbrellaWeights::Cotangent) refresh(p, Y, kPilot);  // its angles are the pilot's
+      const std::vector<double> w = lp::umbrella_weights(p.block.t, p.neighbours, Y.leftCols<3>(), f.kind);
+      if (f.kind == UmbrellaWeights::Cotangent) Y = p.start;
+      if (!first) refresh(p, Y, current_);
       Positions face_normals;
       for (int i = 0; i < pairs; ++i) {
         for (double c : {o_.lambda, mu}) {
@@ -102,6 +105,13 @@ class LowPassParts {
     }
     current_ = next;
     exchange_halo();
+  }
+
+  // The rows of the last batch become the pilot's (lp::pilot_chain), with the halo rows
+  // received after it.
+  void keep_pilot() {
+    for (int b : mine_) keep_rows(b, kPilot, load_rows(b, current_));
+    foreign_pilot_ = foreign_;
   }
 
   // The result: the input's rows, or with `take` the last batch's positions times l; pinned
@@ -162,18 +172,17 @@ class LowPassParts {
     return rows;
   }
 
-  // The rows of generation `gen` (0 or 1) of block b's own vertices.
+  // The rows of generation `gen` (0 or 1, or kPilot) of block b's own vertices.
+  static const char* slot_name(int gen) { return gen == 0 ? "rows0" : gen == 1 ? "rows1" : "pilot"; }
   void keep_rows(int b, int gen, std::vector<double> rows) {
-    if (store_) store_->save_doubles(b, gen ? "rows1" : "rows0", rows);
+    if (store_) store_->save_doubles(b, slot_name(gen), rows);
     else rows_[gen][b] = std::move(rows);
   }
-  std::vector<double> load_rows(int b, int gen) {
-    return store_ ? store_->load_doubles(b, gen ? "rows1" : "rows0") : rows_[gen][b];
-  }
+  std::vector<double> load_rows(int b, int gen) { return store_ ? store_->load_doubles(b, slot_name(gen)) : rows_[gen][b]; }
 
-  // The rows of ids (vertices of this process) of the current generation into out (kRow
-  // per id, in the order of ids): each owning block's rows are loaded once.
-  void rows_of(const std::vector<int>& ids, std::vector<double>& out) {
+  // The rows of ids (vertices of this process) of generation `gen` into out (kRow per id, in
+  // the order of ids): each owning block's rows are loaded once.
+  void rows_of(const std::vector<int>& ids, std::vector<double>& out, int gen) {
     out.resize(kRow * ids.size());
     std::vector<int> order(ids.size());
     for (size_t i = 0; i < ids.size(); ++i) order[i] = static_cast<int>(i);
@@ -186,19 +195,20 @@ class LowPassParts {
       if (c != loaded_block) {
         loaded_block = c;
         if (store_) {
-          rows = store_->load_doubles(c, current_ ? "rows1" : "rows0");
+          rows = store_->load_doubles(c, slot_name(gen));
           from = &rows;
         } else {
-          from = &rows_[current_][c];
+          from = &rows_[gen][c];
         }
       }
       std::copy_n(from->data() + kRow * slot_[ids[i]], kRow, out.data() + kRow * i);
     }
   }
 
-  // Part p's rows of the last batch into Y: its own blocks' from them, the others' from the
-  // rows exchanged after the batch.
-  void refresh(const Part& p, Pair& Y) {
+  // Part p's rows of generation `gen` into Y: its own blocks' from them, the others' from the
+  // rows exchanged after that batch.
+  void refresh(const Part& p, Pair& Y, int gen) {
+    const std::vector<std::vector<double>>& foreign = gen == kPilot ? foreign_pilot_ : foreign_;
     std::vector<int> local_ids;  // vertices of this process
     std::vector<int> at;         // their rows in Y
     for (size_t i = 0; i < p.block.vertex_ids.size(); ++i) {
@@ -211,10 +221,10 @@ class LowPassParts {
       }
       const std::vector<int>& ids = halo_from_[r];
       const size_t k = static_cast<size_t>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
-      for (int c = 0; c < kRow; ++c) Y(static_cast<Eigen::Index>(i), c) = foreign_[r][kRow * k + c];
+      for (int c = 0; c < kRow; ++c) Y(static_cast<Eigen::Index>(i), c) = foreign[r][kRow * k + c];
     }
     std::vector<double> rows;
-    rows_of(local_ids, rows);
+    rows_of(local_ids, rows, gen);
     for (size_t j = 0; j < at.size(); ++j)
       for (int c = 0; c < kRow; ++c) Y(at[j], c) = rows[kRow * j + c];
   }
@@ -223,7 +233,7 @@ class LowPassParts {
   void exchange_halo() {
     if (comm_.size() == 1) return;
     std::vector<std::vector<double>> out(comm_.size());
-    for (int r = 0; r < comm_.size(); ++r) rows_of(halo_to_[r], out[r]);
+    for (int r = 0; r < comm_.size(); ++r) rows_of(halo_to_[r], out[r], current_);
     comm_.exchange(out, foreign_);
   }
 
@@ -238,12 +248,12 @@ class LowPassParts {
   std::vector<int> slot_;  // each vertex's place among its block's own vertices
   std::vector<int> mine_, my_vertices_;
   std::vector<std::unique_ptr<Part>> parts_;  // in memory (no store)
-  std::vector<std::vector<double>> rows_[2];  // in memory: each block's own rows, two generations
+  std::vector<std::vector<double>> rows_[3];  // in memory: each block's own rows, two generations and the pilot's
   int current_ = 0;                           // the generation of the last batch
   // halo_from_[r]: this process's halo vertices that rank r owns (sorted), foreign_[r] their
   // rows of the last batch; halo_to_[r]: this process's vertices that rank r's blocks hold.
   std::vector<std::vector<int>> halo_from_, halo_to_;
-  std::vector<std::vector<double>> foreign_;
+  std::vector<std::vector<double>> foreign_, foreign_pilot_;
 };
 
 }  // namespace
@@ -256,56 +266,70 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
   LowPassParts parts(in, o, comm, threads);
   const double s2 = o.sigma * o.sigma;
 
-  // The bank, chain by chain, as in core, and the chain kept by the same rule.
+  // The bank, chain by chain, as in core (the cotangent chains last, on the pilot), and the
+  // chain kept by the same rule.
   std::vector<lp::ChainChoice> chains;
-  for (UmbrellaWeights kind : o.weightings)
-    for (double band : o.pass_bands) {
-      const Filter f{kind, band};
-      lp::ChainRisk risk(s2, in.vertices, parts.free_vertices(), o);
-      bool first = true;
-      while (risk.wants_more()) {
-        const int pairs = std::min(per_batch, o.max_iterations - risk.iterations());
-        std::vector<lp::IterationSums> sums(pairs);
-        parts.batch(f, pairs, first, &sums);
-        ++report.low_pass_batches;
-        first = false;
-        for (lp::IterationSums& s : sums) {
-          comm.sum(s.move);
-          comm.sum(s.trace);
-        }
-        for (const lp::IterationSums& s : sums) {
-          if (!risk.wants_more()) break;
-          risk.add(s);
-        }
+  const auto run_bank = [&](UmbrellaWeights kind, double band) {
+    const Filter f{kind, band};
+    lp::ChainRisk risk(s2, in.vertices, parts.free_vertices(), o);
+    bool first = true;
+    while (risk.wants_more()) {
+      const int pairs = std::min(per_batch, o.max_iterations - risk.iterations());
+      std::vector<lp::IterationSums> sums(pairs);
+      parts.batch(f, pairs, first, &sums);
+      ++report.low_pass_batches;
+      first = false;
+      for (lp::IterationSums& s : sums) {
+        comm.sum(s.move);
+        comm.sum(s.trace);
       }
-      chains.push_back({kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()});
+      for (const lp::IterationSums& s : sums) {
+        if (!risk.wants_more()) break;
+        risk.add(s);
+      }
     }
-  // Chain i again to its best iterate (the rows of the last batch); with `error`, the standard
-  // error of its risk.
-  int rerun = -1;
-  const auto run_again = [&](int i, bool error) {
-    rerun = i;
+    chains.push_back({kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()});
+  };
+  // Chain i again to its best iterate (the rows of the last batch), and the standard error of
+  // its risk (kept: a later chain's batches overwrite the rows, not the error).
+  int held = -1;  // the chain the rows of the last batch are the best iterate of
+  std::map<int, double> errors;
+  const auto hold = [&](int i) {
+    if (held == i) return errors.at(i);
+    held = i;
     const lp::ChainChoice& c = chains[i];
     const Filter f{c.weights, c.band};
     std::vector<lp::IterationSums> sums;
     for (int done = 0; done < c.iterations;) {
       const int pairs = std::min(per_batch, c.iterations - done);
       const bool last = done + pairs == c.iterations;
-      sums.assign(error && last ? pairs : 0, {});
-      parts.batch(f, pairs, done == 0, error && last ? &sums : nullptr, error && last);
+      sums.assign(last ? pairs : 0, {});
+      parts.batch(f, pairs, done == 0, last ? &sums : nullptr, last);
       ++report.low_pass_batches;
       done += pairs;
     }
-    if (!error) return 0.0;
     comm.sum(sums.back().square);
-    return lp::risk_error(sums.back().square, c.risk, s2, parts.free_vertices());
+    return errors[i] = lp::risk_error(sums.back().square, c.risk, s2, parts.free_vertices());
   };
-  const int kept = lp::choose_chain(chains, [&](int i) { return run_again(i, true); });
+  for (int pass = 0; pass < 2; ++pass) {  // the others, then the cotangent chains on the pilot
+    if (pass == 1) {
+      const int p = lp::pilot_chain(chains);
+      if (p < 0) break;
+      hold(p);
+      parts.keep_pilot();
+    }
+    for (UmbrellaWeights kind : o.weightings) {
+      if ((kind == UmbrellaWeights::Cotangent) != (pass == 1)) continue;
+      for (double band : o.pass_bands) run_bank(kind, band);
+      held = -1;
+    }
+  }
+  const int kept = lp::choose_chain(chains, [&](int i) { return errors.count(i) ? errors.at(i) : hold(i); });
+  if (kept >= 0) hold(kept);
 
   LowPassResult r;
   r.sigma = o.sigma;
-  if (kept >= 0) {  // the kept chain's rows, to its best iterate
-    if (kept != rerun) run_again(kept, false);
+  if (kept >= 0) {  // the rows of the last batch are the kept chain's best iterate
     const lp::ChainChoice& c = chains[kept];
     r.iterations = c.iterations;
     r.risk = c.risk;

@@ -59,10 +59,10 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
   return {kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()};
 }
 
-// Chain c again to its best iterate: the positions into V (mesh scaled to l = 1), and the
-// standard error of its risk (lowpass::risk_error).
-double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, Positions& V) {
-  const std::vector<double> weights = lowpass::umbrella_weights(in.neighbours, in.start.leftCols<3>(), c.weights);
+// Chain c again to its best iterate (its weights measured on X): the positions into V (mesh
+// scaled to l = 1), and the standard error of its risk (lowpass::risk_error).
+double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::PositionsView X, Positions& V) {
+  const std::vector<double> weights = lowpass::umbrella_weights(in.t, in.neighbours, X, c.weights);
   const double mu = lowpass::taubin_mu(in.o.lambda, c.band);
   Pair Y = in.start, scratch;
   for (int k = 0; k < c.iterations; ++k)
@@ -80,13 +80,20 @@ double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, Position
 }  // namespace
 
 const char* weights_name(UmbrellaWeights weights) {
-  return weights == UmbrellaWeights::Uniform ? "uniform" : "inverse-distance";
+  switch (weights) {
+    case UmbrellaWeights::Uniform: return "uniform";
+    case UmbrellaWeights::InverseDistance: return "inverse-distance";
+    case UmbrellaWeights::Cotangent: return "cotangent";
+  }
+  return "?";
 }
 
 void solve::validate_low_pass(const LowPassOptions& o, int num_vertices) {
   require(std::isfinite(o.sigma) && o.sigma >= 0, "the low-pass noise sigma must be >= 0 (0 = estimated)");
   require(std::isfinite(o.lambda) && o.lambda > 0 && o.lambda < 1, "the low-pass lambda must be in (0, 1)");
   require(!o.pass_bands.empty() && !o.weightings.empty(), "give at least one pass band and one weighting");
+  require(std::any_of(o.weightings.begin(), o.weightings.end(), [](UmbrellaWeights w) { return w != UmbrellaWeights::Cotangent; }),
+          "the cotangent weighting needs another weighting: its angles are measured on their best iterate");
   for (double band : o.pass_bands)
     require(std::isfinite(band) && band > 0 && band < 1 / o.lambda, "the pass band must be in (0, 1/lambda)");
   require(o.max_iterations >= 0 && o.patience >= 1, "iteration counts must be >= 0 (patience >= 1)");
@@ -131,26 +138,44 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   const Csr neighbours = lowpass::neighbour_lists(t);
   const model::PositionsView X0 = start.leftCols<3>();
   // The bank: one chain per weighting and pass band, each run to its own stop, one after the
-  // other (one chain's iterate stays in cache), then the kept one (lowpass::choose_chain)
-  // again to its best iterate: no chain's iterate is held meanwhile.
+  // other (one chain's iterate stays in cache); the cotangent chains last, on the pilot (the
+  // best iterate of the others, lowpass::pilot_chain); then the kept one
+  // (lowpass::choose_chain) again to its best iterate. The only iterate held is the last one
+  // rerun (the pilot, or the lowest chain whose error was asked for).
   const ChainInput in{neighbours, movable, start, t, mesh.F, s2, free_vertices, o, threads};
   std::vector<lowpass::ChainChoice> chains;
-  for (UmbrellaWeights kind : o.weightings) {
-    // One weighting's weights at a time (6 doubles per vertex each).
-    const std::vector<double> weights = lowpass::umbrella_weights(neighbours, X0, kind);
-    for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
+  Positions pilot;  // the cotangent weights' positions
+  int held = -1;    // the chain whose best iterate r.V holds
+  double held_error = 0;
+  const auto hold = [&](int i) {
+    if (held != i) {
+      held = i;
+      const bool cot = chains[i].weights == UmbrellaWeights::Cotangent;
+      held_error = rerun_chain(in, chains[i], cot ? model::PositionsView(pilot) : X0, r.V);
+    }
+    return held_error;
+  };
+  for (int pass = 0; pass < 2; ++pass) {  // the others, then the cotangent chains on the pilot
+    if (pass == 1) {
+      const int p = lowpass::pilot_chain(chains);
+      if (p < 0) break;
+      hold(p);
+      pilot = r.V;
+    }
+    for (UmbrellaWeights kind : o.weightings) {
+      if ((kind == UmbrellaWeights::Cotangent) != (pass == 1)) continue;
+      // One weighting's weights at a time (6 doubles per vertex each).
+      const std::vector<double> weights = lowpass::umbrella_weights(t, neighbours, pass == 1 ? model::PositionsView(pilot) : X0, kind);
+      for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
+    }
   }
-  int rerun = -1;  // the chain whose iterate r.V holds
-  const int kept = lowpass::choose_chain(chains, [&](int i) {
-    rerun = i;
-    return rerun_chain(in, chains[i], r.V);
-  });
+  const int kept = lowpass::choose_chain(chains, hold);
   if (kept < 0) {  // no chain took an iterate
     r.V = mesh.V;
     return r;
   }
+  hold(kept);
   const lowpass::ChainChoice& c = chains[kept];
-  if (kept != rerun) rerun_chain(in, c, r.V);
   r.iterations = c.iterations;
   r.risk = c.risk;
   r.pass_band = c.band;

@@ -10,6 +10,8 @@ namespace {
 // Shortest edge length the inverse-distance weights divide by (mesh scaled to l = 1): a
 // zero-length edge then ties its two vertices together instead of dividing by zero.
 constexpr double kShortestEdge = 1e-9;
+// Added to every clamped cotangent weight (a typical weight is about 0.5).
+constexpr double kCotangentFloor = 1e-8;
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
@@ -32,14 +34,28 @@ Csr neighbour_lists(const Topology& t) {
   });
 }
 
-std::vector<double> umbrella_weights(const Csr& neighbours, model::PositionsView X0, UmbrellaWeights kind) {
+std::vector<double> umbrella_weights(const Topology& t, const Csr& neighbours, model::PositionsView X, UmbrellaWeights kind) {
   std::vector<double> w(neighbours.indices.size(), 1.0);
   for (int v = 0; v < neighbours.rows(); ++v) {
     const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
     double sum = 0;
     for (int j = begin; j < end; ++j) {
-      if (kind == UmbrellaWeights::InverseDistance)
-        w[j] = 1.0 / std::max((X0.row(v) - X0.row(neighbours.indices[j])).norm(), kShortestEdge);
+      if (kind == UmbrellaWeights::InverseDistance) {
+        w[j] = 1.0 / std::max((X.row(v) - X.row(neighbours.indices[j])).norm(), kShortestEdge);
+      } else if (kind == UmbrellaWeights::Cotangent) {
+        // Slot j is edge vertex_edges(v, j - begin) (neighbour_lists); a negative weight (an
+        // obtuse pair of angles) would push the vertex away from its neighbour: clamped, with
+        // a floor so that a vertex whose every weight is clamped takes the uniform mean.
+        const int e = t.vertex_edges.row(v)[j - begin];
+        const auto [a, b] = t.edge_vertices[e];
+        double cot = 0;
+        for (int c : t.opposite_corners(e)) {
+          if (c < 0) continue;
+          const Vec3 u = (X.row(a) - X.row(c)).transpose(), x = (X.row(b) - X.row(c)).transpose();
+          cot += u.dot(x) / std::max(u.cross(x).norm(), kShortestEdge * kShortestEdge);
+        }
+        w[j] = std::max(cot / 2, 0.0) + kCotangentFloor;
+      }
       sum += w[j];
     }
     for (int j = begin; j < end; ++j) w[j] /= sum;
@@ -119,14 +135,26 @@ double risk_error(const util::ExactSum& square, double risk, double s2, long lon
   return std::sqrt(std::max(0.0, square.value() / n - mean * mean) / n);
 }
 
+namespace {
+
+// The lowest risk among the chains that took an iterate and pass `among` (the first on a tie).
+template <class Among>
+int lowest(const std::vector<ChainChoice>& chains, Among among) {
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(chains.size()); ++i)
+    if (chains[i].iterations > 0 && among(chains[i]) && (best < 0 || chains[i].risk < chains[best].risk)) best = i;
+  return best;
+}
+
+}  // namespace
+
+int pilot_chain(const std::vector<ChainChoice>& chains) {
+  return lowest(chains, [](const ChainChoice&) { return true; });
+}
+
 int choose_chain(const std::vector<ChainChoice>& chains, const std::function<double(int)>& error) {
-  int best = -1, uniform = -1;
-  for (int i = 0; i < static_cast<int>(chains.size()); ++i) {
-    const ChainChoice& c = chains[i];
-    if (c.iterations == 0) continue;
-    if (best < 0 || c.risk < chains[best].risk) best = i;
-    if (c.weights == UmbrellaWeights::Uniform && (uniform < 0 || c.risk < chains[uniform].risk)) uniform = i;
-  }
+  const int best = lowest(chains, [](const ChainChoice&) { return true; });
+  const int uniform = lowest(chains, [](const ChainChoice& c) { return c.weights == UmbrellaWeights::Uniform; });
   if (best >= 0 && uniform >= 0 && uniform != best && chains[uniform].risk <= chains[best].risk + error(best)) return uniform;
   return best;
 }

@@ -25,9 +25,10 @@ using Pair = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 /// The neighbours of every vertex in vertex_edges order (the same sums as through the edges).
 Csr neighbour_lists(const Topology& t);
 
-/// The neighbour weights of one weighting, aligned with neighbours.indices, normalised to sum
-/// 1 over each vertex's neighbours. X0: the positions the weights are measured on.
-std::vector<double> umbrella_weights(const Csr& neighbours, model::PositionsView X0, UmbrellaWeights kind);
+/// The neighbour weights of one weighting, aligned with neighbours.indices (neighbour_lists
+/// of t), normalised to sum 1 over each vertex's neighbours. X: the positions the weights are
+/// measured on (the input; for Cotangent the pilot).
+std::vector<double> umbrella_weights(const Topology& t, const Csr& neighbours, model::PositionsView X, UmbrellaWeights kind);
 
 /// Row v of the start: V.row(v) / l and, when movable, the three Rademacher probes of the
 /// vertex with global index `id` (a fixed hash of it: the same on every run, thread count and
@@ -100,6 +101,10 @@ struct ChainChoice {
   int iterations = 0;  ///< 0: the chain beat no risk (never kept)
   double risk = 0, move = 0;
 };
+
+/// The chain whose best iterate is the cotangent weights' pilot: the lowest risk of `chains`
+/// (the first on a tie; the chains before the cotangent ones), -1 when none took an iterate.
+int pilot_chain(const std::vector<ChainChoice>& chains);
 
 /// The chain the bank keeps, as an index into `chains` (in the bank's order), or -1 when none
 /// took an iterate: the lowest risk (the first on a tie), except that the uniform umbrella is
