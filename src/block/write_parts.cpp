@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <cstdint>
 #include <exception>
 
 #include "io/atomic_file.h"
@@ -15,14 +16,26 @@
 namespace mrfmesh::block {
 namespace {
 
-// This rank's rows into the temporary file `name`, synced (on a shared file system each
+// Rank r's share of the faces: [F r / size, F (r + 1) / size).
+int first_face(std::int64_t faces, int rank, int size) { return static_cast<int>(faces * rank / size); }
+
+// This rank's rows and its share of the faces (copied from the input) into the open file.
+void write_part(const std::string& output, int fd, std::uint64_t header_bytes, const Positions& V, const std::vector<int>& mine,
+                const io::PlyLayout& faces_from, const Communicator& comm) {
+  io::write_ply_rows_at(output, fd, header_bytes, V, mine);
+  io::write_ply_faces_at(output, fd, header_bytes + io::kPlyVertexBytes * static_cast<std::uint64_t>(V.rows()), faces_from,
+                         first_face(faces_from.num_faces, comm.rank(), comm.size()),
+                         first_face(faces_from.num_faces, comm.rank() + 1, comm.size()));
+}
+
+// This rank's part into the temporary file `name`, synced (on a shared file system each
 // writer's data must be durable before rank 0 renames the file).
-void write_own_rows(const std::string& output, const std::string& name, std::uint64_t header_bytes, const Positions& V,
-                    const std::vector<int>& mine) {
+void write_own_part(const std::string& output, const std::string& name, std::uint64_t header_bytes, const Positions& V,
+                    const std::vector<int>& mine, const io::PlyLayout& faces_from, const Communicator& comm) {
   const int fd = ::open(name.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(output + ": cannot write its part: " + std::strerror(errno));
   try {
-    io::write_ply_rows_at(output, fd, header_bytes, V, mine);
+    write_part(output, fd, header_bytes, V, mine, faces_from, comm);
   } catch (...) {
     ::close(fd);
     throw;
@@ -43,7 +56,7 @@ void write_ply_in_parts(const std::string& output, const Positions& V, std::vect
     comm.broadcast(name);  // empty: rank 0 failed before the file was ready
     if (!name.empty()) {
       try {
-        write_own_rows(output, name, header.size(), V, mine);
+        write_own_part(output, name, header.size(), V, mine, faces_from, comm);
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -58,14 +71,18 @@ void write_ply_in_parts(const std::string& output, const Positions& V, std::vect
       std::string name, error;
       try {
         io::write_at(output, fd, 0, header.data(), header.size());
-        io::write_ply_faces_at(output, fd, header.size() + io::kPlyVertexBytes * static_cast<std::uint64_t>(V.rows()),
-                               faces_from);
-        io::write_ply_rows_at(output, fd, header.size(), V, mine);
         name = temporary;
       } catch (const std::exception& e) {
         error = e.what();
       }
-      comm.broadcast(name);
+      comm.broadcast(name);  // the others write their parts while this rank writes its own
+      if (!name.empty()) {
+        try {
+          write_part(output, fd, header.size(), V, mine, faces_from, comm);
+        } catch (const std::exception& e) {
+          error = e.what();
+        }
+      }
       comm.agree(error);
       handed_over = true;
       if (!error.empty()) throw InputError(error);  // the temporary file is removed

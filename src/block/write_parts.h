@@ -2,9 +2,9 @@
 // The result of a run from the file on several processes, written in parts (issue 16,
 // point 3; docs/scale.md): no rank gathers the whole result.
 //
-// Rank 0 opens the output's temporary file and writes the header and the faces (copied from
-// the input, as write_ply_streamed does) and the rows of its own vertices. It hands the
-// file's name to the other ranks, and each writes the rows of the vertices it owns at their
+// Rank 0 opens the output's temporary file and writes the header. It hands the file's name to
+// the other ranks, and each rank writes the rows of the vertices it owns and its share of the
+// faces (an equal range of them, copied from the input as write_ply_streamed does) at their
 // offsets and syncs them. Once all have done so, rank 0 syncs the file and renames it over
 // the output. The bytes are write_ply_streamed's. A failure on any rank (a full disk, a NaN)
 // is agreed on by all of them. Every rank then throws the lowest failing rank's error, and

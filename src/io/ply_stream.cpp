@@ -107,13 +107,15 @@ Positions read_ply_positions(const PlyLayout& L) {
   return V;
 }
 
-void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, const int*, int)>& visit, int chunk) {
+void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, const int*, int)>& visit, int chunk, int begin,
+                             int end) {
+  if (end < 0) end = L.num_faces;
   Reader in(L.path);
   const std::size_t stride = L.face_stride(), count_size = scalar_size(L.count_type), index_size = scalar_size(L.index_type);
   std::vector<unsigned char> buffer(static_cast<std::size_t>(chunk) * stride);
   std::vector<int> corners(3 * static_cast<std::size_t>(chunk));
-  for (int first = 0; first < L.num_faces; first += chunk) {
-    const int count = std::min(chunk, L.num_faces - first);
+  for (int first = begin; first < end; first += chunk) {
+    const int count = std::min(chunk, end - first);
     const std::uint64_t at = L.face_offset + static_cast<std::uint64_t>(first) * stride;
     in.read(at, buffer.data(), count * stride);
     for (int i = 0; i < count; ++i) {

@@ -54,11 +54,12 @@ std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* wh
 Positions read_ply_positions(const PlyLayout& layout);
 
 /// \brief The faces in file order, `chunk` at a time: visit(first face, corners, count), the
-/// corners 3 per face. Throws InputError naming the face and its byte for a corner out of
-/// range, NotRunnableFromFile for a polygon that is not a triangle or a repeated corner
-/// (read_mesh would triangulate or remove them).
+/// corners 3 per face; only faces [begin, end) when given (end -1: to the last). Throws
+/// InputError naming the face and its byte for a corner out of range, NotRunnableFromFile for
+/// a polygon that is not a triangle or a repeated corner (read_mesh would triangulate or
+/// remove them).
 void for_each_ply_face_chunk(const PlyLayout& layout, const std::function<void(int, const int*, int)>& visit,
-                             int chunk = 1 << 18);
+                             int chunk = 1 << 18, int begin = 0, int end = -1);
 
 /// All faces (for_each_ply_face_chunk into one array).
 Triangles read_ply_triangles(const PlyLayout& layout);
@@ -80,7 +81,9 @@ void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_byt
 /// The rows `ids` (increasing), each run of consecutive ids in one go.
 void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
                        const std::vector<int>& ids);
-/// The faces of `faces_from` from `offset` of the file open as `fd`, in chunks.
-void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from);
+/// The faces [begin, end) of `faces_from` (end -1: to the last) at their places in the face
+/// section that starts at `offset` of the file open as `fd`, in chunks.
+void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from, int begin = 0,
+                        int end = -1);
 
 }  // namespace mrfmesh::io

@@ -548,12 +548,16 @@ void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_byt
   }
 }
 
-void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from) {
+void write_ply_faces_at(const std::string& path, int fd, std::uint64_t offset, const PlyLayout& faces_from, int begin,
+                        int end) {
   Out out;
-  for_each_ply_face_chunk(faces_from, [&](int first, const int* c, int count) {
-    for (int i = 0; i < count; ++i) binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
-    write_out_at(path, fd, offset + kPlyTriangleBytes * static_cast<std::uint64_t>(first), out);
-  });
+  for_each_ply_face_chunk(
+      faces_from,
+      [&](int first, const int* c, int count) {
+        for (int i = 0; i < count; ++i) binary_triangle(out, c[3 * i], c[3 * i + 1], c[3 * i + 2]);
+        write_out_at(path, fd, offset + kPlyTriangleBytes * static_cast<std::uint64_t>(first), out);
+      },
+      1 << 18, begin, end);
 }
 
 void write_ply_streamed(const std::string& path, const Positions& V, const PlyLayout& faces_from) {
