@@ -152,6 +152,23 @@ DenoiseOptions forced_low_pass() {
   return o;
 }
 
+namespace {
+
+// A mesh, the forced low-pass's options and its in-core result (which must be the low-pass).
+struct ForcedLowPass {
+  Mesh m;
+  DenoiseOptions o;
+  DenoiseResult want;
+};
+ForcedLowPass forced_low_pass_of(Mesh m) {
+  ForcedLowPass f{std::move(m), forced_low_pass(), {}};
+  f.want = in_core(f.m, f.o);
+  EXPECT_EQ(f.want.model, DenoiseModel::LowPass);
+  return f;
+}
+
+}  // namespace
+
 TEST(Blocked, LowPassCutsThroughTheMeshAndIsBitIdentical) {
   const Mesh m = noisy(make_sphere(5).mesh, 0.2, 4);  // 10242 vertices
   DenoiseOptions o = forced_low_pass();
@@ -193,10 +210,7 @@ TEST(Blocked, LowPassOnBoundariesComponentsAndPinsIsBitIdentical) {
 TEST(Blocked, LowPassTieRuleIsBitIdentical) {
   const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
-  const Mesh m = noisy(read_mesh(path), 0.3, 1);
-  const DenoiseOptions o = forced_low_pass();
-  const DenoiseResult want = in_core(m, o);
-  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.3, 1));
   ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Uniform);
   LowPassOptions inverse;
   inverse.sigma = want.low_pass.sigma;
@@ -215,10 +229,7 @@ TEST(Blocked, LowPassTieRuleIsBitIdentical) {
 TEST(Blocked, LowPassCotangentOnThePilotIsBitIdentical) {
   const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/turbine.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
-  const Mesh m = noisy(read_mesh(path), 0.2, 1);
-  const DenoiseOptions o = forced_low_pass();
-  const DenoiseResult want = in_core(m, o);
-  ASSERT_EQ(want.model, DenoiseModel::LowPass);
+  const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.2, 1));
   ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Cotangent);
   BlockedReport report;
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
