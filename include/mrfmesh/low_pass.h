@@ -9,7 +9,7 @@
 // surface; tr S_k (the normals drop out of the trace: S_k acts on each coordinate alike) is
 // estimated with three Rademacher probes (Hutchinson).
 //
-// The bank of filters: three Laplacians times three pass bands. The uniform umbrella
+// The bank of filters: three Laplacians times two pass bands. The uniform umbrella
 // (Taubin's) suits regular meshes; the scale-dependent umbrella (neighbours weighted by
 // 1/|x_u - x_v|: Fujiwara 1995, Desbrun et al. SIGGRAPH 1999) does not drift along long
 // thin triangles and fans, where the uniform one pulls vertices towards far neighbours and
@@ -44,7 +44,8 @@ struct LowPassOptions {
   double sigma = 0;
   double lambda = 0.5;  ///< smoothing step in (0, 1); mu follows from the pass band
   /// Pass bands k_pb = 1/lambda + 1/mu; 0.1 is Taubin's usual value, smaller ones smooth more
-  /// per iteration. Every pass band is run with every weighting (a bank stepped together).
+  /// per iteration. Every pass band is run with every weighting, one chain after another (a
+  /// middle band, 0.05, changed nothing on the development set: docs/defaults.md, step 4).
   std::vector<double> pass_bands{0.1, 0.02};
   std::vector<UmbrellaWeights> weightings{UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance, UmbrellaWeights::Cotangent};
   int max_iterations = 300;  ///< lambda|mu pairs at most
