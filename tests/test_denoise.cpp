@@ -243,7 +243,7 @@ TEST(LowPass, CotangentWeightsOfEquilateralAndObtuseTriangles) {
   for (size_t f = 0; f < faces.size(); ++f) grid.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
   const Topology t = build_topology(grid.F, grid.num_vertices());
   const Csr nb = solve::lowpass::neighbour_lists(t);
-  const std::vector<double> w = solve::lowpass::umbrella_weights(t, nb, grid.V, UmbrellaWeights::Cotangent);
+  const std::vector<double> w = solve::lowpass::umbrella_weights(t, grid.F, nb, grid.V, UmbrellaWeights::Cotangent);
   ASSERT_EQ(nb.row_size(12), 6);
   for (int j = nb.offsets[12]; j < nb.offsets[13]; ++j) EXPECT_NEAR(w[j], 1.0 / 6, 1e-12);
   // A rhombus folded flat the other way: the diagonal 0-1 faces two 150 deg angles.
@@ -254,7 +254,7 @@ TEST(LowPass, CotangentWeightsOfEquilateralAndObtuseTriangles) {
   kite.F << 0, 1, 2, 1, 0, 3;
   const Topology tk = build_topology(kite.F, 4);
   const Csr nk = solve::lowpass::neighbour_lists(tk);
-  const std::vector<double> wk = solve::lowpass::umbrella_weights(tk, nk, kite.V, UmbrellaWeights::Cotangent);
+  const std::vector<double> wk = solve::lowpass::umbrella_weights(tk, kite.F, nk, kite.V, UmbrellaWeights::Cotangent);
   for (int j = nk.offsets[0]; j < nk.offsets[1]; ++j) {
     EXPECT_GE(wk[j], 0);
     if (nk.indices[j] == 1) EXPECT_LT(wk[j], 1e-6);

@@ -89,7 +89,7 @@ class LowPassParts {
       Part& p = acquire(b, loaded);
       Pair Y = p.start, scratch;
       if (f.kind == UmbrellaWeights::Cotangent) refresh(p, Y, kPilot);  // its angles are the pilot's
-      const std::vector<double> w = lp::umbrella_weights(p.block.t, p.neighbours, Y.leftCols<3>(), f.kind);
+      const std::vector<double> w = lp::umbrella_weights(p.block.t, p.block.mesh.F, p.neighbours, Y.leftCols<3>(), f.kind);
       if (f.kind == UmbrellaWeights::Cotangent) Y = p.start;
       if (!first) refresh(p, Y, current_);
       Positions face_normals;

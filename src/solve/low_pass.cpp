@@ -62,7 +62,7 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
 // Chain c again to its best iterate (its weights measured on X): the positions into V (mesh
 // scaled to l = 1), and the standard error of its risk (lowpass::risk_error).
 double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::PositionsView X, Positions& V) {
-  const std::vector<double> weights = lowpass::umbrella_weights(in.t, in.neighbours, X, c.weights);
+  const std::vector<double> weights = lowpass::umbrella_weights(in.t, in.F, in.neighbours, X, c.weights);
   const double mu = lowpass::taubin_mu(in.o.lambda, c.band);
   Pair Y = in.start, scratch;
   for (int k = 0; k < c.iterations; ++k)
@@ -165,7 +165,7 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
     for (UmbrellaWeights kind : o.weightings) {
       if ((kind == UmbrellaWeights::Cotangent) != (pass == 1)) continue;
       // One weighting's weights at a time (6 doubles per vertex each).
-      const std::vector<double> weights = lowpass::umbrella_weights(t, neighbours, pass == 1 ? model::PositionsView(pilot) : X0, kind);
+      const std::vector<double> weights = lowpass::umbrella_weights(t, mesh.F, neighbours, pass == 1 ? model::PositionsView(pilot) : X0, kind);
       for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
     }
   }

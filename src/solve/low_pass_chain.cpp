@@ -1,6 +1,8 @@
 // The low-pass's filter step, weights, probes and risk on a part of a mesh (low_pass_chain.h).
 #include "solve/low_pass_chain.h"
 
+#include "mrfmesh/geometry.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +14,9 @@ namespace {
 constexpr double kShortestEdge = 1e-9;
 // Added to every clamped cotangent weight (a typical weight is about 0.5).
 constexpr double kCotangentFloor = 1e-8;
+// The angle scale of the cotangent weights' crease guide, radians: 60 deg, the edge process's
+// default feature angle phi_0 (thesis ch. 9; docs/defaults.md, step 4).
+constexpr double kCreaseAngle = 60.0 * 3.14159265358979323846 / 180.0;
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 
@@ -34,8 +39,20 @@ Csr neighbour_lists(const Topology& t) {
   });
 }
 
-std::vector<double> umbrella_weights(const Topology& t, const Csr& neighbours, model::PositionsView X, UmbrellaWeights kind) {
+std::vector<double> umbrella_weights(const Topology& t, const Triangles& F, const Csr& neighbours, model::PositionsView X,
+                                     UmbrellaWeights kind) {
   std::vector<double> w(neighbours.indices.size(), 1.0);
+  // The cotangent weights' crease guide: the unit area-weighted vertex normals of X.
+  Positions normals;
+  if (kind == UmbrellaWeights::Cotangent) {
+    normals = Positions::Zero(X.rows(), 3);
+    for (int v = 0; v < t.num_vertices; ++v) {
+      Vec3 n = Vec3::Zero();
+      for (int f : t.vertex_faces.row(v)) n += triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
+      const double len = n.norm();
+      if (len > 0) normals.row(v) = (n / len).transpose();
+    }
+  }
   for (int v = 0; v < neighbours.rows(); ++v) {
     const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
     double sum = 0;
@@ -54,7 +71,13 @@ std::vector<double> umbrella_weights(const Topology& t, const Csr& neighbours, m
           const Vec3 u = (X.row(a) - X.row(c)).transpose(), x = (X.row(b) - X.row(c)).transpose();
           cot += u.dot(x) / std::max(u.cross(x).norm(), kShortestEdge * kShortestEdge);
         }
-        w[j] = std::max(cot / 2, 0.0) + kCotangentFloor;
+        // Across a crease of the pilot the two ends' normals part: the weight fades with the
+        // angle between them, on the scale of the thesis's crease angle (the edge process's
+        // phi_0, ch. 9). Area-weighted normals, unlike the dihedral angle of two faces, do
+        // not swing on long thin triangles.
+        const double c = std::clamp(normals.row(v).dot(normals.row(neighbours.indices[j])), -1.0, 1.0);
+        const double angle = std::acos(c) / kCreaseAngle;
+        w[j] = std::max(cot / 2, 0.0) * std::exp(-angle * angle) + kCotangentFloor;
       }
       sum += w[j];
     }

@@ -26,9 +26,10 @@ using Pair = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor>;
 Csr neighbour_lists(const Topology& t);
 
 /// The neighbour weights of one weighting, aligned with neighbours.indices (neighbour_lists
-/// of t), normalised to sum 1 over each vertex's neighbours. X: the positions the weights are
-/// measured on (the input; for Cotangent the pilot).
-std::vector<double> umbrella_weights(const Topology& t, const Csr& neighbours, model::PositionsView X, UmbrellaWeights kind);
+/// of t, built from the faces F), normalised to sum 1 over each vertex's neighbours. X: the
+/// positions the weights are measured on (the input; for Cotangent the pilot).
+std::vector<double> umbrella_weights(const Topology& t, const Triangles& F, const Csr& neighbours, model::PositionsView X,
+                                     UmbrellaWeights kind);
 
 /// Row v of the start: V.row(v) / l and, when movable, the three Rademacher probes of the
 /// vertex with global index `id` (a fixed hash of it: the same on every run, thread count and
