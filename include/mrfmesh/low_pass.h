@@ -15,8 +15,9 @@
 // thin triangles and fans, where the uniform one pulls vertices towards far neighbours and
 // bends creases. The cotangent weights (Pinkall and Polthier 1993; Desbrun et al. 1999:
 // the discrete mean-curvature normal) move a vertex along the surface's normal whatever the
-// triangles' shapes; their angles are measured on a pilot, the iterate the other filters'
-// risk prefers (a noisy mesh's angles are noise). SURE compares all of them on the same scale
+// triangles' shapes, and fade across creases (the angle between the two ends' normals); their
+// angles are measured on a pilot, the iterate the other filters' risk prefers (a noisy mesh's
+// angles are noise). SURE compares all of them on the same scale
 // and keeps the lowest, the uniform umbrella on a tie within the risk's standard error.
 //
 // The default (denoise.h) uses it for surfaces that the piecewise-flat normal field cannot
@@ -34,8 +35,10 @@ namespace mrfmesh {
 enum class UmbrellaWeights {
   Uniform,          ///< w = 1 (Taubin 1995)
   InverseDistance,  ///< w = 1 / |x_u - x_v| of the input (scale-dependent umbrella)
-  /// w = (cot a + cot b) / 2 of the two angles facing the edge, clamped at 0, on the pilot:
-  /// the best iterate of the other weightings' chains (run after them; needs one of them)
+  /// w = (cot a + cot b) / 2 of the two angles facing the edge, clamped at 0, times
+  /// exp(-(theta / 60 deg)^2), theta the angle between the area-weighted normals of its two
+  /// ends, on the pilot: the best iterate of the other weightings' chains (run after them;
+  /// needs one of them)
   Cotangent,
 };
 
