@@ -471,8 +471,6 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   if (!solve::accept_normal_field(o, r)) {
     // The smooth model, in the same blocks (block/blocked_low_pass.h).
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
-    r.normal_field.V = Positions();
-    r.normal_field.labels = std::vector<double>();
     const int lhalo = std::max(halo, kLowPassHalo);
     const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return block::extract_block(P, pvf, owner, b, lhalo, ex); },
                            pinned, start.l, bo.scratch, {}};
@@ -560,7 +558,6 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     // The smooth model in the same blocks (block/blocked_low_pass.h), cut out of the file at
     // its positions; those and the cutting's arrays are freed once every block is cut.
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
-    r.normal_field.V = Positions();
     std::optional<Positions> X0(io::read_ply_positions(in));
     const int lhalo = std::max(halo, kLowPassHalo);
     const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,

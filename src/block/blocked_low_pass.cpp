@@ -269,7 +269,7 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
   // The bank, chain by chain, as in core (the cotangent chains last, on the pilot), and the
   // chain kept by the same rule.
   std::vector<lp::ChainChoice> chains;
-  const auto run_bank = [&](UmbrellaWeights kind, double band) {
+  const auto run_chain = [&](UmbrellaWeights kind, double band) {
     const Filter f{kind, band};
     lp::ChainRisk risk(s2, in.vertices, parts.free_vertices(), o);
     bool first = true;
@@ -311,32 +311,23 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
     comm.sum(sums.back().square);
     return errors[i] = lp::risk_error(sums.back().square, c.risk, s2, parts.free_vertices());
   };
-  for (int pass = 0; pass < 2; ++pass) {  // the others, then the cotangent chains on the pilot
-    if (pass == 1) {
-      const int p = lp::pilot_chain(chains);
-      if (p < 0) break;
-      hold(p);
-      parts.keep_pilot();
-    }
-    for (UmbrellaWeights kind : o.weightings) {
-      if ((kind == UmbrellaWeights::Cotangent) != (pass == 1)) continue;
-      for (double band : o.pass_bands) run_bank(kind, band);
-      held = -1;
-    }
-  }
+  lp::run_bank(
+      o, chains,
+      [&](UmbrellaWeights kind) {
+        for (double band : o.pass_bands) run_chain(kind, band);
+        held = -1;  // the rows are a later chain's now
+      },
+      [&](int p) {
+        hold(p);
+        parts.keep_pilot();
+      });
+  // The error of a chain rerun before (its rows may be gone) is known; others are rerun.
   const int kept = lp::choose_chain(chains, [&](int i) { return errors.count(i) ? errors.at(i) : hold(i); });
   if (kept >= 0) hold(kept);
 
   LowPassResult r;
   r.sigma = o.sigma;
-  if (kept >= 0) {  // the rows of the last batch are the kept chain's best iterate
-    const lp::ChainChoice& c = chains[kept];
-    r.iterations = c.iterations;
-    r.risk = c.risk;
-    r.pass_band = c.band;
-    r.weights = c.weights;
-    r.normal_move = c.move;
-  }
+  if (kept >= 0) lp::describe_chain(chains[kept], r);  // the rows of the last batch are its best iterate
   parts.result(r.V, kept >= 0);
   std::vector<int> mine = parts.take_own_vertices();
   if (everything && comm.size() > 1) {

@@ -70,7 +70,7 @@ bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
   return true;
 }
 
-LowPassOptions default_low_pass(const DenoiseOptions& o, const DenoiseResult& r, int threads, int num_vertices) {
+LowPassOptions default_low_pass(const DenoiseOptions& o, DenoiseResult& r, int threads, int num_vertices) {
   LowPassOptions lp = o.low_pass;
   lp.sigma = r.noise.sigma;
   // No move bound here: SURE with the measured sigma already stops where the filter starts
@@ -79,12 +79,12 @@ LowPassOptions default_low_pass(const DenoiseOptions& o, const DenoiseResult& r,
   lp.pinned = o.pinned;
   lp.threads = threads;
   validate_low_pass(lp, num_vertices);
+  r.normal_field.V = Positions();  // rejected: its memory is not needed any more
+  r.normal_field.labels = std::vector<double>();
   return lp;
 }
 
 void take_low_pass(LowPassResult low_pass, long long num_edges, DenoiseResult& r) {
-  r.normal_field.V = Positions();  // rejected: its memory is not needed any more
-  r.normal_field.labels = std::vector<double>();
   r.labels.assign(static_cast<size_t>(num_edges), 1.0);  // the smooth model reports no ridge
   r.low_pass = std::move(low_pass);
   r.V = std::move(r.low_pass.V);
@@ -94,8 +94,6 @@ void take_low_pass(LowPassResult low_pass, long long num_edges, DenoiseResult& r
 void finish_with_low_pass(const Mesh& mesh, const Topology& t, const reorder::Reordered& m, const DenoiseOptions& o,
                           int threads, DenoiseResult& r) {
   const LowPassOptions lp = default_low_pass(o, r, threads, mesh.num_vertices());
-  r.normal_field.V = Positions();  // rejected: freed before the bank runs
-  r.normal_field.labels = std::vector<double>();
   take_low_pass(low_pass_reordered(mesh, m, lp), t.num_edges, r);
 }
 

@@ -155,32 +155,25 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
     }
     return held_error;
   };
-  for (int pass = 0; pass < 2; ++pass) {  // the others, then the cotangent chains on the pilot
-    if (pass == 1) {
-      const int p = lowpass::pilot_chain(chains);
-      if (p < 0) break;
-      hold(p);
-      pilot = r.V;
-    }
-    for (UmbrellaWeights kind : o.weightings) {
-      if ((kind == UmbrellaWeights::Cotangent) != (pass == 1)) continue;
-      // One weighting's weights at a time (6 doubles per vertex each).
-      const std::vector<double> weights = lowpass::umbrella_weights(t, mesh.F, neighbours, pass == 1 ? model::PositionsView(pilot) : X0, kind);
-      for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
-    }
-  }
+  lowpass::run_bank(
+      o, chains,
+      [&](UmbrellaWeights kind) {
+        // One weighting's weights at a time (6 doubles per vertex each).
+        const bool cot = kind == UmbrellaWeights::Cotangent;
+        const std::vector<double> weights = lowpass::umbrella_weights(t, mesh.F, neighbours, cot ? model::PositionsView(pilot) : X0, kind);
+        for (double band : o.pass_bands) chains.push_back(run_chain(in, weights, kind, band));
+      },
+      [&](int p) {
+        hold(p);
+        pilot = r.V;
+      });
   const int kept = lowpass::choose_chain(chains, hold);
   if (kept < 0) {  // no chain took an iterate
     r.V = mesh.V;
     return r;
   }
   hold(kept);
-  const lowpass::ChainChoice& c = chains[kept];
-  r.iterations = c.iterations;
-  r.risk = c.risk;
-  r.pass_band = c.band;
-  r.weights = c.weights;
-  r.normal_move = c.move;
+  lowpass::describe_chain(chains[kept], r);
   r.V *= l;
   return r;
 }

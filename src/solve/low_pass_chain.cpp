@@ -171,6 +171,14 @@ int lowest(const std::vector<ChainChoice>& chains, Among among) {
 
 }  // namespace
 
+void describe_chain(const ChainChoice& c, LowPassResult& r) {
+  r.iterations = c.iterations;
+  r.risk = c.risk;
+  r.pass_band = c.band;
+  r.weights = c.weights;
+  r.normal_move = c.move;
+}
+
 int pilot_chain(const std::vector<ChainChoice>& chains) {
   return lowest(chains, [](const ChainChoice&) { return true; });
 }

@@ -4,6 +4,7 @@
 // the filter's step, its weights and probes, and the risk with its stopping rule, so that a
 // mesh smoothed in blocks gives the in-core bits. Internal to src/.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -106,6 +107,26 @@ struct ChainChoice {
 /// The chain whose best iterate is the cotangent weights' pilot: the lowest risk of `chains`
 /// (the first on a tie; the chains before the cotangent ones), -1 when none took an iterate.
 int pilot_chain(const std::vector<ChainChoice>& chains);
+
+/// The bank's order, one place for the bank in core and in blocks: `run(kind)` runs the chains
+/// of one weighting (every pass band) and appends them to `chains`. First every weighting but
+/// Cotangent; then, when the options hold Cotangent and a chain took an iterate,
+/// `pilot(pilot_chain(chains))` makes that chain's best iterate the pilot, and the cotangent
+/// chains run on it.
+template <class Run, class Pilot>
+void run_bank(const LowPassOptions& o, const std::vector<ChainChoice>& chains, Run&& run, Pilot&& pilot) {
+  for (UmbrellaWeights kind : o.weightings)
+    if (kind != UmbrellaWeights::Cotangent) run(kind);
+  if (std::find(o.weightings.begin(), o.weightings.end(), UmbrellaWeights::Cotangent) == o.weightings.end()) return;
+  const int p = pilot_chain(chains);
+  if (p < 0) return;
+  pilot(p);
+  for (UmbrellaWeights kind : o.weightings)
+    if (kind == UmbrellaWeights::Cotangent) run(kind);
+}
+
+/// The fields of a LowPassResult that describe chain c (all but V and sigma).
+void describe_chain(const ChainChoice& c, LowPassResult& r);
 
 /// The chain the bank keeps, as an index into `chains` (in the bank's order), or -1 when none
 /// took an iterate: the lowest risk (the first on a tie), except that the uniform umbrella is

@@ -37,10 +37,10 @@ NormalMrfOptions default_normal_field(const DenoiseOptions& options, const Denoi
 /// Takes r.normal_field as the result (model, V, labels) when its move is within the
 /// discrepancy bound; records the move either way. False: rejected.
 bool accept_normal_field(const DenoiseOptions& options, DenoiseResult& r);
-/// The default's low-pass options for the measured noise r.noise, validated.
-LowPassOptions default_low_pass(const DenoiseOptions& options, const DenoiseResult& r, int threads, int num_vertices);
-/// Takes `low_pass` as r's result: its run, V, labels (num_edges, all 1) and model; frees the
-/// rejected normal field's arrays.
+/// The default's low-pass options for the measured noise r.noise, validated; frees the
+/// rejected normal field's arrays (V and labels) before the bank runs.
+LowPassOptions default_low_pass(const DenoiseOptions& options, DenoiseResult& r, int threads, int num_vertices);
+/// Takes `low_pass` as r's result: its run, V, labels (num_edges, all 1) and model.
 void take_low_pass(LowPassResult low_pass, long long num_edges, DenoiseResult& r);
 /// The smooth model on the caller's mesh (ordered: its cache-friendly order): r's low-pass
 /// run, V, labels (all 1) and model.
