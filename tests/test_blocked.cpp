@@ -36,6 +36,7 @@ void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
   EXPECT_TRUE(same_bits(in_core.V, blocked.V)) << "positions differ";
   EXPECT_EQ(in_core.labels, blocked.labels);
   EXPECT_EQ(in_core.low_pass.iterations, blocked.low_pass.iterations);
+  EXPECT_EQ(in_core.low_pass.first_step, blocked.low_pass.first_step);
   EXPECT_EQ(in_core.low_pass.risk, blocked.low_pass.risk);
   EXPECT_EQ(in_core.low_pass.weights, blocked.low_pass.weights);
   EXPECT_EQ(in_core.low_pass.pass_band, blocked.low_pass.pass_band);
@@ -231,6 +232,24 @@ TEST(Blocked, LowPassCotangentOnThePilotIsBitIdentical) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
   const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.2, 1));
   ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Cotangent);
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
+  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
+  EXPECT_GT(report.bytes_read, 0u);
+  std::filesystem::remove_all(dir);
+}
+
+// The relaxed first step in blocks: on the clean turbine (noise 0.00015 l) the kept chain
+// takes a fraction of its first pair (the pilot too), applied to each block's rows before
+// its sums: the in-core bits.
+TEST(Blocked, LowPassRelaxedFirstStepIsBitIdentical) {
+  const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/turbine.off";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
+  const auto [m, o, want] = forced_low_pass_of(read_mesh(path));
+  ASSERT_EQ(want.low_pass.iterations, 1);
+  ASSERT_LT(want.low_pass.first_step, 1.0) << "the whole pair was kept: the relaxed step was not exercised";
   BlockedReport report;
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
   EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";

@@ -294,6 +294,54 @@ TEST(LowPass, UniformWinsATieWithinTheRisksError) {
   EXPECT_NEAR(solve::lowpass::risk_error(square, 2.0, 0.5, 4), std::sqrt(1.25 / 4), 1e-15);
 }
 
+// The relaxed first step (solve/low_pass_chain.h, ChainRisk): along X_0 + t (X_1 - X_0) the
+// risk t^2 M + 2 sigma^2 (1 - t + t d) - sigma^2 is lowest at t* = sigma^2 (1 - d) / M. The
+// first iterate takes t* when it is below 1; the whole pair otherwise, and every later pair.
+TEST(LowPass, RelaxedFirstStepIsTheRisksMinimumAlongTheFirstPair) {
+  using solve::lowpass::ChainRisk;
+  using solve::lowpass::IterationSums;
+  // n = 10 free vertices, sigma^2 = 1; the three probes' sum is 3 times the trace.
+  const auto sums = [](double move, double trace) {
+    IterationSums s;
+    s.move.add(move);
+    s.trace.add(3 * trace);
+    return s;
+  };
+  ChainRisk large_move(1.0, 10, 10, LowPassOptions{});
+  EXPECT_TRUE(large_move.add(sums(20, 7)));  // M = 2, d = 0.7: t* = 0.3 / 2
+  EXPECT_DOUBLE_EQ(large_move.first_step(), 0.15);
+  EXPECT_NEAR(large_move.best_risk(), 0.15 * 0.15 * 2 + 2 * (1 - 0.15 + 0.15 * 0.7) - 1, 1e-15);  // 0.955, below the pair's 2.4
+  EXPECT_NEAR(large_move.best_move(), 0.15 * std::sqrt(2.0), 1e-15);
+  EXPECT_TRUE(large_move.add(sums(5, 4)));  // a second pair of lower risk, 0.5 + 0.8 - 1: whole pairs again
+  EXPECT_EQ(large_move.best_iteration(), 2);
+  EXPECT_EQ(large_move.first_step(), 1.0);
+  ChainRisk small_move(1.0, 10, 10, LowPassOptions{});
+  small_move.add(sums(2, 7));  // M = 0.2: t* = 1.5, so the whole pair
+  EXPECT_EQ(small_move.first_step(), 1.0);
+  EXPECT_NEAR(small_move.best_risk(), 0.2 + 1.4 - 1, 1e-15);
+  EXPECT_EQ(solve::lowpass::relaxed_step(1.0, 0.0, 0.7), 1.0);  // no move: the pair as it is
+}
+
+// Clean input is left alone on CAD exports with long thin triangles and fans (issue 13, point
+// 8: moved <= 0.02 l, normals <= 1 deg). Their measured noise is tiny (0.0135 l and
+// 0.00015 l) and one whole lambda|mu pair moved them 1.9 and 1.5 deg; the relaxed first step
+// takes the fraction of it that the noise explains.
+TEST(Denoise, CleanIrregularCadLeftAlone) {
+  for (const char* name : {"couplingdown", "turbine"}) {
+    if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
+    const Mesh clean = read_mesh(cgal_mesh(name));
+    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
+    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    std::printf("%s: %s, noise %.5f, first step %.3g, moved %.5f l, normals %.4f deg\n", name, model_name(r.model),
+                r.noise.sigma, r.low_pass.first_step, mean_l(c), *c.normal_error_deg);
+    EXPECT_EQ(r.model, DenoiseModel::LowPass) << name;
+    EXPECT_EQ(r.low_pass.iterations, 1) << name;
+    EXPECT_LT(r.low_pass.first_step, 1.0) << name;
+    EXPECT_LE(*c.normal_error_deg, 1.0) << name;
+    EXPECT_LE(mean_l(c), 0.02) << name;
+  }
+}
+
 // Results do not depend on the thread count.
 TEST(Denoise, SameResultForAnyThreadCount) {
   const Shape sphere = make_sphere(4);

@@ -60,6 +60,9 @@ struct LowPassOptions {
 struct LowPassResult {
   Positions V;              ///< #V by 3, the iterate of lowest risk (the input if none)
   int iterations = 0;       ///< lambda|mu pairs of that iterate
+  /// With iterations 1: the fraction t of the pair taken, X_0 + t (X_1 - X_0) (the relaxed
+  /// first step: SURE's minimum along that segment; 1 = the whole pair)
+  double first_step = 1;
   double risk = 0;          ///< its risk estimate R(k) / n (mesh scaled to mean edge length 1)
   double sigma = 0;         ///< the noise used, mean edge lengths
   double pass_band = 0;     ///< the pass band of the kept filter

@@ -80,8 +80,10 @@ class LowPassParts {
   // last batch (from the start when `first`); the rows of the own vertices become the
   // last batch's. With `sums`, iteration i's risk sums over this process's own vertices are
   // added to sums[i] (the caller combines them over the processes), the last one's with its
-  // square when `square`.
-  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums, bool square = false) {
+  // square when `square`. `first_step` < 1 (a batch of the first pair only): that pair
+  // relaxed (lp::relax), before its sums.
+  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums, bool square = false,
+             double first_step = 1) {
     const double mu = lp::taubin_mu(o_.lambda, f.band);
     const int next = 1 - current_;
     for (int b : mine_) {
@@ -98,6 +100,7 @@ class LowPassParts {
           lp::umbrella_step(p.neighbours, w, p.movable, c, threads_, Y, scratch);
           Y.swap(scratch);
         }
+        if (first && i == 0) lp::relax(p.start, first_step, Y);
         if (sums)
           (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_, square && i + 1 == pairs, threads_, face_normals));
       }
@@ -288,7 +291,7 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
         risk.add(s);
       }
     }
-    chains.push_back({kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()});
+    chains.push_back(lp::chain_choice(kind, band, risk));
   };
   // Chain i again to its best iterate (the rows of the last batch), and the standard error of
   // its risk (kept: a later chain's batches overwrite the rows, not the error).
@@ -304,7 +307,7 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
       const int pairs = std::min(per_batch, c.iterations - done);
       const bool last = done + pairs == c.iterations;
       sums.assign(last ? pairs : 0, {});
-      parts.batch(f, pairs, done == 0, last ? &sums : nullptr, last);
+      parts.batch(f, pairs, done == 0, last ? &sums : nullptr, last, c.iterations == 1 ? c.first_step : 1.0);
       ++report.low_pass_batches;
       done += pairs;
     }

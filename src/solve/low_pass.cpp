@@ -56,7 +56,7 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
     // neither move nor carry probe, so the risk counts the free ones.
     risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, false, in.threads, face_normals));
   }
-  return {kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move()};
+  return lowpass::chain_choice(kind, band, risk);
 }
 
 // Chain c again to its best iterate (its weights measured on X): the positions into V (mesh
@@ -70,6 +70,7 @@ double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::P
       umbrella_step(in.neighbours, weights, in.movable, step, in.threads, Y, scratch);
       Y.swap(scratch);
     }
+  if (c.iterations == 1) lowpass::relax(in.start, c.first_step, Y);
   V = Y.leftCols<3>();
   Positions face_normals;
   const lowpass::IterationSums sums =

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace mrfmesh::solve::lowpass {
 namespace {
@@ -136,16 +137,29 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
   return total;
 }
 
+double relaxed_step(double s2, double mean_move, double mean_trace) {
+  if (!(mean_move > 0)) return 1.0;
+  return std::clamp(s2 * (1 - mean_trace) / mean_move, std::numeric_limits<double>::min(), 1.0);
+}
+
+void relax(const Pair& start, double t, Pair& Y) {
+  if (t < 1) Y = start + t * (Y - start);
+}
+
 bool ChainRisk::add(const IterationSums& s) {
   ++iterations_;
   const double rss = s.move.value();
   const double trace = s.trace.value() / 3;  // the mean of the three probes
-  const double risk = (rss + 2 * s2_ * trace) / static_cast<double>(free_) - s2_;
+  const double n = static_cast<double>(free_);
+  double risk = (rss + 2 * s2_ * trace) / n - s2_;
+  const double step = iterations_ == 1 ? relaxed_step(s2_, rss / n, trace / n) : 1.0;  // (above)
+  if (step < 1) risk = step * step * rss / n + 2 * s2_ * (1 - step + step * trace / n) - s2_;
   if (risk < best_risk_) {
     since_best_ = 0;
     best_iteration_ = iterations_;
     best_risk_ = risk;
-    best_move_ = std::sqrt(rss / static_cast<double>(vertices_));
+    best_move_ = step * std::sqrt(rss / static_cast<double>(vertices_));
+    if (iterations_ == 1) first_step_ = step;
     return true;
   }
   ++since_best_;
@@ -173,6 +187,7 @@ int lowest(const std::vector<ChainChoice>& chains, Among among) {
 
 void describe_chain(const ChainChoice& c, LowPassResult& r) {
   r.iterations = c.iterations;
+  r.first_step = c.first_step;
   r.risk = c.risk;
   r.pass_band = c.band;
   r.weights = c.weights;

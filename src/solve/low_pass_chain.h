@@ -69,6 +69,16 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 ///   R(k) / n = (|N^T (X_k - X_0)|^2 + 2 sigma^2 tr s_k(W)) / n_free - sigma^2,
 /// tr s_k(W) as the mean of the three probes. The chain stops after `patience` iterations
 /// without a lower risk, or at max_iterations. Fed the sums of iterations 1, 2, ... in turn.
+///
+/// The first iterate stands for the segment X_t = X_0 + t (X_1 - X_0), t in (0, 1]: the
+/// relaxed first step, the linear filter (1 - t) I + t s_1(W). One lambda|mu pair is the
+/// least a chain can otherwise smooth, and on a mesh with little noise it is far more than
+/// the noise asks for (the clean turbine: noise 0.00015 l, one pair moved it 0.014 l and 1.5
+/// deg). Along the segment the trace is linear in t and the move, to first order, t times
+/// the first pair's, so with M = |N^T (X_1 - X_0)|^2 / n_free and d = tr s_1(W) / n_free
+///   R(t) / n = t^2 M + 2 sigma^2 (1 - t + t d) - sigma^2,
+/// lowest at t* = sigma^2 (1 - d) / M. When t* < 1 the first iterate is X_{t*}, with that
+/// risk (first_step() = t*); later iterates are whole pairs (docs/defaults.md, step 4).
 class ChainRisk {
  public:
   ChainRisk(double s2, long long vertices, long long free_vertices, const LowPassOptions& o)
@@ -82,14 +92,25 @@ class ChainRisk {
   int best_iteration() const { return best_iteration_; }  ///< 0 when none beat infinity
   double best_risk() const { return best_risk_; }
   double best_move() const { return best_move_; }  ///< RMS move along the normals of the best iterate
+  /// The fraction t of the first pair the best iterate takes (relaxed_step): below 1 only
+  /// when the best iterate is the first.
+  double first_step() const { return best_iteration_ == 1 ? first_step_ : 1.0; }
 
  private:
   double s2_;
   long long vertices_, free_;
   int patience_, max_;
   int iterations_ = 0, since_best_ = 0, best_iteration_ = 0;
-  double best_risk_ = std::numeric_limits<double>::infinity(), best_move_ = 0;
+  double best_risk_ = std::numeric_limits<double>::infinity(), best_move_ = 0, first_step_ = 1;
 };
+
+/// The relaxed first step t* of ChainRisk, in (0, 1]: sigma^2 (1 - d) / M clamped to 1, for
+/// the first pair's mean squared move M and mean trace d (1 when M is 0).
+double relaxed_step(double s2, double mean_move, double mean_trace);
+
+/// Y <- start + t (Y - start), every column (positions and probes: the filter is linear):
+/// the relaxed first step's iterate from the first pair's Y; nothing when t is 1.
+void relax(const Pair& start, double t, Pair& Y);
 
 /// The standard error of a chain's risk `risk` (ChainRisk::best_risk) from the square sum of
 /// the same iterate (iteration_sums): the standard deviation of the vertices' terms r_v over
@@ -102,7 +123,13 @@ struct ChainChoice {
   double band = 0;
   int iterations = 0;  ///< 0: the chain beat no risk (never kept)
   double risk = 0, move = 0;
+  double first_step = 1;  ///< ChainRisk::first_step: the first pair relaxed (iterations 1 only)
 };
+
+/// The chain's choice from its risk: its best iterate, risk, move and first step.
+inline ChainChoice chain_choice(UmbrellaWeights kind, double band, const ChainRisk& risk) {
+  return {kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move(), risk.first_step()};
+}
 
 /// The chain whose best iterate is the cotangent weights' pilot: the lowest risk of `chains`
 /// (the first on a tie; the chains before the cotangent ones), -1 when none took an iterate.

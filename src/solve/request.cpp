@@ -16,6 +16,14 @@
 namespace mrfmesh {
 namespace {
 
+// "N iterations (weighting, pass band B)" of the kept filter, or the fraction of the one
+// iteration the relaxed first step took.
+std::string low_pass_steps(const LowPassResult& r) {
+  const std::string steps = r.iterations == 1 && r.first_step < 1 ? fmt::format("{:.3g} of one iteration", r.first_step)
+                                                                   : fmt::format("{} iterations", r.iterations);
+  return fmt::format("{} ({}, pass band {})", steps, weights_name(r.weights), r.pass_band);
+}
+
 // The summary and the outputs of the default (auto) from its result.
 void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
   out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
@@ -24,8 +32,7 @@ void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
     out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
                                r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
   if (r.model == DenoiseModel::LowPass)
-    out.summary += fmt::format(", {} low-pass iterations ({}, pass band {})", r.low_pass.iterations,
-                               weights_name(r.low_pass.weights), r.low_pass.pass_band);
+    out.summary += ", low-pass " + low_pass_steps(r.low_pass);
   out.V = std::move(r.V);
   out.labels = std::move(r.labels);
   out.normal_field_trace = std::move(r.normal_field.trace);
@@ -178,8 +185,7 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothReq
     lp.pinned = pinned;
     lp.threads = q.threads;
     LowPassResult r = low_pass(mesh, topo, lp);
-    out.summary = fmt::format("noise {:.3g} l; low-pass, {} iterations ({}, pass band {})", r.sigma, r.iterations,
-                              weights_name(r.weights), r.pass_band);
+    out.summary = fmt::format("noise {:.3g} l; low-pass, {}", r.sigma, low_pass_steps(r));
     out.V = std::move(r.V);
     return out;
   }
