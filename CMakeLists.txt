@@ -25,6 +25,7 @@ add_library(mrfmesh_lib
   src/mesh/geometry.cpp
   src/mesh/noise_estimate.cpp
   src/mesh/local_fit.cpp
+  src/mesh/outliers.cpp
   src/mesh/reorder.cpp
   src/model/discrepancy.cpp
   src/io/atomic_file.cpp

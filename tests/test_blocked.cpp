@@ -33,6 +33,7 @@ bool same_bits(const Positions& a, const Positions& b) {
 void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
   EXPECT_EQ(in_core.model, blocked.model);
   EXPECT_EQ(in_core.noise.sigma, blocked.noise.sigma);
+  EXPECT_EQ(in_core.outliers, blocked.outliers);
   EXPECT_TRUE(same_bits(in_core.V, blocked.V)) << "positions differ";
   EXPECT_EQ(in_core.labels, blocked.labels);
   EXPECT_EQ(in_core.low_pass.iterations, blocked.low_pass.iterations);
@@ -256,6 +257,27 @@ TEST(Blocked, LowPassRelaxedFirstStepIsBitIdentical) {
   const std::string dir = scratch_dir();
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
   EXPECT_GT(report.bytes_read, 0u);
+  std::filesystem::remove_all(dir);
+}
+
+// Step 0 in blocks (src/mesh/outliers.h): on a sphere with a vertex in 20 thrown 1 l, cut
+// into 8 blocks with 3-ring halos, each pass tests the blocks' own candidates on positions
+// with the earlier passes' replacements; the outliers, the mean edge length of the replaced
+// mesh (from the exact sum, without a copy) and both models' bits are the in-core ones, with
+// pins among the outliers.
+TEST(Blocked, OutliersAreReplacedAsInCore) {
+  Mesh m = noisy(make_sphere(5).mesh, 0.05, 4);
+  const Topology t = build_topology(m.F, m.num_vertices());
+  const double l = mean_edge_length(t, m.V);
+  const Positions n = vertex_normals(m.V, m.F);
+  for (int v = 0; v < m.num_vertices(); v += 20) m.V.row(v) += ((v / 20) % 2 ? 1.0 : -1.0) * l * n.row(v);
+  DenoiseOptions o;
+  o.pinned = {0, 40, 41};
+  const DenoiseResult want = in_core(m, o);
+  ASSERT_GT(want.outliers, 100);
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 8}));
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 3, .scratch = dir}));
   std::filesystem::remove_all(dir);
 }
 

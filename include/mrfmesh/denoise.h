@@ -35,6 +35,10 @@ struct DenoiseOptions {
   /// A normal-field result is accepted when its RMS move along the normals is at most this
   /// multiple of the estimated noise. 1: the discrepancy principle.
   double max_discrepancy = 1.0;
+  /// Step 0: vertices that stand out from the surface their two-ring describes by more than
+  /// the noise explains (impulsive noise, scanner outliers) are moved onto that surface before
+  /// both models (src/mesh/outliers.h, docs/defaults.md). false: the models see them as they are.
+  bool replace_outliers = true;
   std::vector<int> pinned;          ///< vertices that never move
   int threads = 0;                  ///< 0 = all cores; the result does not depend on it
 };
@@ -44,6 +48,7 @@ struct DenoiseResult {
   std::vector<double> labels;       ///< per topology edge, 0 = ridge; the normal field's when it is the model, else all 1
   DenoiseModel model = DenoiseModel::Unchanged;
   NoiseEstimate noise;              ///< the measured noise (mean edge lengths)
+  int outliers = 0;                 ///< vertices step 0 moved onto their two-ring's surface
   double normal_field_move = 0;     ///< the normal-field result's RMS move along the normals / sigma (0 if not run)
   NormalMrfResult normal_field;     ///< the normal-field run: its trace (positions and labels moved to V, labels)
   LowPassResult low_pass;           ///< the low-pass run (iterations 0 when not run; positions moved to V)

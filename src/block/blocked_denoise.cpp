@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,6 +20,7 @@
 #include "io/ply_stream.h"
 #include "mesh/local_fit.h"
 #include "mesh/noise_samples.h"
+#include "mesh/outliers.h"
 #include "mesh/reorder.h"
 #include "mrfmesh/errors.h"
 #include "solve/normal_rounds.h"
@@ -302,10 +304,11 @@ int block_count(const BlockedOptions& b, int num_vertices, int halo) {
 
 // The mean edge length (solve::unit_length): every edge once (each_edge(visit) calls
 // visit(a, b) per edge), summed exactly.
+// Its exact sum and edge count into sum and edges (mean_edge_length_after).
 template <class EachEdge>
-double mean_edge_length(const Mesh& mesh, EachEdge&& each_edge) {
-  util::ExactSum sum;
-  long long edges = 0;
+double mean_edge_length(const Mesh& mesh, EachEdge&& each_edge, util::ExactSum& sum, long long& edges) {
+  sum = util::ExactSum();
+  edges = 0;
   each_edge([&](int a, int b) {
     sum.add((mesh.V.row(a) - mesh.V.row(b)).norm());
     ++edges;
@@ -313,6 +316,37 @@ double mean_edge_length(const Mesh& mesh, EachEdge&& each_edge) {
   const double l = sum.value() / static_cast<double>(std::max(1LL, edges));
   if (!(l > 0) || !std::isfinite(l)) throw InputError("the mesh has no edge of positive length");
   return l;
+}
+
+// The mean edge length once `replacements` (sorted by vertex) are applied, from the edges
+// that touch one: their lengths before leave the exact sum and their lengths after enter it,
+// so the bits are those of mean_edge_length on the replaced mesh (what the models measure in
+// core) without a copy of the positions. Each length as that function computes it: the
+// difference of two position rows.
+double mean_edge_length_after(const Mesh& mesh, const Csr& vf, long long edges, util::ExactSum sum,
+                              const std::vector<outliers::Replacement>& replacements) {
+  std::vector<std::uint64_t> touched;
+  for (const outliers::Replacement& r : replacements)
+    for (int f : vf.row(r.vertex))
+      for (int k = 0; k < 3; ++k)
+        if (mesh.F(f, k) != r.vertex) touched.push_back(edge_key(r.vertex, mesh.F(f, k)));
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  Positions ends(2, 3);
+  const auto at = [&](int v, int row) {
+    const auto it = std::lower_bound(replacements.begin(), replacements.end(), v,
+                                     [](const outliers::Replacement& r, int x) { return r.vertex < x; });
+    if (it != replacements.end() && it->vertex == v) ends.row(row) = it->position.transpose();
+    else ends.row(row) = mesh.V.row(v);
+  };
+  for (std::uint64_t key : touched) {
+    const int a = edge_end(key, 0), b = edge_end(key, 1);
+    sum.add(-(mesh.V.row(a) - mesh.V.row(b)).norm());
+    at(a, 0);
+    at(b, 1);
+    sum.add((ends.row(0) - ends.row(1)).norm());
+  }
+  return sum.value() / static_cast<double>(std::max(1LL, edges));
 }
 
 // The noise estimate (estimate_noise) in blocks of the caller's mesh with 3-ring halos.
@@ -349,6 +383,76 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
   return noise_from_samples(rms, dofs, n);
 }
 
+// The outliers (outliers::find) in blocks of the caller's mesh with 3-ring halos: each pass
+// tests the candidates each process's blocks own, on their positions with every earlier
+// pass's replacements, and the processes share what they found. The first pass tests every
+// vertex, a later one the closed two-rings of the vertices the pass before moved (from the
+// whole mesh's vertex-face lists, which this phase holds).
+std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr& vf, int count, int threads,
+                                                    block::Communicator& comm, double l, double sigma,
+                                                    const std::vector<int>& pinned) {
+  using outliers::Replacement;
+  const int n = mesh.num_vertices();
+  const double z = outliers::family_wise_z(n);
+  const std::vector<int> owner = block::morton_blocks(mesh.V, count);
+  block::ExtractScratch ex;
+  std::vector<Replacement> all;
+  std::vector<int> candidates;  // empty: every vertex (the first pass)
+  for (int pass = 0; pass < outliers::kMaxPasses; ++pass) {
+    std::vector<char> busy(count, pass == 0);
+    for (int c : candidates) busy[owner[c]] = 1;
+    std::vector<int> ids;
+    std::vector<double> rows;
+    for (int b = 0; b < count; ++b) {
+      if (!busy[b] || block::rank_of_block(b, count, comm.size()) != comm.rank()) continue;
+      Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
+      for (const Replacement& r : all) {
+        const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
+        if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
+      }
+      std::vector<int> mine;
+      for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
+        const int v = block.vertex_ids[i];
+        if (!block.owned_vertices[i] || std::binary_search(pinned.begin(), pinned.end(), v)) continue;
+        if (pass == 0 || std::binary_search(candidates.begin(), candidates.end(), v)) mine.push_back(static_cast<int>(i));
+      }
+      std::vector<std::vector<Replacement>> found(threads);
+#pragma omp parallel num_threads(threads)
+      {
+        std::vector<int> ring;
+        std::vector<Replacement>& local = found[util::thread_index()];
+#pragma omp for schedule(dynamic, 256)
+        for (size_t j = 0; j < mine.size(); ++j) {
+          const int v = mine[j];
+          Vec3 p;
+          if (outliers::is_outlier(block.t, block.mesh.V, block.mesh.F, v, sigma * l, z, p, ring))
+            local.push_back({block.vertex_ids[v], p});
+        }
+      }
+      for (const auto& f : found)
+        for (const Replacement& r : f) {
+          ids.push_back(r.vertex);
+          rows.insert(rows.end(), {r.position.x(), r.position.y(), r.position.z()});
+        }
+    }
+    comm.share_rows(ids, rows);
+    if (ids.empty()) break;
+    std::vector<Replacement> now(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) now[i] = {ids[i], Vec3(rows[3 * i], rows[3 * i + 1], rows[3 * i + 2])};
+    std::sort(now.begin(), now.end(), [](const Replacement& a, const Replacement& b) { return a.vertex < b.vertex; });
+    outliers::merge_pass(all, now);
+    candidates.clear();
+    for (const Replacement& r : now)
+      for (int f : vf.row(r.vertex))
+        for (int k = 0; k < 3; ++k)
+          for (int g : vf.row(mesh.F(f, k)))
+            for (int j = 0; j < 3; ++j) candidates.push_back(mesh.F(g, j));
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  }
+  return all;
+}
+
 // What the rounds in blocks start from, measured on the whole mesh's faces and adjacency
 // (a run from a file holds them only for this): the block count, the mean edge length, the
 // noise and the order the rounds run in. each_edge(visit): every edge once, in the order of
@@ -358,6 +462,7 @@ struct Start {
   int count = 1;
   double l = 0;
   NoiseEstimate noise;
+  std::vector<outliers::Replacement> outliers;  // step 0 (outliers.h), in the caller's numbering
   std::vector<int> order, rank;  // breadth-first order and its inverse; empty: the file's order
 };
 
@@ -370,9 +475,19 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, con
   Start s;
   const int n = mesh.num_vertices();
   s.count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
-  s.l = mean_edge_length(mesh, each_edge);
-  s.noise = blocked_noise(mesh, vf, std::max(s.count, (n + kNoiseBlockVertices - 1) / kNoiseBlockVertices), threads, comm, s.l);
+  util::ExactSum lengths;
+  long long edges = 0;
+  s.l = mean_edge_length(mesh, each_edge, lengths, edges);
+  const int measuring_blocks = std::max(s.count, (n + kNoiseBlockVertices - 1) / kNoiseBlockVertices);
+  s.noise = blocked_noise(mesh, vf, measuring_blocks, threads, comm, s.l);
   if (!(s.noise.sigma > 0)) return s;
+  if (o.replace_outliers) {
+    std::vector<int> pinned = o.pinned;
+    std::sort(pinned.begin(), pinned.end());
+    s.outliers = blocked_outliers(mesh, vf, measuring_blocks, threads, comm, s.l, s.noise.sigma, pinned);
+    // The models measure the mesh they are given, the replaced one (as in core).
+    if (!s.outliers.empty()) s.l = mean_edge_length_after(mesh, vf, edges, lengths, s.outliers);
+  }
   // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise).
   std::vector<int> around;
   s.order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
@@ -427,14 +542,22 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     if (out) *out = report;
     return r;
   }
+  // Step 0's replacements: the models take them as the input (as denoise does).
+  r.outliers = static_cast<int>(start.outliers.size());
+  std::optional<Mesh> replaced;
+  if (!start.outliers.empty()) {
+    replaced.emplace(mesh);
+    outliers::apply(start.outliers, replaced->V);
+  }
+  const Mesh& input = replaced ? *replaced : mesh;
   const bool reordered = !start.order.empty();
   std::optional<Mesh> permuted;
   std::optional<Csr> permuted_vf;
   if (reordered) {
-    permuted = reorder::permuted(mesh, start.order, start.rank);
+    permuted = reorder::permuted(input, start.order, start.rank);
     permuted_vf = block::checked_vertex_faces(permuted->F, n);
   }
-  const Mesh& P = reordered ? *permuted : mesh;
+  const Mesh& P = reordered ? *permuted : input;
   const Csr& pvf = reordered ? *permuted_vf : vf;
   std::vector<int> pinned;
   for (int v : o.pinned) pinned.push_back(reordered ? start.rank[v] : v);
@@ -518,6 +641,8 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   }
   DenoiseResult r;
   r.noise = start.noise;
+  r.outliers = static_cast<int>(start.outliers.size());
+  outliers::apply(start.outliers, V);  // step 0: the models take the replaced positions as the input
   if (!(r.noise.sigma > 0)) {
     if (comm.rank() == 0) io::write_ply_streamed(output, V, in);
     r.V = std::move(V);
@@ -559,6 +684,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     // its positions; those and the cutting's arrays are freed once every block is cut.
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
     std::optional<Positions> X0(io::read_ply_positions(in));
+    outliers::apply(start.outliers, *X0);
     const int lhalo = std::max(halo, kLowPassHalo);
     const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,
                            start.l, bo.scratch, [&] {

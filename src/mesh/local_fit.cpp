@@ -9,10 +9,8 @@
 #include "mrfmesh/geometry.h"
 
 namespace mrfmesh::local_fit {
-namespace {
 
-// The closed two-ring of v (v, its neighbours and theirs), sorted, in `ring`.
-void two_ring(const Topology& t, int v, std::vector<int>& ring) {
+void closed_two_ring(const Topology& t, int v, std::vector<int>& ring) {
   ring.clear();
   ring.push_back(v);
   const auto other = [&t](int e, int a) { return t.edge_vertices[e][0] == a ? t.edge_vertices[e][1] : t.edge_vertices[e][0]; };
@@ -25,12 +23,10 @@ void two_ring(const Topology& t, int v, std::vector<int>& ring) {
   ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
 }
 
-}  // namespace
-
 PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
                       std::vector<int>& ring) {
   PatchFit out;
-  two_ring(t, v, ring);
+  closed_two_ring(t, v, ring);
   if (leave_out) ring.erase(std::find(ring.begin(), ring.end(), v));
   const int k = static_cast<int>(ring.size());
   if (k < kMinPoints) return out;

@@ -22,6 +22,9 @@ struct PatchFit {
   double height_scale = 0;    ///< sqrt(1 + e^T (M^T M)^-1 e), e the constant term: sd of the vertex's residual / sigma
 };
 
+/// The closed two-ring of v (v, its neighbours and theirs), sorted by vertex, into `ring`.
+void closed_two_ring(const Topology& t, int v, std::vector<int>& ring);
+
 /// \brief Fits the cubic height field to the two-ring of v in X (#V by 3), with every
 /// offset from v multiplied by `scale` (1 / mean edge length: the fit is on the mesh scaled to
 /// l = 1 without copying it); F: the faces t was built from. `leave_out`: the vertex itself is

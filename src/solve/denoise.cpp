@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "model/discrepancy.h"
 #include "model/edge_potentials.h"
 #include "util/threads.h"
+#include "mesh/outliers.h"
 #include "mesh/reorder.h"
 #include "solve/checks.h"
 #include "solve/ordered.h"
@@ -102,7 +104,7 @@ void finish_with_low_pass(const Mesh& mesh, const Topology& t, const reorder::Re
 DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
   const util::AdaptiveThreads adaptive(o.threads);
   const int threads = solve::validate_denoise(o, mesh.num_vertices());
-  solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
+  const double l = solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
 
   DenoiseResult r;
   r.noise = estimate_noise(mesh, t, threads);
@@ -111,11 +113,24 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions&
     r.labels.assign(t.num_edges, 1.0);
     return r;
   }
+  // Step 0: the outliers onto their two-rings' surface; the models take that as the input.
+  std::optional<Mesh> replaced;
+  if (o.replace_outliers) {
+    std::vector<int> pinned = o.pinned;
+    std::sort(pinned.begin(), pinned.end());
+    const std::vector<outliers::Replacement> found = outliers::find(mesh, t, r.noise.sigma, l, pinned, threads);
+    r.outliers = static_cast<int>(found.size());
+    if (!found.empty()) {
+      replaced.emplace(mesh);
+      outliers::apply(found, replaced->V);
+    }
+  }
+  const Mesh& input = replaced ? *replaced : mesh;
   // Both models gather neighbours on every step: they run on the mesh in breadth-first order
   // (solve/ordered.h), and hand back in the caller's numbering.
-  const reorder::Reordered m(mesh, t, o.pinned);
-  r.normal_field = solve::normal_mrf_reordered(m, solve::default_normal_field(o, r, threads, mesh.num_vertices()));
-  if (!solve::accept_normal_field(o, r)) solve::finish_with_low_pass(mesh, t, m, o, threads, r);
+  const reorder::Reordered m(input, t, o.pinned);
+  r.normal_field = solve::normal_mrf_reordered(m, solve::default_normal_field(o, r, threads, input.num_vertices()));
+  if (!solve::accept_normal_field(o, r)) solve::finish_with_low_pass(input, t, m, o, threads, r);
   return r;
 }
 

@@ -28,6 +28,7 @@ std::string low_pass_steps(const LowPassResult& r) {
 void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
   out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
                                   : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
+  if (r.outliers > 0) out.summary += fmt::format(" ({} outliers moved onto their two-rings' surface first)", r.outliers);
   if (!r.normal_field.trace.empty())
     out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
                                r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");

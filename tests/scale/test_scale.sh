@@ -134,6 +134,54 @@ if [ -n "$mpi" ]; then
   same torus.core.ply torus.mpi1b.ply
 fi
 echo "ok: the low-pass in blocks: torus --blocks 8 ($(grep -o '[0-9.]* vertices per vertex' torus.b8.log)), --blocks 4 on disk${mpi:+, mpirun -np 2/3 in 6 blocks, one block on 3 ranks}: identical to in core"
+# Impulsive noise (step 0 of the default, src/mesh/outliers.h): fandisk with noise 0.05 and
+# every 20th vertex thrown 1 mean edge length along its normal. The outliers found, their
+# passes and the replaced positions are the in-core ones in blocks in memory, on disk, from
+# the file and over 2 and 3 ranks.
+"$exe" noise "$fandisk" --sigma 0.05 --seed 9 -o spiky.off -q || fail "noise spiky"
+/usr/bin/python3 - <<'PY' || fail "spiky.off"
+t = open("spiky.off").read().split()
+nv, nf = int(t[1]), int(t[2])
+v = [[float(x) for x in t[4 + 3 * i:7 + 3 * i]] for i in range(nv)]
+f = [[int(x) for x in t[4 + 3 * nv + 4 * i + 1:4 + 3 * nv + 4 * i + 4]] for i in range(nf)]
+sub = lambda a, b: [a[k] - b[k] for k in range(3)]
+cross = lambda a, b: [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+n = [[0.0] * 3 for _ in range(nv)]
+edges, total = 0, 0.0
+for a, b, c in f:
+    w = cross(sub(v[b], v[a]), sub(v[c], v[a]))
+    for x in (a, b, c): n[x] = [n[x][k] + w[k] for k in range(3)]
+    for p, q in ((a, b), (b, c), (c, a)): total += sum(d * d for d in sub(v[p], v[q])) ** 0.5; edges += 1
+l = total / edges
+for i in range(0, nv, 20):
+    s = sum(d * d for d in n[i]) ** 0.5
+    sign = 1 if (i // 20) % 2 else -1
+    v[i] = [v[i][k] + sign * l * n[i][k] / s for k in range(3)]
+with open("spiky.off", "w") as out:
+    out.write(f"OFF\n{nv} {nf} 0\n")
+    for p in v: out.write(" ".join(repr(x) for x in p) + "\n")
+    for g in f: out.write("3 " + " ".join(map(str, g)) + "\n")
+PY
+"$exe" convert spiky.off -o spiky.bin.ply -q || fail "convert spiky"
+"$exe" smooth spiky.off -o spiky.core.ply 2> spiky.core.log || fail "spiky in core"
+grep -Eq "\([0-9]+ outliers moved" spiky.core.log || fail "no outliers found on spiky: $(cat spiky.core.log)"
+for args in "--blocks 5" "--memory 2M --scratch $work"; do
+  "$exe" smooth spiky.off -o spiky.b.ply $args -q || fail "spiky $args"
+  same spiky.core.ply spiky.b.ply
+  "$exe" smooth spiky.bin.ply -o spiky.f.ply $args 2> spiky.f.log || fail "spiky.bin.ply $args"
+  grep -q "cut from the file" spiky.f.log || fail "spiky $args did not run from the file: $(cat spiky.f.log)"
+  same spiky.core.ply spiky.f.ply
+done
+if [ -n "$mpi" ]; then
+  for np in 2 3; do
+    mpirun_ -np $np "$mpi" smooth spiky.off -o spiky.mpi$np.ply -q || fail "spiky mpirun -np $np"
+    same spiky.core.ply spiky.mpi$np.ply
+    mpirun_ -np $np "$mpi" smooth spiky.bin.ply -o spiky.fmpi$np.ply -q || fail "spiky mpirun -np $np from the file"
+    same spiky.core.ply spiky.fmpi$np.ply
+  done
+fi
+echo "ok: impulsive noise: $(grep -Eo '[0-9]+ outliers moved' spiky.core.log) on spiky fandisk; --blocks 5, --memory 2M${mpi:+, mpirun -np 2/3}, in memory and from the file: identical to in core"
+
 /usr/bin/python3 - <<'PY' || fail "odd PLY files"
 import struct
 def ply(path, verts, faces, extra=b""):
