@@ -108,7 +108,7 @@ bool test_vertex(const Topology& t, const Positions& X, int v, double sigma, dou
   double rms = 0, leverage = 0;
   if (!fit_quadric(local, keep, at, c, rms, leverage)) return false;
   // Trimmed once: another outlier among the points would lift the fit and its RMS.
-  int kept = 0;
+  int kept = 0, fitted = k;  // fitted: the points of the fit in use
   for (int i = 0; i < k; ++i) {
     keep[i] = std::abs(local[i].z() - monomials(local[i].x(), local[i].y()).dot(c)) <= kTrim * rms;
     kept += keep[i];
@@ -117,8 +117,14 @@ bool test_vertex(const Topology& t, const Positions& X, int v, double sigma, dou
     Vec6 trimmed;
     double trimmed_rms = 0, trimmed_leverage = 0;
     if (fit_quadric(local, keep, at, trimmed, trimmed_rms, trimmed_leverage))
-      c = trimmed, rms = trimmed_rms, leverage = trimmed_leverage;
+      c = trimmed, rms = trimmed_rms, leverage = trimmed_leverage, fitted = kept;
   }
+  // The two-ring must be a smooth surface within the noise, or it predicts nothing: its RMS
+  // at most the family-wise upper quantile of sigma sqrt(chi2_nu / nu) (Wilson-Hilferty, the
+  // same z). Features of clean CAD parts fail here (joint: 400 sigma), true outliers of the
+  // impulsive cases do not (at most 3.3 sigma, most below 2).
+  const double w = 2.0 / (9.0 * (fitted - kQuadric)), cube = 1.0 - w + z * std::sqrt(w);
+  if (!(rms * radius <= sigma * std::sqrt(cube * cube * cube))) return false;
   // The studentized deleted residual: the prediction's own error counts too, so a vertex
   // outside its ring's footprint (the fit extrapolated: a thin limb, a boundary) needs more.
   const double height = d.dot(n) - at.dot(c);

@@ -5,15 +5,18 @@
 // (leave one out), in the frame of that two-ring's principal axes, trimmed once of points
 // beyond 3 of its own residual RMS (another outlier among them), exceeds
 //   z max(s, sigma) sqrt(1 + h),
-// s the trimmed fit's residual RMS (shape the quadric does not explain: a crease, a coarse
-// curved patch), sigma the measured noise, h the fit's leverage at the vertex (the variance of
-// the prediction there: large where the fit extrapolates, e.g. on a thin limb whose two-ring
-// wraps around it), and z the family-wise two-sided Gaussian quantile
-// for p = 0.01 / #V (one false alarm in a hundred meshes of pure Gaussian noise). An outlier is
-// moved onto the fit (along the frame's normal by its height); the test is repeated on the
-// two-rings that hold a moved vertex until none moves (at most kMaxPasses). The default
-// replaces the outliers before both of its models: its Gaussian risk and discrepancy measure
-// the noise by a low quantile, which sees the Gaussian part only (docs/defaults.md, step 0).
+// s the trimmed fit's residual RMS, sigma the measured noise, h the fit's leverage at the
+// vertex (the variance of the prediction there: large where the fit extrapolates, e.g. on a
+// thin limb whose two-ring wraps around it), and z the family-wise two-sided Gaussian quantile
+// for p = 0.01 / #V (one false alarm in a hundred meshes of pure Gaussian noise). The two-ring
+// must itself be a smooth surface within the noise (s at most the family-wise upper quantile
+// of sigma sqrt(chi2_nu / nu), the same z), or it predicts nothing and the vertex is left
+// alone: a feature of a clean part, whose neighbours no quadric fits, is shape, not an
+// outlier. An outlier is moved onto the fit (along the frame's normal by its height); the
+// test is repeated on the two-rings that hold a moved vertex until none moves (at most
+// kMaxPasses). The default replaces the outliers before both of its models: its Gaussian risk
+// and discrepancy measure the noise by a low quantile, which sees the Gaussian part only
+// (docs/defaults.md, step 0).
 // Internal to src/.
 
 #include <vector>
