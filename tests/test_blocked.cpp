@@ -212,7 +212,9 @@ TEST(Blocked, LowPassOnBoundariesComponentsAndPinsIsBitIdentical) {
 TEST(Blocked, LowPassTieRuleIsBitIdentical) {
   const std::string path = std::string(MRFMESH_CGAL_MESHES_DIR) + "/elephant.off";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
-  const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.3, 1));
+  // Seed 2: with the one-standard-error rule the inverse-distance chain's kept risk is the
+  // lowest there (seed 1's no longer is).
+  const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.3, 2));
   ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Uniform);
   LowPassOptions inverse;
   inverse.sigma = want.low_pass.sigma;

@@ -311,7 +311,7 @@ TEST(LowPass, RelaxedFirstStepIsTheRisksMinimumAlongTheFirstPair) {
   EXPECT_TRUE(large_move.add(sums(20, 7)));  // M = 2, d = 0.7: t* = 0.3 / 2
   EXPECT_DOUBLE_EQ(large_move.first_step(), 0.15);
   EXPECT_NEAR(large_move.best_risk(), 0.15 * 0.15 * 2 + 2 * (1 - 0.15 + 0.15 * 0.7) - 1, 1e-15);  // 0.955, below the pair's 2.4
-  EXPECT_NEAR(large_move.best_move(), 0.15 * std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(large_move.kept_move(), 0.15 * std::sqrt(2.0), 1e-15);
   EXPECT_TRUE(large_move.add(sums(5, 4)));  // a second pair of lower risk, 0.5 + 0.8 - 1: whole pairs again
   EXPECT_EQ(large_move.best_iteration(), 2);
   EXPECT_EQ(large_move.first_step(), 1.0);
@@ -320,6 +320,33 @@ TEST(LowPass, RelaxedFirstStepIsTheRisksMinimumAlongTheFirstPair) {
   EXPECT_EQ(small_move.first_step(), 1.0);
   EXPECT_NEAR(small_move.best_risk(), 0.2 + 1.4 - 1, 1e-15);
   EXPECT_EQ(solve::lowpass::relaxed_step(1.0, 0.0, 0.7), 1.0);  // no move: the pair as it is
+}
+
+// The one-standard-error rule (ChainRisk): the fewest pairs, from two on, whose risk is
+// within one standard error of the lowest. Risks 0.1, -0.1, -0.2, -0.15 (n = 4, sigma^2 = 1):
+// the lowest is the third; with its error 0.15 the second is kept, with 0.05 the third.
+TEST(LowPass, OneStandardErrorRuleKeepsTheFewestPairsWithinTheError) {
+  using solve::lowpass::ChainRisk;
+  using solve::lowpass::IterationSums;
+  const auto sums = [](double move, double trace, double square) {
+    IterationSums s;
+    s.move.add(move);
+    s.trace.add(3 * trace);
+    s.square.add(square);
+    return s;
+  };
+  // The error of the third from its square sum q: sqrt((q / 4 - 0.8^2) / 4).
+  for (const auto& [square, kept] : {std::pair{2.92, 2}, std::pair{2.6, 3}}) {
+    ChainRisk risk(1.0, 4, 4, LowPassOptions{});
+    risk.add(sums(0.4, 2.0, 0));  // M = 0.1, d = 0.5: t* = 5, the whole pair; risk 0.1
+    risk.add(sums(0.4, 1.6, 0));  // -0.1
+    risk.add(sums(0.8, 1.2, square));  // -0.2, the lowest
+    risk.add(sums(1.2, 1.1, 0));  // -0.15
+    EXPECT_EQ(risk.best_iteration(), 3);
+    EXPECT_NEAR(risk.best_risk(), -0.2, 1e-15);
+    EXPECT_EQ(risk.kept_iteration(), kept) << "square " << square;
+    EXPECT_NEAR(risk.kept_risk(), kept == 2 ? -0.1 : -0.2, 1e-15);
+  }
 }
 
 // Clean input is left alone on CAD exports with long thin triangles and fans (issue 13, point

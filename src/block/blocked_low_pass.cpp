@@ -35,6 +35,10 @@ struct Filter {
   double band;
 };
 
+// Which iterations of a batch add the squares of their risk terms (IterationSums::square):
+// every one (a chain's run: its one-standard-error rule) or the last (a rerun's error).
+enum class Squares { None, Last, All };
+
 class LowPassParts {
  public:
   LowPassParts(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, int threads)
@@ -79,10 +83,10 @@ class LowPassParts {
   // `pairs` lambda|mu pairs of filter f on every block of this process, from the rows of the
   // last batch (from the start when `first`); the rows of the own vertices become the
   // last batch's. With `sums`, iteration i's risk sums over this process's own vertices are
-  // added to sums[i] (the caller combines them over the processes), the last one's with its
-  // square when `square`. `first_step` < 1 (a batch of the first pair only): that pair
+  // added to sums[i] (the caller combines them over the processes), with their squares for
+  // every iteration or the last one (`square`). `first_step` < 1 (a batch of the first pair only): that pair
   // relaxed (lp::relax), before its sums.
-  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums, bool square = false,
+  void batch(const Filter& f, int pairs, bool first, std::vector<lp::IterationSums>* sums, Squares square = Squares::None,
              double first_step = 1) {
     const double mu = lp::taubin_mu(o_.lambda, f.band);
     const int next = 1 - current_;
@@ -102,7 +106,9 @@ class LowPassParts {
         }
         if (first && i == 0) lp::relax(p.start, first_step, Y);
         if (sums)
-          (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_, square && i + 1 == pairs, threads_, face_normals));
+          (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_,
+                                            square == Squares::All || (square == Squares::Last && i + 1 == pairs),
+                                            threads_, face_normals));
       }
       keep_rows(b, next, own_rows(p, Y));
     }
@@ -279,12 +285,13 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
     while (risk.wants_more()) {
       const int pairs = std::min(per_batch, o.max_iterations - risk.iterations());
       std::vector<lp::IterationSums> sums(pairs);
-      parts.batch(f, pairs, first, &sums);
+      parts.batch(f, pairs, first, &sums, Squares::All);
       ++report.low_pass_batches;
       first = false;
       for (lp::IterationSums& s : sums) {
         comm.sum(s.move);
         comm.sum(s.trace);
+        comm.sum(s.square);
       }
       for (const lp::IterationSums& s : sums) {
         if (!risk.wants_more()) break;
@@ -307,7 +314,8 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
       const int pairs = std::min(per_batch, c.iterations - done);
       const bool last = done + pairs == c.iterations;
       sums.assign(last ? pairs : 0, {});
-      parts.batch(f, pairs, done == 0, last ? &sums : nullptr, last, c.iterations == 1 ? c.first_step : 1.0);
+      parts.batch(f, pairs, done == 0, last ? &sums : nullptr, last ? Squares::Last : Squares::None,
+                  c.iterations == 1 ? c.first_step : 1.0);
       ++report.low_pass_batches;
       done += pairs;
     }

@@ -40,7 +40,7 @@ struct ChainInput {
 };
 
 // One filter of the bank (a weighting and a pass band) from the input until its risk stops
-// improving (lowpass::ChainRisk): the risk of its best iterate.
+// improving (lowpass::ChainRisk): its kept iterate and that iterate's risk.
 lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& weights, UmbrellaWeights kind, double band) {
   const double mu = lowpass::taubin_mu(in.o.lambda, band);
   lowpass::ChainRisk risk(in.s2, in.start.rows(), in.free_vertices, in.o);
@@ -54,7 +54,8 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
     // The move along the iterate's own normals (the input's noisy normals made SURE stop far
     // too early on bunny 0.3: 17.95 deg against 3.22) and the probes' trace. Pinned vertices
     // neither move nor carry probe, so the risk counts the free ones.
-    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, false, in.threads, face_normals));
+    // With the squares: the one-standard-error rule reads the error of the lowest risk.
+    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, face_normals));
   }
   return lowpass::chain_choice(kind, band, risk);
 }

@@ -154,16 +154,26 @@ bool ChainRisk::add(const IterationSums& s) {
   double risk = (rss + 2 * s2_ * trace) / n - s2_;
   const double step = iterations_ == 1 ? relaxed_step(s2_, rss / n, trace / n) : 1.0;  // (above)
   if (step < 1) risk = step * step * rss / n + 2 * s2_ * (1 - step + step * trace / n) - s2_;
+  risks_.push_back(risk);
+  moves_.push_back(step * std::sqrt(rss / static_cast<double>(vertices_)));
   if (risk < best_risk_) {
     since_best_ = 0;
     best_iteration_ = iterations_;
     best_risk_ = risk;
-    best_move_ = step * std::sqrt(rss / static_cast<double>(vertices_));
+    // The error of a whole pair's risk (the one-standard-error rule needs it from the second on).
+    best_error_ = iterations_ >= 2 ? risk_error(s.square, risk, s2_, free_) : 0.0;
     if (iterations_ == 1) first_step_ = step;
     return true;
   }
   ++since_best_;
   return false;
+}
+
+int ChainRisk::kept_iteration() const {
+  if (best_iteration_ < 2) return best_iteration_;
+  int k = 2;
+  while (risks_[k - 1] > best_risk_ + best_error_) ++k;
+  return k;
 }
 
 double risk_error(const util::ExactSum& square, double risk, double s2, long long free_vertices) {

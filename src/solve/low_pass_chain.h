@@ -49,7 +49,7 @@ inline double taubin_mu(double lambda, double band) { return 1.0 / (band - 1.0 /
 /// (the parts' sums add up to the whole mesh's): the squared move along the iterate's own
 /// normals (model/discrepancy.h), z^T s_k(W) z of the three probes, and, when asked for, the
 /// sum of squares of the vertices' risk terms r_v = move_v^2 + 2 sigma^2 (z^T s_k(W) z)_v / 3
-/// (the risk's standard error, ChainRisk::error).
+/// (the risk's standard error, risk_error).
 struct IterationSums {
   util::ExactSum move, trace, square;
   void add(const IterationSums& o) {
@@ -79,6 +79,13 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 ///   R(t) / n = t^2 M + 2 sigma^2 (1 - t + t d) - sigma^2,
 /// lowest at t* = sigma^2 (1 - d) / M. When t* < 1 the first iterate is X_{t*}, with that
 /// risk (first_step() = t*); later iterates are whole pairs (docs/defaults.md, step 4).
+///
+/// The iterate kept is not always the lowest: by the one-standard-error rule (Breiman et al.
+/// 1984; Hastie, Tibshirani and Friedman, "The Elements of Statistical Learning", 7.10) it is
+/// the fewest pairs, from two on, whose risk is within one standard error of the lowest (the
+/// error of the lowest, risk_error; the sums must carry their squares). The risk is an
+/// estimate (three probes of the trace, the measured sigma); more smoothing that it does not
+/// show to be better is not taken.
 class ChainRisk {
  public:
   ChainRisk(double s2, long long vertices, long long free_vertices, const LowPassOptions& o)
@@ -89,19 +96,24 @@ class ChainRisk {
   /// Takes iteration iterations() + 1; true when it is the best so far.
   bool add(const IterationSums& s);
   int iterations() const { return iterations_; }
-  int best_iteration() const { return best_iteration_; }  ///< 0 when none beat infinity
+  int best_iteration() const { return best_iteration_; }  ///< the lowest risk's; 0 when none beat infinity
   double best_risk() const { return best_risk_; }
-  double best_move() const { return best_move_; }  ///< RMS move along the normals of the best iterate
-  /// The fraction t of the first pair the best iterate takes (relaxed_step): below 1 only
-  /// when the best iterate is the first.
-  double first_step() const { return best_iteration_ == 1 ? first_step_ : 1.0; }
+  /// The iterate kept (the one-standard-error rule, above): 0 when none beat infinity.
+  int kept_iteration() const;
+  double kept_risk() const { return kept_iteration() > 0 ? risks_[kept_iteration() - 1] : best_risk_; }
+  /// RMS move along the normals of the kept iterate
+  double kept_move() const { return kept_iteration() > 0 ? moves_[kept_iteration() - 1] : 0.0; }
+  /// The fraction t of the first pair the kept iterate takes (relaxed_step): below 1 only
+  /// when it is the first.
+  double first_step() const { return kept_iteration() == 1 ? first_step_ : 1.0; }
 
  private:
   double s2_;
   long long vertices_, free_;
   int patience_, max_;
   int iterations_ = 0, since_best_ = 0, best_iteration_ = 0;
-  double best_risk_ = std::numeric_limits<double>::infinity(), best_move_ = 0, first_step_ = 1;
+  double best_risk_ = std::numeric_limits<double>::infinity(), best_error_ = 0, first_step_ = 1;
+  std::vector<double> risks_, moves_;  // per iteration
 };
 
 /// The relaxed first step t* of ChainRisk, in (0, 1]: sigma^2 (1 - d) / M clamped to 1, for
@@ -126,9 +138,9 @@ struct ChainChoice {
   double first_step = 1;  ///< ChainRisk::first_step: the first pair relaxed (iterations 1 only)
 };
 
-/// The chain's choice from its risk: its best iterate, risk, move and first step.
+/// The chain's choice from its risk: its kept iterate, risk, move and first step.
 inline ChainChoice chain_choice(UmbrellaWeights kind, double band, const ChainRisk& risk) {
-  return {kind, band, risk.best_iteration(), risk.best_risk(), risk.best_move(), risk.first_step()};
+  return {kind, band, risk.kept_iteration(), risk.kept_risk(), risk.kept_move(), risk.first_step()};
 }
 
 /// The chain whose best iterate is the cotangent weights' pilot: the lowest risk of `chains`
