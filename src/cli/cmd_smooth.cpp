@@ -178,7 +178,7 @@ void add_smooth(CLI::App& root, Globals& g) {
   auto* cmd = root.add_subcommand(
       "smooth",
       "Denoise a mesh while keeping its sharp features. Default (auto, no parameters needed): the noise is "
-      "measured; the coupled MRF on face normals with an edge process is used where it explains the data within "
+      "measured, outliers (impulsive noise) are moved back onto their neighbours' surface, then the coupled MRF on face normals with an edge process is used where it explains the data within "
       "the noise, else a Taubin low-pass whose filter and iterations minimise SURE (docs/defaults.md). --method metropolis runs the thesis's vertex process (ch. 6) with the "
       "typical parameters of 7.1 as defaults; lengths are in mean edge lengths of the input, alpha is for the "
       "mesh scaled to mean edge length 1. Only the default scales beyond memory (--memory, --blocks; "
