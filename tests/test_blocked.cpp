@@ -227,6 +227,18 @@ TEST(Blocked, LowPassTieRuleIsBitIdentical) {
   EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
 }
 
+// The in-core result `want` again in 6 blocks in memory, none holding the whole mesh, and in
+// 4 blocks on disk.
+void expect_same_in_cut_blocks(const Mesh& m, const DenoiseOptions& o, const DenoiseResult& want) {
+  BlockedReport report;
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
+  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
+  const std::string dir = scratch_dir();
+  expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
+  EXPECT_GT(report.bytes_read, 0u);
+  std::filesystem::remove_all(dir);
+}
+
 // The cotangent chains in blocks: on noisy turbine (long thin triangles and fans) the
 // bank keeps a cotangent chain, whose weights are measured on the pilot's rows (the best
 // iterate of the other chains, kept per block with its halo rows): the in-core bits.
@@ -235,13 +247,7 @@ TEST(Blocked, LowPassCotangentOnThePilotIsBitIdentical) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing (libcgal-demo)";
   const auto [m, o, want] = forced_low_pass_of(noisy(read_mesh(path), 0.2, 1));
   ASSERT_EQ(want.low_pass.weights, UmbrellaWeights::Cotangent);
-  BlockedReport report;
-  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
-  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
-  const std::string dir = scratch_dir();
-  expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
-  EXPECT_GT(report.bytes_read, 0u);
-  std::filesystem::remove_all(dir);
+  expect_same_in_cut_blocks(m, o, want);
 }
 
 // The relaxed first step in blocks: on the clean turbine (noise 0.00015 l) the kept chain
@@ -253,13 +259,7 @@ TEST(Blocked, LowPassRelaxedFirstStepIsBitIdentical) {
   const auto [m, o, want] = forced_low_pass_of(read_mesh(path));
   ASSERT_EQ(want.low_pass.iterations, 1);
   ASSERT_LT(want.low_pass.first_step, 1.0) << "the whole pair was kept: the relaxed step was not exercised";
-  BlockedReport report;
-  expect_same(want, denoise_in_blocks(m, o, {.blocks = 6}, &report));
-  EXPECT_LT(report.largest_part, m.num_vertices()) << "a block held the whole mesh: nothing was cut";
-  const std::string dir = scratch_dir();
-  expect_same(want, denoise_in_blocks(m, o, {.blocks = 4, .scratch = dir}, &report));
-  EXPECT_GT(report.bytes_read, 0u);
-  std::filesystem::remove_all(dir);
+  expect_same_in_cut_blocks(m, o, want);
 }
 
 // Step 0 in blocks (src/mesh/outliers.h): on a sphere with a vertex in 20 thrown 1 l, cut

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <iterator>
 #include <memory>
 #include <optional>
 #include <string>
@@ -392,17 +391,15 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
                                                     block::Communicator& comm, double l, double sigma,
                                                     const std::vector<int>& pinned) {
   using outliers::Replacement;
-  const int n = mesh.num_vertices();
-  const double z = outliers::family_wise_z(n);
+  const double z = outliers::family_wise_z(mesh.num_vertices());
   const std::vector<int> owner = block::morton_blocks(mesh.V, count);
   block::ExtractScratch ex;
-  std::vector<Replacement> all;
-  std::vector<int> candidates;  // empty: every vertex (the first pass)
-  for (int pass = 0; pass < outliers::kMaxPasses; ++pass) {
-    std::vector<char> busy(count, pass == 0);
-    for (int c : candidates) busy[owner[c]] = 1;
-    std::vector<int> ids;
-    std::vector<double> rows;
+  return outliers::run_passes(vf, mesh.F, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
+                                              std::vector<Replacement>& found) {
+    std::vector<char> busy(count, candidates == nullptr);
+    if (candidates)
+      for (int c : *candidates) busy[owner[c]] = 1;
+    std::vector<Replacement> mine;
     for (int b = 0; b < count; ++b) {
       if (!busy[b] || block::rank_of_block(b, count, comm.size()) != comm.rank()) continue;
       Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
@@ -410,47 +407,25 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
         const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
         if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
       }
-      std::vector<int> mine;
+      std::vector<int> tested;  // local numbers
       for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
         const int v = block.vertex_ids[i];
         if (!block.owned_vertices[i] || std::binary_search(pinned.begin(), pinned.end(), v)) continue;
-        if (pass == 0 || std::binary_search(candidates.begin(), candidates.end(), v)) mine.push_back(static_cast<int>(i));
+        if (!candidates || std::binary_search(candidates->begin(), candidates->end(), v)) tested.push_back(static_cast<int>(i));
       }
-      std::vector<std::vector<Replacement>> found(threads);
-#pragma omp parallel num_threads(threads)
-      {
-        std::vector<int> ring;
-        std::vector<Replacement>& local = found[util::thread_index()];
-#pragma omp for schedule(dynamic, 256)
-        for (size_t j = 0; j < mine.size(); ++j) {
-          const int v = mine[j];
-          Vec3 p;
-          if (outliers::is_outlier(block.t, block.mesh.V, block.mesh.F, v, sigma * l, z, p, ring))
-            local.push_back({block.vertex_ids[v], p});
-        }
-      }
-      for (const auto& f : found)
-        for (const Replacement& r : f) {
-          ids.push_back(r.vertex);
-          rows.insert(rows.end(), {r.position.x(), r.position.y(), r.position.z()});
-        }
+      outliers::test_candidates(block.t, block.mesh.V, block.mesh.F, tested, sigma * l, z, threads,
+                                [&](int v) { return block.vertex_ids[v]; }, mine);
+    }
+    // Every process's finds to every process.
+    std::vector<int> ids;
+    std::vector<double> rows;
+    for (const Replacement& r : mine) {
+      ids.push_back(r.vertex);
+      rows.insert(rows.end(), {r.position.x(), r.position.y(), r.position.z()});
     }
     comm.share_rows(ids, rows);
-    if (ids.empty()) break;
-    std::vector<Replacement> now(ids.size());
-    for (size_t i = 0; i < ids.size(); ++i) now[i] = {ids[i], Vec3(rows[3 * i], rows[3 * i + 1], rows[3 * i + 2])};
-    std::sort(now.begin(), now.end(), [](const Replacement& a, const Replacement& b) { return a.vertex < b.vertex; });
-    outliers::merge_pass(all, now);
-    candidates.clear();
-    for (const Replacement& r : now)
-      for (int f : vf.row(r.vertex))
-        for (int k = 0; k < 3; ++k)
-          for (int g : vf.row(mesh.F(f, k)))
-            for (int j = 0; j < 3; ++j) candidates.push_back(mesh.F(g, j));
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  }
-  return all;
+    for (size_t i = 0; i < ids.size(); ++i) found.push_back({ids[i], Vec3(rows[3 * i], rows[3 * i + 1], rows[3 * i + 2])});
+  });
 }
 
 // What the rounds in blocks start from, measured on the whole mesh's faces and adjacency

@@ -3,6 +3,8 @@
 // height field h(x, y) (10 coefficients) fitted by least squares to a vertex's closed two-ring,
 // in the frame of the area-weighted normal of the vertex's faces. Internal to src/.
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
@@ -21,6 +23,15 @@ struct PatchFit {
   double height = 0;          ///< the fit's height at the vertex (x = y = 0) above the vertex, along `normal`
   double height_scale = 0;    ///< sqrt(1 + e^T (M^T M)^-1 e), e the constant term: sd of the vertex's residual / sigma
 };
+
+/// The quantile of sqrt(chi2_nu / nu) at the standard normal quantile z, by the
+/// Wilson-Hilferty cube-root approximation (within 1% for nu >= 4; 0 where it would be
+/// negative): the ratio of a patch's residual RMS to sigma for pure noise, at that level.
+inline double chi_ratio_quantile(int nu, double z) {
+  const double a = 2.0 / (9.0 * nu);
+  const double c = 1.0 - a + z * std::sqrt(a);
+  return std::sqrt(std::max(c, 0.0) * c * c);
+}
 
 /// The closed two-ring of v (v, its neighbours and theirs), sorted by vertex, into `ring`.
 void closed_two_ring(const Topology& t, int v, std::vector<int>& ring);

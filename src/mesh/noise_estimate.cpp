@@ -32,14 +32,6 @@ constexpr int kMinDisjointPatches = 10;
 constexpr int kMaxFits = 50000;
 constexpr double kNormalQuantile10 = -1.2815515655446004;  // z of the 10% quantile of N(0, 1)
 
-// The 10% quantile of sqrt(chi2_nu / nu), by the Wilson-Hilferty cube-root approximation
-// (within 1% for nu >= 4): the ratio of the quantile of s_v to sigma for pure noise.
-double chi_ratio_quantile(int nu) {
-  const double a = 2.0 / (9.0 * nu);
-  const double c = 1.0 - a + kNormalQuantile10 * std::sqrt(a);
-  return std::sqrt(std::max(c, 0.0) * c * c);
-}
-
 }  // namespace
 
 int noise_sample_stride(int num_vertices) { return std::max(1, (num_vertices + kMaxFits - 1) / kMaxFits); }
@@ -62,7 +54,7 @@ NoiseEstimate noise_from_samples(const std::vector<double>& rms, const std::vect
   out.too_small = false;
   const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
   std::nth_element(s.begin(), s.begin() + q, s.end());
-  out.sigma = s[q] / chi_ratio_quantile(out.dof);
+  out.sigma = s[q] / local_fit::chi_ratio_quantile(out.dof, kNormalQuantile10);  // the same quantile for pure noise
   return out;
 }
 

@@ -18,8 +18,8 @@ namespace {
 
 constexpr int kQuadric = 6;           // coefficients of the quadric height field
 constexpr int kMinPoints = kQuadric + 4;  // at least 4 residual degrees of freedom
-constexpr double kTrim = 3.0;
-constexpr double kScreen = 0.5;         // residual RMS multiples beyond which a point is left out once
+constexpr double kTrim = 3.0;         // residual RMS multiples beyond which a point is left out once
+constexpr double kScreen = 0.5;       // the screen's share of the threshold (is_outlier)
 
 using Vec6 = Eigen::Matrix<double, kQuadric, 1>;
 using Mat6 = Eigen::Matrix<double, kQuadric, kQuadric>;
@@ -123,8 +123,7 @@ bool test_vertex(const Topology& t, const Positions& X, int v, double sigma, dou
   // at most the family-wise upper quantile of sigma sqrt(chi2_nu / nu) (Wilson-Hilferty, the
   // same z). Features of clean CAD parts fail here (joint: 400 sigma), true outliers of the
   // impulsive cases do not (at most 3.3 sigma, most below 2).
-  const double w = 2.0 / (9.0 * (fitted - kQuadric)), cube = 1.0 - w + z * std::sqrt(w);
-  if (!(rms * radius <= sigma * std::sqrt(cube * cube * cube))) return false;
+  if (!(rms * radius <= sigma * local_fit::chi_ratio_quantile(fitted - kQuadric, z))) return false;
   // The studentized deleted residual: the prediction's own error counts too, so a vertex
   // outside its ring's footprint (the fit extrapolated: a thin limb, a boundary) needs more.
   const double height = d.dot(n) - at.dot(c);
@@ -173,52 +172,41 @@ void apply(const std::vector<Replacement>& replacements, Positions& X) {
   for (const Replacement& r : replacements) X.row(r.vertex) = r.position.transpose();
 }
 
+std::vector<int> two_rings_of(const Csr& vertex_faces, const Triangles& F, const std::vector<Replacement>& moved) {
+  std::vector<int> out;
+  for (const Replacement& r : moved)
+    for (int f : vertex_faces.row(r.vertex))
+      for (int k = 0; k < 3; ++k)
+        for (int g : vertex_faces.row(F(f, k)))
+          for (int j = 0; j < 3; ++j) out.push_back(F(g, j));
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 std::vector<Replacement> find(const Mesh& mesh, const Topology& t, double sigma, double l, const std::vector<int>& pinned,
                               int threads) {
   const util::AdaptiveThreads adaptive(threads);
   threads = util::resolve_threads(threads);
   const int n = mesh.num_vertices();
   const double z = family_wise_z(n);
-  std::vector<Replacement> all;  // sorted by vertex, the latest position of each
   std::optional<Positions> moved_positions;  // a copy of the positions once something moves
-  std::vector<int> candidates(n), moved;
-  for (int v = 0; v < n; ++v) candidates[v] = v;
-  for (int pass = 0; pass < kMaxPasses && !candidates.empty(); ++pass) {
-    const Positions& X = moved_positions ? *moved_positions : mesh.V;
-    std::vector<std::vector<Replacement>> found(threads);
-#pragma omp parallel num_threads(threads)
-    {
-      std::vector<int> ring;
-      std::vector<Replacement>& mine = found[util::thread_index()];
-#pragma omp for schedule(dynamic, 256)
-      for (size_t i = 0; i < candidates.size(); ++i) {
-        const int v = candidates[i];
-        if (std::binary_search(pinned.begin(), pinned.end(), v)) continue;
-        Vec3 p;
-        if (is_outlier(t, X, mesh.F, v, sigma * l, z, p, ring)) mine.push_back({v, p});
-      }
+  std::vector<int> tested;
+  return run_passes(t.vertex_faces, mesh.F, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
+                                                std::vector<Replacement>& found) {
+    if (!all.empty()) {
+      if (!moved_positions) moved_positions.emplace(mesh.V);
+      apply(all, *moved_positions);
     }
-    std::vector<Replacement> now;
-    for (auto& f : found) now.insert(now.end(), f.begin(), f.end());
-    if (now.empty()) break;
-    std::sort(now.begin(), now.end(), [](const Replacement& x, const Replacement& y) { return x.vertex < y.vertex; });
-    if (!moved_positions) moved_positions.emplace(mesh.V);
-    outliers::apply(now, *moved_positions);  // Jacobi: every test of the pass read the positions before it
-    merge_pass(all, now);
-    // The next pass tests the closed two-rings of the moved vertices (two-rings are symmetric:
-    // u is in v's iff v is in u's), the only tests whose inputs changed.
-    moved.clear();
-    for (const Replacement& r : now) moved.push_back(r.vertex);
-    candidates.clear();
-    std::vector<int> ring;
-    for (int m : moved) {
-      local_fit::closed_two_ring(t, m, ring);
-      candidates.insert(candidates.end(), ring.begin(), ring.end());
-    }
-    std::sort(candidates.begin(), candidates.end());
-    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
-  }
-  return all;
+    tested.clear();
+    const auto consider = [&](int v) {
+      if (!std::binary_search(pinned.begin(), pinned.end(), v)) tested.push_back(v);
+    };
+    if (candidates) std::for_each(candidates->begin(), candidates->end(), consider);
+    else for (int v = 0; v < n; ++v) consider(v);
+    test_candidates(t, moved_positions ? *moved_positions : mesh.V, mesh.F, tested, sigma * l, z, threads,
+                    [](int v) { return v; }, found);
+  });
 }
 
 }  // namespace mrfmesh::outliers

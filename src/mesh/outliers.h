@@ -19,10 +19,12 @@
 // (docs/defaults.md, step 0).
 // Internal to src/.
 
+#include <algorithm>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
+#include "util/threads.h"
 
 namespace mrfmesh::outliers {
 
@@ -57,6 +59,50 @@ bool is_outlier(const Topology& t, const Positions& X, const Triangles& F, int v
 /// One pass's finds (sorted by vertex) into `all` (sorted): a vertex moved again keeps its
 /// latest position.
 void merge_pass(std::vector<Replacement>& all, const std::vector<Replacement>& now);
+
+/// The closed two-rings of the moved vertices (sorted, once each), from the vertex-face lists
+/// and the faces: the only tests of the next pass whose inputs changed (two-rings are
+/// symmetric: u is in v's iff v is in u's).
+std::vector<int> two_rings_of(const Csr& vertex_faces, const Triangles& F, const std::vector<Replacement>& moved);
+
+/// The rule (is_outlier) on the vertices `tested` of X (t built from F), in parallel: the
+/// finds, as (global(v), position), appended to `found` in the order of `tested`.
+template <class Global>
+void test_candidates(const Topology& t, const Positions& X, const Triangles& F, const std::vector<int>& tested,
+                     double sigma, double z, int threads, Global&& global, std::vector<Replacement>& found) {
+  std::vector<std::vector<Replacement>> per_thread(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<int> ring;
+    std::vector<Replacement>& mine = per_thread[util::thread_index()];
+#pragma omp for schedule(dynamic, 256)
+    for (size_t i = 0; i < tested.size(); ++i) {
+      Vec3 p;
+      if (is_outlier(t, X, F, tested[i], sigma, z, p, ring)) mine.push_back({global(tested[i]), p});
+    }
+  }
+  for (const auto& f : per_thread) found.insert(found.end(), f.begin(), f.end());
+}
+
+/// The passes, one driver for the whole mesh and for blocks: `pass(candidates, all, found)`
+/// appends one pass's finds to `found` (candidates null on the first pass: every vertex; all:
+/// the replacements so far, sorted, which the pass's positions must carry). The passes stop
+/// when one finds nothing, or after kMaxPasses. The result is sorted by vertex.
+template <class Pass>
+std::vector<Replacement> run_passes(const Csr& vertex_faces, const Triangles& F, Pass&& pass) {
+  std::vector<Replacement> all;
+  std::vector<int> candidates;
+  for (int p = 0; p < kMaxPasses; ++p) {
+    std::vector<Replacement> now;
+    pass(p == 0 ? nullptr : &candidates, all, now);
+    if (now.empty()) break;
+    // Jacobi: every test of a pass read the positions from before it.
+    std::sort(now.begin(), now.end(), [](const Replacement& a, const Replacement& b) { return a.vertex < b.vertex; });
+    merge_pass(all, now);
+    candidates = two_rings_of(vertex_faces, F, now);
+  }
+  return all;
+}
 
 /// The outliers of the whole mesh (passes as above), sorted by vertex; pinned vertices (sorted)
 /// never move. sigma in mean edge lengths l; threads as elsewhere.
