@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -259,6 +260,66 @@ TEST(LowPass, CotangentWeightsOfEquilateralAndObtuseTriangles) {
     EXPECT_GE(wk[j], 0);
     if (nk.indices[j] == 1) EXPECT_LT(wk[j], 1e-6);
   }
+}
+
+// A boundary is smoothed as a curve (Taubin 1995, sec. 5; low_pass_chain.cpp): a boundary
+// vertex's weights fall on its two neighbours along the boundary only, for every weighting.
+// Its other neighbours all lie on one side of it, and with them in its umbrella the boundary
+// crept inwards on every step: on the noisy hemisphere below, the equator rose 0.36 l along
+// the surface (mean distance 0.073 l); along itself it stays within 0.05 l (0.057 l).
+TEST(LowPass, BoundaryIsSmoothedAlongItself) {
+  // The upper half of the sphere (faces above the equator), renumbered.
+  const Shape sphere = make_sphere(4);
+  std::vector<int> map(sphere.mesh.num_vertices(), -1), ids;
+  std::vector<std::array<int, 3>> faces;
+  for (Eigen::Index f = 0; f < sphere.mesh.F.rows(); ++f) {
+    double z = 0;
+    for (int k = 0; k < 3; ++k) z += sphere.mesh.V(sphere.mesh.F(f, k), 2);
+    if (z <= 0) continue;
+    std::array<int, 3> g{};
+    for (int k = 0; k < 3; ++k) {
+      int& m = map[sphere.mesh.F(f, k)];
+      if (m < 0) m = static_cast<int>(ids.size()), ids.push_back(sphere.mesh.F(f, k));
+      g[k] = m;
+    }
+    faces.push_back(g);
+  }
+  Mesh half;
+  half.V.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  for (size_t i = 0; i < ids.size(); ++i) half.V.row(static_cast<Eigen::Index>(i)) = sphere.mesh.V.row(ids[i]);
+  half.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t f = 0; f < faces.size(); ++f) half.F.row(static_cast<Eigen::Index>(f)) << faces[f][0], faces[f][1], faces[f][2];
+  const Topology t = build_topology(half.F, half.num_vertices());
+  const Csr nb = solve::lowpass::neighbour_lists(t);
+  for (UmbrellaWeights kind : {UmbrellaWeights::Uniform, UmbrellaWeights::InverseDistance, UmbrellaWeights::Cotangent}) {
+    const std::vector<double> w = solve::lowpass::umbrella_weights(t, half.F, nb, half.V, kind);
+    for (int v = 0; v < t.num_vertices; ++v) {
+      if (!t.vertex_boundary[v]) continue;
+      double on_boundary = 0;
+      int count = 0;
+      for (int j = nb.offsets[v]; j < nb.offsets[v + 1]; ++j)
+        if (t.is_boundary_edge(t.vertex_edges.row(v)[j - nb.offsets[v]])) on_boundary += w[j], ++count;
+        else EXPECT_EQ(w[j], 0.0) << v;
+      EXPECT_EQ(count, 2) << v;
+      EXPECT_NEAR(on_boundary, 1.0, 1e-12) << v;
+    }
+  }
+  Mesh noisy = half;
+  noisy.V = add_gaussian_noise(half, 0.2, 1);
+  const double l = mean_edge_length(t, half.V);
+  LowPassOptions o;
+  o.sigma = 0.2 * l / mean_edge_length(t, noisy.V);
+  const LowPassResult r = low_pass(noisy, t, o);
+  double rise = 0;
+  int boundary = 0;
+  for (int v = 0; v < t.num_vertices; ++v)
+    if (t.vertex_boundary[v]) rise += (r.V(v, 2) - half.V(v, 2)) / l, ++boundary;
+  ASSERT_GT(boundary, 0);
+  rise /= boundary;
+  const Comparison c = compare_meshes(half, Mesh{r.V, half.F});
+  std::printf("boundary rise %.3f l, result %.2f deg / %.4f l\n", rise, *c.normal_error_deg, mean_l(c));
+  EXPECT_LT(std::abs(rise), 0.05);
+  EXPECT_LT(mean_l(c), 0.062);
 }
 
 // The bank keeps the lowest risk, except that the uniform umbrella wins a tie within one

@@ -57,6 +57,24 @@ std::vector<double> umbrella_weights(const Topology& t, const Triangles& F, cons
   for (int v = 0; v < neighbours.rows(); ++v) {
     const int begin = neighbours.offsets[v], end = neighbours.offsets[v + 1];
     double sum = 0;
+    if (t.vertex_boundary[v]) {
+      // A boundary vertex is smoothed along its boundary curve, from its two neighbours on
+      // it (Taubin 1995, sec. 5: boundary curves are filtered as curves). Its neighbours
+      // inside the surface all lie on one side: their mean is off the boundary by about half
+      // an edge, and the umbrella pulled the boundary inwards on every step (the open blade:
+      // 5.20 deg / 0.041 l with that pull, against 0.018 l with the boundary held).
+      // Uniform weights stay uniform; the others take the curve's own Laplacian, 1 / |e|.
+      for (int j = begin; j < end; ++j) {
+        const int e = t.vertex_edges.row(v)[j - begin];
+        w[j] = !t.is_boundary_edge(e) ? 0.0
+               : kind == UmbrellaWeights::Uniform
+                   ? 1.0
+                   : 1.0 / std::max((X.row(v) - X.row(neighbours.indices[j])).norm(), kShortestEdge);
+        sum += w[j];
+      }
+      for (int j = begin; j < end; ++j) w[j] /= sum;
+      continue;
+    }
     for (int j = begin; j < end; ++j) {
       if (kind == UmbrellaWeights::InverseDistance) {
         w[j] = 1.0 / std::max((X.row(v) - X.row(neighbours.indices[j])).norm(), kShortestEdge);
