@@ -98,7 +98,6 @@ class LowPassParts {
       const std::vector<double> w = lp::umbrella_weights(p.block.t, p.block.mesh.F, p.neighbours, Y.leftCols<3>(), f.kind);
       if (f.kind == UmbrellaWeights::Cotangent) Y = p.start;
       if (!first) refresh(p, Y, current_);
-      Positions face_normals;
       for (int i = 0; i < pairs; ++i) {
         for (double c : {o_.lambda, mu}) {
           lp::umbrella_step(p.neighbours, w, p.movable, c, threads_, Y, scratch);
@@ -108,7 +107,7 @@ class LowPassParts {
         if (sums)
           (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_,
                                             square == Squares::All || (square == Squares::Last && i + 1 == pairs),
-                                            threads_, face_normals));
+                                            threads_));
       }
       keep_rows(b, next, own_rows(p, Y));
     }

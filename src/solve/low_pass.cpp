@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -45,7 +46,6 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
   const double mu = lowpass::taubin_mu(in.o.lambda, band);
   lowpass::ChainRisk risk(in.s2, in.start.rows(), in.free_vertices, in.o);
   Pair Y = in.start, scratch;  // scratch: the step's output, swapped in
-  Positions face_normals;      // scratch of the normal move
   while (risk.wants_more()) {
     for (double c : {in.o.lambda, mu}) {
       umbrella_step(in.neighbours, weights, in.movable, c, in.threads, Y, scratch);
@@ -55,14 +55,17 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
     // too early on bunny 0.3: 17.95 deg against 3.22) and the probes' trace. Pinned vertices
     // neither move nor carry probe, so the risk counts the free ones.
     // With the squares: the one-standard-error rule reads the error of the lowest risk.
-    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, face_normals));
+    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads));
   }
   return lowpass::chain_choice(kind, band, risk);
 }
 
 // Chain c again to its best iterate (its weights measured on X): the positions into V (mesh
 // scaled to l = 1), and the standard error of its risk (lowpass::risk_error).
+// V's old rows are dropped first and the step's scratch before V is filled: neither is live
+// beside the chain's own arrays (24 and 48 bytes per vertex of the peak on the 1M torus).
 double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::PositionsView X, Positions& V) {
+  V = Positions();
   const std::vector<double> weights = lowpass::umbrella_weights(in.t, in.F, in.neighbours, X, c.weights);
   const double mu = lowpass::taubin_mu(in.o.lambda, c.band);
   Pair Y = in.start, scratch;
@@ -71,11 +74,10 @@ double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::P
       umbrella_step(in.neighbours, weights, in.movable, step, in.threads, Y, scratch);
       Y.swap(scratch);
     }
+  scratch = Pair();
   if (c.iterations == 1) lowpass::relax(in.start, c.first_step, Y);
   V = Y.leftCols<3>();
-  Positions face_normals;
-  const lowpass::IterationSums sums =
-      lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, face_normals);
+  const lowpass::IterationSums sums = lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads);
   return lowpass::risk_error(sums.square, c.risk, in.s2, in.free_vertices);
 }
 
@@ -147,9 +149,10 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
   const ChainInput in{neighbours, movable, start, t, mesh.F, s2, free_vertices, o, threads};
   std::vector<lowpass::ChainChoice> chains;
   Positions pilot;  // the cotangent weights' positions
-  int held = -1;    // the chain whose best iterate r.V holds
+  int held = -1;    // the chain whose best iterate r.V holds (or `pilot`, while r.V is empty)
   double held_error = 0;
   const auto hold = [&](int i) {
+    if (held == i && r.V.rows() == 0) r.V = pilot;  // the pilot chain's iterate, moved there (below)
     if (held != i) {
       held = i;
       const bool cot = chains[i].weights == UmbrellaWeights::Cotangent;
@@ -167,7 +170,8 @@ LowPassResult low_pass_in_order(const Mesh& mesh, const Topology& t, const LowPa
       },
       [&](int p) {
         hold(p);
-        pilot = r.V;
+        pilot = std::move(r.V);  // not a copy: r.V is not needed while the cotangent chains run (24 bytes per vertex of the peak)
+        r.V = Positions();
       });
   const int kept = lowpass::choose_chain(chains, hold);
   if (kept < 0) {  // no chain took an iterate

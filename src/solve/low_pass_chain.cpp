@@ -128,9 +128,8 @@ void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const st
 }
 
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             double s2, bool square, int threads, Positions& face_scratch) {
+                             double s2, bool square, int threads) {
   const model::PositionsView X = Y.leftCols<3>(), X0 = start.leftCols<3>();
-  model::face_area_normals(t, F, X, threads, face_scratch);
   // Each sum exact (util::ExactSum), so that a mesh split into blocks adds up to the same bits.
   IterationSums total;
   const int n = static_cast<int>(Y.rows());
@@ -140,7 +139,7 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 #pragma omp for schedule(static) nowait
     for (int v = 0; v < n; ++v) {
       if (!owned.vertex(v)) continue;
-      const double move = model::normal_residual_term(t, face_scratch, X, X0, v);
+      const double move = model::normal_residual_term(t, F, X, X0, v);
       const double probe = start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3));
       local.move.add(move);
       local.trace.add(probe);

@@ -61,9 +61,9 @@ struct IterationSums {
 
 /// The sums of iterate Y (start: the part's start rows) over the vertices `owned` reports;
 /// the square only with `square` (it costs a third exact sum per vertex), s2 = sigma^2.
-/// `face_scratch`: #F by 3, resized.
+/// The faces' normals are computed where they are read (model::normal_residual_term), not held.
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             double s2, bool square, int threads, Positions& face_scratch);
+                             double s2, bool square, int threads);
 
 /// One chain's risk over its iterations and its stop (thesis-free: C. Stein 1981, SURE):
 ///   R(k) / n = (|N^T (X_k - X_0)|^2 + 2 sigma^2 tr s_k(W)) / n_free - sigma^2,
