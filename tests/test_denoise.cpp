@@ -11,6 +11,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/distance.h"
@@ -24,6 +26,7 @@
 #include "mrfmesh/ridges.h"
 #include "mrfmesh/edge_labels.h"
 #include "mrfmesh/shapes.h"
+#include "mesh/reorder.h"
 #include "solve/low_pass_chain.h"
 
 using namespace mrfmesh;
@@ -440,6 +443,53 @@ TEST(Denoise, SameResultForAnyThreadCount) {
   one.threads = 1;
   two.threads = 2;
   EXPECT_TRUE(denoise(noisy, t, one).V == denoise(noisy, t, two).V);
+}
+
+// denoise_consuming (denoise.h) is denoise bit for bit, and gives the mesh back as it was: on
+// meshes in shuffled vertex order (so that both reorder them), for the normal field (its
+// labels renumbered back), the low-pass with outliers replaced (step 0 in place), pins, and a
+// clean cube, which is left unchanged.
+TEST(Denoise, ConsumingIsDenoiseBitForBitAndGivesTheMeshBack) {
+  const auto shuffled = [](const Mesh& m, std::uint64_t seed) {
+    std::vector<int> order(m.num_vertices());
+    for (int i = 0; i < m.num_vertices(); ++i) order[i] = i;
+    std::uint64_t x = seed;
+    for (int i = m.num_vertices() - 1; i > 0; --i) {  // Fisher-Yates with a fixed LCG
+      x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+      std::swap(order[i], order[static_cast<int>((x >> 33) % static_cast<std::uint64_t>(i + 1))]);
+    }
+    std::vector<int> rank(order.size());
+    for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
+    Mesh out{Positions(m.V.rows(), 3), m.F};
+    for (int i = 0; i < m.num_vertices(); ++i) out.V.row(i) = m.V.row(order[i]);
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) out.F(f, k) = rank[m.F(f, k)];
+    return out;
+  };
+  Mesh cube = make_cube(8).mesh;
+  cube.V = add_gaussian_noise(cube, 0.2, 3);
+  Mesh spiky = make_sphere(4).mesh;
+  spiky.V = add_gaussian_noise(spiky, 0.05, 4);
+  for (int v = 0; v < spiky.num_vertices(); v += 37) spiky.V.row(v) *= 1.08;  // about 0.8 l out along the normal
+  const Shape clean = make_cube(6);  // no noise measured: returned unchanged
+  for (const Mesh& m : {shuffled(cube, 1), shuffled(spiky, 2), shuffled(clean.mesh, 3)}) {
+    const Topology t = build_topology(m.F, m.num_vertices());
+    ASSERT_FALSE(reorder::breadth_first_if_worth(t).empty());
+    DenoiseOptions o;
+    o.pinned = {3, 50};
+    const DenoiseResult a = denoise(m, t, o);
+    Mesh lent = m;
+    Topology handed = t;
+    const DenoiseResult b = denoise_consuming(lent, std::move(handed), o);
+    std::printf("%s, %d outliers\n", model_name(a.model), a.outliers);
+    EXPECT_TRUE(lent.V == m.V);
+    EXPECT_TRUE(lent.F == m.F);
+    EXPECT_EQ(a.model, b.model);
+    EXPECT_EQ(a.outliers, b.outliers);
+    EXPECT_TRUE(a.V == b.V);
+    EXPECT_EQ(a.labels, b.labels);
+    EXPECT_EQ(a.noise.sigma, b.noise.sigma);
+  }
 }
 
 // The default ridge detector (issue 15 item 2): on the noisy cube at sigma 0.2 the mean F1

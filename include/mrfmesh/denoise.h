@@ -58,6 +58,15 @@ struct DenoiseResult {
 /// their domain, InputError for a mesh without an edge of positive length.
 DenoiseResult denoise(const Mesh& mesh, const Topology& topology, const DenoiseOptions& options = {});
 
+/// \brief denoise for a caller that hands its mesh's topology over and lends the mesh: the
+/// same result bit for bit, in less memory on a mesh in scattered vertex order. The models run
+/// on the mesh in breadth-first order (as denoise's do); denoise keeps a copy of the mesh and
+/// its topology in that order beside the caller's (177 bytes per vertex more on bunny00),
+/// this frees `topology` first and reorders `mesh` in its place. On return `mesh` is as it came
+/// in (its rows put back, bit for bit) and `topology` is empty. `topology` must be
+/// build_topology(mesh.F, #V).
+DenoiseResult denoise_consuming(Mesh& mesh, Topology&& topology, const DenoiseOptions& options = {});
+
 /// The default ridge detector (`mrfmesh ridges` without --method, `mrfmesh.ridges(V, F)`).
 struct DefaultRidges {
   std::vector<double> labels;  ///< per topology edge: 0 = ridge, 1 = not

@@ -64,6 +64,10 @@ struct SmoothOutcome {
 /// the method cannot use.
 SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topology, const SmoothRequest& request);
 
+/// \brief run_smooth with the topology handed over (denoise_consuming for the default): the
+/// same outcome bit for bit in less memory; `mesh` comes back as it went in, `topology` empty.
+SmoothOutcome run_smooth_consuming(Mesh& mesh, Topology&& topology, const SmoothRequest& request);
+
 /// \brief run_smooth for the default (method auto) in blocks (mrfmesh/blocked.h): the same
 /// outcome bit for bit, without the whole mesh's topology. UsageError for another method.
 SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& request, const BlockedOptions& blocks,

@@ -267,8 +267,8 @@ void add_smooth(CLI::App& root, Globals& g) {
         }
       }
     }
-    const MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kBlockedReaderNeed : MemoryNeed{});
-    const Mesh& mesh = input.mesh;
+    MeshWithAttributes input = load_mesh_with_attributes(o->input, g, q.method == "auto" ? kBlockedReaderNeed : MemoryNeed{});
+    Mesh& mesh = input.mesh;  // lent to the run (run_smooth_consuming), back as it was read
     // In blocks when asked for, or when the mesh would not fit in core (docs/scale.md).
     const std::uint64_t in_core = static_cast<std::uint64_t>(mesh.num_vertices()) * kInCoreBytesPerVertex;
     const bool blocked = q.method == "auto" && (o->blocks > 0 || in_core > available);
@@ -286,8 +286,14 @@ void add_smooth(CLI::App& root, Globals& g) {
                       whole / 1e6, mesh.num_vertices()));
       r = run_smooth_in_blocks(mesh, q, b, &blocks_report);
     } else {
-      topo_storage.emplace(build_topology(mesh.F, mesh.num_vertices()));
-      r = run_smooth(mesh, *topo_storage, q);
+      // The topology is handed over: the default frees it before it reorders a mesh in
+      // scattered order (denoise_consuming); the labels below come from the faces then.
+      if (q.method == "auto") {
+        r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
+      } else {
+        topo_storage.emplace(build_topology(mesh.F, mesh.num_vertices()));
+        r = run_smooth(mesh, *topo_storage, q);
+      }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o->trace.empty()) {  // a metropolis option: the vertex or the coupled trace

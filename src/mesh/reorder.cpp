@@ -20,18 +20,54 @@ std::vector<int> inverse(const std::vector<int>& order) {
   return rank;
 }
 
-Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank) {
-  Mesh out;
-  out.V.resize(mesh.V.rows(), 3);
-  for (Eigen::Index i = 0; i < mesh.V.rows(); ++i) out.V.row(i) = mesh.V.row(order[i]);
-  const auto lowest = [&](Eigen::Index f) { return std::min({rank[mesh.F(f, 0)], rank[mesh.F(f, 1)], rank[mesh.F(f, 2)]}); };
-  std::vector<Eigen::Index> faces(static_cast<size_t>(mesh.F.rows()));
-  std::iota(faces.begin(), faces.end(), Eigen::Index{0});
-  std::stable_sort(faces.begin(), faces.end(), [&](Eigen::Index a, Eigen::Index b) { return lowest(a) < lowest(b); });
-  out.F.resize(mesh.F.rows(), 3);
-  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) out.F(f, k) = rank[mesh.F(faces[f], k)];
+std::vector<int> permuted_face_order(const Triangles& F, const std::vector<int>& rank) {
+  const auto lowest = [&](int f) { return std::min({rank[F(f, 0)], rank[F(f, 1)], rank[F(f, 2)]}); };
+  std::vector<int> faces(static_cast<size_t>(F.rows()));
+  std::iota(faces.begin(), faces.end(), 0);
+  std::stable_sort(faces.begin(), faces.end(), [&](int a, int b) { return lowest(a) < lowest(b); });
+  return faces;
+}
+
+namespace {
+
+// Vertex order[i] as row i; face face_order[f] as face f, its corners renumbered by rank.
+Positions rows_in_order(const Positions& V, const std::vector<int>& order) {
+  Positions out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(i) = V.row(order[i]);
   return out;
+}
+Triangles faces_in_order(const Triangles& F, const std::vector<int>& rank, const std::vector<int>& face_order) {
+  Triangles out(F.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) out(f, k) = rank[F(face_order[f], k)];
+  return out;
+}
+
+}  // namespace
+
+Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank) {
+  return {rows_in_order(mesh.V, order), faces_in_order(mesh.F, rank, permuted_face_order(mesh.F, rank))};
+}
+
+Positions rows_back(const Positions& V, const std::vector<int>& order) {
+  Positions out(V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order[i]) = V.row(i);
+  return out;
+}
+
+// One array at a time: its new rows are built, then take the old ones' place.
+void permute_in_place(Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank,
+                      const std::vector<int>& face_order) {
+  mesh.V = rows_in_order(mesh.V, order);
+  mesh.F = faces_in_order(mesh.F, rank, face_order);
+}
+
+void unpermute_in_place(Mesh& mesh, const std::vector<int>& order, const std::vector<int>& face_order) {
+  mesh.V = rows_back(mesh.V, order);
+  Triangles F(mesh.F.rows(), 3);
+  for (Eigen::Index f = 0; f < mesh.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) F(face_order[f], k) = order[mesh.F(f, k)];
+  mesh.F.swap(F);
 }
 
 double median_edge_span(const Topology& t, const std::vector<int>& rank) {
@@ -42,24 +78,23 @@ double median_edge_span(const Topology& t, const std::vector<int>& rank) {
       rank);
 }
 
+std::vector<int> breadth_first_if_worth(const Topology& t) {
+  std::vector<int> order = breadth_first_order(t);
+  if (!worth_reordering(median_edge_span(t), median_edge_span(t, inverse(order)))) return {};  // already local enough
+  return order;
+}
+
 Reordered::Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned)
     : caller_mesh_(&mesh), caller_topology_(&t), pinned_(pinned) {
-  std::vector<int> order = breadth_first_order(t);
-  std::vector<int> rank = inverse(order);
-  if (!worth_reordering(median_edge_span(t), median_edge_span(t, rank))) return;  // already local enough
-  order_ = std::move(order);
-  rank_ = std::move(rank);
+  order_ = breadth_first_if_worth(t);
+  if (order_.empty()) return;
+  rank_ = inverse(order_);
   mesh_ = permuted(mesh, order_, rank_);
   topology_ = build_topology(mesh_.F, mesh_.num_vertices());
   for (int& v : pinned_) v = rank_[v];
 }
 
-Positions Reordered::to_caller(const Positions& V) const {
-  if (kept_order()) return V;
-  Positions out(V.rows(), 3);
-  for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order_[i]) = V.row(i);
-  return out;
-}
+Positions Reordered::to_caller(const Positions& V) const { return kept_order() ? V : rows_back(V, order_); }
 
 std::vector<double> Reordered::edges_to_caller(const std::vector<double>& values) const {
   if (kept_order()) return values;

@@ -51,6 +51,19 @@ std::vector<int> inverse(const std::vector<int>& order);
 /// other in memory too.
 Mesh permuted(const Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank);
 
+/// The order of the faces in permuted: face_order[new] = old, the faces sorted (stably) by
+/// their lowest vertex in `rank`.
+std::vector<int> permuted_face_order(const Triangles& F, const std::vector<int>& rank);
+
+/// Row i of V as row order[i]: rows in `order` back in the caller's numbering.
+Positions rows_back(const Positions& V, const std::vector<int>& order);
+
+/// permuted(mesh, order, rank) in the place of `mesh` (no second mesh beside it), and back:
+/// `face_order` is permuted_face_order's. unpermute_in_place(permute_in_place(m)) is m.
+void permute_in_place(Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank,
+                      const std::vector<int>& face_order);
+void unpermute_in_place(Mesh& mesh, const std::vector<int>& order, const std::vector<int>& face_order);
+
 /// The median over the edges of |a - b|, the index distance of their two vertices in
 /// `rank` (rank[v] = v's position; empty: the identity).
 double median_edge_span(const Topology& t, const std::vector<int>& rank = {});
@@ -90,6 +103,9 @@ inline bool worth_reordering(double span_in_file_order, double span_in_bfs_order
   return 2 * span_in_bfs_order < span_in_file_order;
 }
 
+/// breadth_first_order(t) when worth_reordering says it is worth a copy (Reordered), else empty.
+std::vector<int> breadth_first_if_worth(const Topology& t);
+
 /// The caller's mesh in breadth_first_order, with everything a solver needs to run on it and
 /// hand its results back in the caller's numbering. The order is kept (nothing is copied) when
 /// breadth-first order would not halve the median edge span: small files and generated grids
@@ -98,6 +114,10 @@ inline bool worth_reordering(double span_in_file_order, double span_in_bfs_order
 class Reordered {
  public:
   Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned);
+  /// The caller's order kept without asking (a mesh the caller has put in order itself).
+  struct KeepOrder {};
+  Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned, KeepOrder)
+      : caller_mesh_(&mesh), caller_topology_(&t), pinned_(pinned) {}
   Reordered(const Reordered&) = delete;
   Reordered& operator=(const Reordered&) = delete;
 

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
@@ -101,36 +103,107 @@ void finish_with_low_pass(const Mesh& mesh, const Topology& t, const reorder::Re
 
 }  // namespace solve
 
-DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
-  const util::AdaptiveThreads adaptive(o.threads);
-  const int threads = solve::validate_denoise(o, mesh.num_vertices());
-  const double l = solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
+namespace {
 
-  DenoiseResult r;
+// Steps 1 and 0 on the caller's mesh: the noise into r, and the outliers' replacements
+// (step 0; none without measurable noise). False: no noise, r holds the unchanged result.
+bool measure(const Mesh& mesh, const Topology& t, const DenoiseOptions& o, int threads, DenoiseResult& r,
+             std::vector<outliers::Replacement>& found) {
+  const double l = solve::unit_length(t, mesh.V);  // throws for a mesh without an edge of positive length
   r.noise = estimate_noise(mesh, t, threads);
   if (!(r.noise.sigma > 0)) {  // nothing a smooth surface cannot explain: leave it alone
     r.V = mesh.V;
     r.labels.assign(t.num_edges, 1.0);
-    return r;
+    return false;
   }
   // Step 0: the outliers onto their two-rings' surface; the models take that as the input.
-  std::optional<Mesh> replaced;
   if (o.replace_outliers) {
     std::vector<int> pinned = o.pinned;
     std::sort(pinned.begin(), pinned.end());
-    const std::vector<outliers::Replacement> found = outliers::find(mesh, t, r.noise.sigma, l, pinned, threads);
+    found = outliers::find(mesh, t, r.noise.sigma, l, pinned, threads);
     r.outliers = static_cast<int>(found.size());
-    if (!found.empty()) {
-      replaced.emplace(mesh);
-      outliers::apply(found, replaced->V);
-    }
+  }
+  return true;
+}
+
+// Steps 2 to 4 on `input` (the models' input, in the caller's numbering; t its topology) in
+// its cache-friendly order m.
+void run_models(const Mesh& input, const Topology& t, const reorder::Reordered& m, const DenoiseOptions& o, int threads,
+                DenoiseResult& r) {
+  r.normal_field = solve::normal_mrf_reordered(m, solve::default_normal_field(o, r, threads, input.num_vertices()));
+  if (!solve::accept_normal_field(o, r)) solve::finish_with_low_pass(input, t, m, o, threads, r);
+}
+
+}  // namespace
+
+DenoiseResult denoise(const Mesh& mesh, const Topology& t, const DenoiseOptions& o) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  const int threads = solve::validate_denoise(o, mesh.num_vertices());
+  DenoiseResult r;
+  std::vector<outliers::Replacement> found;
+  if (!measure(mesh, t, o, threads, r, found)) return r;
+  std::optional<Mesh> replaced;
+  if (!found.empty()) {
+    replaced.emplace(mesh);
+    outliers::apply(found, replaced->V);
   }
   const Mesh& input = replaced ? *replaced : mesh;
   // Both models gather neighbours on every step: they run on the mesh in breadth-first order
   // (solve/ordered.h), and hand back in the caller's numbering.
   const reorder::Reordered m(input, t, o.pinned);
-  r.normal_field = solve::normal_mrf_reordered(m, solve::default_normal_field(o, r, threads, input.num_vertices()));
-  if (!solve::accept_normal_field(o, r)) solve::finish_with_low_pass(input, t, m, o, threads, r);
+  run_models(input, t, m, o, threads, r);
+  return r;
+}
+
+DenoiseResult denoise_consuming(Mesh& mesh, Topology&& topology, const DenoiseOptions& o) {
+  const util::AdaptiveThreads adaptive(o.threads);
+  const int threads = solve::validate_denoise(o, mesh.num_vertices());
+  DenoiseResult r;
+  std::vector<outliers::Replacement> found;
+  Topology t = std::move(topology);
+  if (!measure(mesh, t, o, threads, r, found)) return r;
+  // Step 0 in place; the outliers' own rows go back on the way out.
+  std::vector<outliers::Replacement> originals;
+  for (const outliers::Replacement& x : found) originals.push_back({x.vertex, Vec3(mesh.V.row(x.vertex))});
+  outliers::apply(found, mesh.V);
+  std::vector<int> order = reorder::breadth_first_if_worth(t);
+  if (order.empty()) {  // the caller's order: denoise's path, without a copy
+    const reorder::Reordered m(mesh, t, o.pinned, reorder::Reordered::KeepOrder{});
+    run_models(mesh, t, m, o, threads, r);
+  } else {
+    // The caller's topology goes before the mesh is put in breadth-first order in its place:
+    // one topology and one mesh at a time (denoise holds two of each: 177 bytes per vertex
+    // more on bunny00). The same mesh and topology as Reordered's copies, so the same bits.
+    const int num_edges = t.num_edges;
+    t = Topology();
+    std::vector<int> rank = reorder::inverse(order);
+    const std::vector<int> face_order = reorder::permuted_face_order(mesh.F, rank);
+    reorder::permute_in_place(mesh, order, rank, face_order);
+    std::vector<int> pinned = o.pinned;
+    for (int& v : pinned) v = rank[v];
+    rank = std::vector<int>();
+    {
+      const Topology tp = build_topology(mesh.F, mesh.num_vertices());
+      const reorder::Reordered m(mesh, tp, pinned, reorder::Reordered::KeepOrder{});
+      DenoiseOptions po = o;
+      po.pinned = pinned;
+      run_models(mesh, tp, m, po, threads, r);
+      // The labels per edge of the caller's topology: its edges are sorted by their ends.
+      if (r.model == DenoiseModel::NormalField) {
+        std::vector<std::pair<std::uint64_t, double>> keyed(static_cast<size_t>(num_edges));
+        for (int e = 0; e < tp.num_edges; ++e) {
+          const auto a = static_cast<std::uint32_t>(order[tp.edge_vertices[e][0]]),
+                     b = static_cast<std::uint32_t>(order[tp.edge_vertices[e][1]]);
+          keyed[e] = {std::uint64_t{std::min(a, b)} << 32 | std::max(a, b), r.labels[e]};
+        }
+        std::sort(keyed.begin(), keyed.end());
+        for (int e = 0; e < num_edges; ++e) r.labels[e] = keyed[e].second;
+      }
+    }
+    r.V = reorder::rows_back(r.V, order);
+    reorder::unpermute_in_place(mesh, order, face_order);
+  }
+  for (const outliers::Replacement& x : originals) mesh.V.row(x.vertex) = x.position.transpose();
   return r;
 }
 

@@ -207,6 +207,17 @@ SmoothOutcome run_smooth(const Mesh& mesh, const Topology& topo, const SmoothReq
   return out;
 }
 
+SmoothOutcome run_smooth_consuming(Mesh& mesh, Topology&& topo, const SmoothRequest& q) {
+  if (q.method != "auto") {
+    const Topology t = std::move(topo);
+    return run_smooth(mesh, t, q);
+  }
+  std::vector<int> pinned = pinned_vertices(q.pin, q.pin_boundary, mesh, topo);
+  SmoothOutcome out;
+  finish_default(denoise_consuming(mesh, std::move(topo), default_options(q, std::move(pinned))), out);
+  return out;
+}
+
 SmoothOutcome run_smooth_in_blocks(const Mesh& mesh, const SmoothRequest& q, const BlockedOptions& blocks,
                                    BlockedReport* report) {
   if (q.method != "auto")
