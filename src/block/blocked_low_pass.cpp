@@ -107,7 +107,7 @@ class LowPassParts {
         if (sums)
           (*sums)[i].add(lp::iteration_sums(p.block.t, p.block.mesh.F, p.start, Y, p.block.ownership(), s2_,
                                             square == Squares::All || (square == Squares::Last && i + 1 == pairs),
-                                            threads_));
+                                            threads_, scratch));
       }
       keep_rows(b, next, own_rows(p, Y));
     }

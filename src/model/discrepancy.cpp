@@ -10,11 +10,15 @@
 
 namespace mrfmesh::model {
 // The area normal of each face once (each was computed three times, once per corner).
-void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face) {
-  face.resize(t.num_faces, 3);
+void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Eigen::Map<Positions> face) {
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (int f = 0; f < t.num_faces; ++f)
     face.row(f) = triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2))).transpose();
+}
+
+void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face) {
+  face.resize(t.num_faces, 3);
+  face_area_normals(t, F, X, threads, Eigen::Map<Positions>(face.data(), face.rows(), 3));
 }
 
 util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, PositionsView X, PositionsView X0, int threads,

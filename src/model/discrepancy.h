@@ -6,7 +6,6 @@
 // (low_pass.h) counts the same move.
 
 #include "mesh/ownership.h"
-#include "mrfmesh/geometry.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
 #include "util/exact_sum.h"
@@ -29,6 +28,9 @@ util::ExactSum normal_residual_sum(const Topology& t, const Triangles& F, Positi
 /// error): the area normal of every face of X into `face` (#F by 3, resized), and then vertex
 /// v's term ((x_v - x0_v) . n_v)^2 (its whole move squared when it has no normal).
 void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Positions& face);
+/// The same into `face` as it is (#F by 3 rows of a buffer the caller lends, e.g. a solver's
+/// scratch that is free at that moment).
+void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Eigen::Map<Positions> face);
 
 /// Vertex v's term with `area_normal(f)` giving face f's area normal (one place for the term
 /// whichever way the normals come).
@@ -44,18 +46,10 @@ template <class AreaNormal>
 }
 
 /// The term from the normals face_area_normals stored.
-[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const Positions& face, PositionsView X,
+template <class FaceNormals>
+[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const FaceNormals& face, PositionsView X,
                                                           PositionsView X0, int v) {
   return normal_residual_term_with(t, [&face](int f) { return Vec3(face.row(f)); }, X, X0, v);
-}
-
-/// The term with each face's area normal computed where it is read, from X and the faces F
-/// (each face three times, once per corner): the expression face_area_normals stores, so the
-/// same bits, without its #F by 3 array (48 bytes per vertex of the low-pass's peak).
-[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const Triangles& F, PositionsView X,
-                                                          PositionsView X0, int v) {
-  return normal_residual_term_with(
-      t, [&](int f) { return Vec3(triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)))); }, X, X0, v);
 }
 
 }  // namespace mrfmesh::model

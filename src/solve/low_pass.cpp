@@ -55,7 +55,7 @@ lowpass::ChainChoice run_chain(const ChainInput& in, const std::vector<double>& 
     // too early on bunny 0.3: 17.95 deg against 3.22) and the probes' trace. Pinned vertices
     // neither move nor carry probe, so the risk counts the free ones.
     // With the squares: the one-standard-error rule reads the error of the lowest risk.
-    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads));
+    risk.add(lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, scratch));
   }
   return lowpass::chain_choice(kind, band, risk);
 }
@@ -74,10 +74,11 @@ double rerun_chain(const ChainInput& in, const lowpass::ChainChoice& c, model::P
       umbrella_step(in.neighbours, weights, in.movable, step, in.threads, Y, scratch);
       Y.swap(scratch);
     }
-  scratch = Pair();
   if (c.iterations == 1) lowpass::relax(in.start, c.first_step, Y);
+  const lowpass::IterationSums sums =
+      lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads, scratch);
+  scratch = Pair();
   V = Y.leftCols<3>();
-  const lowpass::IterationSums sums = lowpass::iteration_sums(in.t, in.F, in.start, Y, Ownership{}, in.s2, true, in.threads);
   return lowpass::risk_error(sums.square, c.risk, in.s2, in.free_vertices);
 }
 

@@ -128,8 +128,12 @@ void umbrella_step(const Csr& neighbours, const std::vector<double>& w, const st
 }
 
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             double s2, bool square, int threads) {
+                             double s2, bool square, int threads, Pair& spare) {
   const model::PositionsView X = Y.leftCols<3>(), X0 = start.leftCols<3>();
+  Positions own;
+  if (3 * static_cast<Eigen::Index>(t.num_faces) > spare.size()) own.resize(t.num_faces, 3);
+  const Eigen::Map<Positions> faces(own.size() > 0 ? own.data() : spare.data(), t.num_faces, 3);
+  model::face_area_normals(t, F, X, threads, faces);
   // Each sum exact (util::ExactSum), so that a mesh split into blocks adds up to the same bits.
   IterationSums total;
   const int n = static_cast<int>(Y.rows());
@@ -139,7 +143,7 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 #pragma omp for schedule(static) nowait
     for (int v = 0; v < n; ++v) {
       if (!owned.vertex(v)) continue;
-      const double move = model::normal_residual_term(t, F, X, X0, v);
+      const double move = model::normal_residual_term(t, faces, X, X0, v);
       const double probe = start.block<1, 3>(v, 3).dot(Y.block<1, 3>(v, 3));
       local.move.add(move);
       local.trace.add(probe);

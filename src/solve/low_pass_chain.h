@@ -61,9 +61,11 @@ struct IterationSums {
 
 /// The sums of iterate Y (start: the part's start rows) over the vertices `owned` reports;
 /// the square only with `square` (it costs a third exact sum per vertex), s2 = sigma^2.
-/// The faces' normals are computed where they are read (model::normal_residual_term), not held.
+/// `spare`: rows whose values are not needed (the step's scratch between iterations): the faces'
+/// area normals are put there when they fit (#F <= 2 rows: every closed mesh of genus 0 or 1),
+/// else in an array of their own (48 bytes per vertex of the low-pass's peak otherwise).
 IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& start, const Pair& Y, const Ownership& owned,
-                             double s2, bool square, int threads);
+                             double s2, bool square, int threads, Pair& spare);
 
 /// One chain's risk over its iterations and its stop (thesis-free: C. Stein 1981, SURE):
 ///   R(k) / n = (|N^T (X_k - X_0)|^2 + 2 sigma^2 tr s_k(W)) / n_free - sigma^2,
