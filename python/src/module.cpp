@@ -98,10 +98,13 @@ py::dict trace_dict(const std::vector<Row>& rows, const std::vector<TraceColumn<
   return d;
 }
 
-py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) {
-  if (labels.empty()) return py::make_tuple(py::none(), py::none());
-  const EdgeLabels el = to_edge_labels(topo, labels);
+py::tuple labels_tuple(const EdgeLabels& el) {
+  if (el.labels.empty()) return py::make_tuple(py::none(), py::none());
   return py::make_tuple(from_edges(el.edges), column(el.labels));
+}
+
+py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) {
+  return labels_tuple(labels.empty() ? EdgeLabels{} : to_edge_labels(topo, labels));
 }
 
 // `mrfmesh smooth` on arrays: the request (mrfmesh/request.h) as Python filled it. Returns
@@ -109,13 +112,19 @@ py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) 
 // method that ran (auto, normal-field, low-pass: the normal field's, empty when it did not
 // run); info {t0, alpha, stopped_early} for metropolis.
 py::tuple smooth_request(const Varr& Va, const Farr& Fa, const SmoothRequest& q) {
-  const Mesh mesh = to_mesh(Va, Fa);
+  Mesh mesh = to_mesh(Va, Fa);  // the module's own copy: the default may reorder it in place
   std::optional<Topology> topo;
   SmoothOutcome r;
   {
     py::gil_scoped_release release;
-    topo = build_topology(mesh.F, mesh.num_vertices());
-    r = run_smooth(mesh, *topo, q);
+    if (q.method == "auto") {
+      // The topology handed over (denoise_consuming): one mesh and one topology at a time on a
+      // mesh in scattered order; the labels below come from the faces.
+      r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
+    } else {
+      topo = build_topology(mesh.F, mesh.num_vertices());
+      r = run_smooth(mesh, *topo, q);
+    }
   }
   py::dict info;
   py::dict trace;
@@ -128,7 +137,8 @@ py::tuple smooth_request(const Varr& Va, const Farr& Fa, const SmoothRequest& q)
     info["alpha"] = r.alpha;
     info["stopped_early"] = r.stopped_early;
   }
-  py::tuple l = labels_tuple(*topo, r.labels);
+  py::tuple l = topo ? labels_tuple(*topo, r.labels)
+                     : labels_tuple(r.labels.empty() ? EdgeLabels{} : EdgeLabels{unique_edges(mesh.F), r.labels});
   return py::make_tuple(from_positions(r.V), l[0], l[1], trace, info);
 }
 
