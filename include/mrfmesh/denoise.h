@@ -63,8 +63,9 @@ DenoiseResult denoise(const Mesh& mesh, const Topology& topology, const DenoiseO
 /// on the mesh in breadth-first order (as denoise's do); denoise keeps a copy of the mesh and
 /// its topology in that order beside the caller's (177 bytes per vertex more on bunny00),
 /// this frees `topology` first and reorders `mesh` in its place. On return `mesh` is as it came
-/// in (its rows put back, bit for bit) and `topology` is empty. `topology` must be
-/// build_topology(mesh.F, #V).
+/// in (its rows put back, bit for bit) and `topology` is empty; when it throws, `mesh` may be
+/// left in the other order (a caller that goes on after an error keeps its own copy).
+/// `topology` must be build_topology(mesh.F, #V).
 DenoiseResult denoise_consuming(Mesh& mesh, Topology&& topology, const DenoiseOptions& options = {});
 
 /// The default ridge detector (`mrfmesh ridges` without --method, `mrfmesh.ridges(V, F)`).
