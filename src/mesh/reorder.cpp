@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <numeric>
+#include <utility>
 
 namespace mrfmesh::reorder {
 
@@ -53,6 +54,18 @@ Positions rows_back(const Positions& V, const std::vector<int>& order) {
   Positions out(V.rows(), 3);
   for (Eigen::Index i = 0; i < V.rows(); ++i) out.row(order[i]) = V.row(i);
   return out;
+}
+
+std::vector<double> edge_values_back(const Topology& t, const std::vector<int>& order, std::vector<double> values) {
+  std::vector<std::pair<std::uint64_t, double>> keyed(values.size());
+  for (int e = 0; e < t.num_edges; ++e) {
+    const auto a = static_cast<std::uint32_t>(order[t.edge_vertices[e][0]]),
+               b = static_cast<std::uint32_t>(order[t.edge_vertices[e][1]]);
+    keyed[e] = {std::uint64_t{std::min(a, b)} << 32 | std::max(a, b), values[e]};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (size_t e = 0; e < keyed.size(); ++e) values[e] = keyed[e].second;
+  return values;
 }
 
 // One array at a time: its new rows are built, then take the old ones' place.

@@ -58,6 +58,11 @@ std::vector<int> permuted_face_order(const Triangles& F, const std::vector<int>&
 /// Row i of V as row order[i]: rows in `order` back in the caller's numbering.
 Positions rows_back(const Positions& V, const std::vector<int>& order);
 
+/// Values per edge of t, the topology of a mesh in `order`, -> per edge of the caller's
+/// topology (build_topology's edges are sorted by their ends, so no caller's topology is
+/// needed: the ends are renumbered and the values sorted by them).
+std::vector<double> edge_values_back(const Topology& t, const std::vector<int>& order, std::vector<double> values);
+
 /// permuted(mesh, order, rank) in the place of `mesh` (no second mesh beside it), and back:
 /// `face_order` is permuted_face_order's. unpermute_in_place(permute_in_place(m)) is m.
 void permute_in_place(Mesh& mesh, const std::vector<int>& order, const std::vector<int>& rank,

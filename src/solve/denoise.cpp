@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <optional>
 #include <string>
 #include <utility>
@@ -174,7 +173,6 @@ DenoiseResult denoise_consuming(Mesh& mesh, Topology&& topology, const DenoiseOp
     // The caller's topology goes before the mesh is put in breadth-first order in its place:
     // one topology and one mesh at a time (denoise holds two of each: 177 bytes per vertex
     // more on bunny00). The same mesh and topology as Reordered's copies, so the same bits.
-    const int num_edges = t.num_edges;
     t = Topology();
     std::vector<int> rank = reorder::inverse(order);
     const std::vector<int> face_order = reorder::permuted_face_order(mesh.F, rank);
@@ -188,17 +186,7 @@ DenoiseResult denoise_consuming(Mesh& mesh, Topology&& topology, const DenoiseOp
       DenoiseOptions po = o;
       po.pinned = pinned;
       run_models(mesh, tp, m, po, threads, r);
-      // The labels per edge of the caller's topology: its edges are sorted by their ends.
-      if (r.model == DenoiseModel::NormalField) {
-        std::vector<std::pair<std::uint64_t, double>> keyed(static_cast<size_t>(num_edges));
-        for (int e = 0; e < tp.num_edges; ++e) {
-          const auto a = static_cast<std::uint32_t>(order[tp.edge_vertices[e][0]]),
-                     b = static_cast<std::uint32_t>(order[tp.edge_vertices[e][1]]);
-          keyed[e] = {std::uint64_t{std::min(a, b)} << 32 | std::max(a, b), r.labels[e]};
-        }
-        std::sort(keyed.begin(), keyed.end());
-        for (int e = 0; e < num_edges; ++e) r.labels[e] = keyed[e].second;
-      }
+      if (r.model == DenoiseModel::NormalField) r.labels = reorder::edge_values_back(tp, order, std::move(r.labels));
     }
     r.V = reorder::rows_back(r.V, order);
     reorder::unpermute_in_place(mesh, order, face_order);
