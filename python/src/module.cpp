@@ -107,24 +107,23 @@ py::tuple labels_tuple(const Topology& topo, const std::vector<double>& labels) 
   return labels_tuple(labels.empty() ? EdgeLabels{} : to_edge_labels(topo, labels));
 }
 
+// The labels of a run whose topology was handed over, per edge of the faces (build_topology's order).
+py::tuple labels_tuple(const Triangles& F, std::vector<double> labels) {
+  return labels_tuple(labels.empty() ? EdgeLabels{} : EdgeLabels{unique_edges(F), std::move(labels)});
+}
+
 // `mrfmesh smooth` on arrays: the request (mrfmesh/request.h) as Python filled it. Returns
 // (V, edges, labels, trace, info): edges/labels None without an edge process; the trace of the
 // method that ran (auto, normal-field, low-pass: the normal field's, empty when it did not
 // run); info {t0, alpha, stopped_early} for metropolis.
 py::tuple smooth_request(const Varr& Va, const Farr& Fa, const SmoothRequest& q) {
   Mesh mesh = to_mesh(Va, Fa);  // the module's own copy: the default may reorder it in place
-  std::optional<Topology> topo;
   SmoothOutcome r;
   {
     py::gil_scoped_release release;
-    if (q.method == "auto") {
-      // The topology handed over (denoise_consuming): one mesh and one topology at a time on a
-      // mesh in scattered order; the labels below come from the faces.
-      r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
-    } else {
-      topo = build_topology(mesh.F, mesh.num_vertices());
-      r = run_smooth(mesh, *topo, q);
-    }
+    // The topology handed over (denoise_consuming): one mesh and one topology at a time on a
+    // mesh in scattered order; the labels below come from the faces.
+    r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
   }
   py::dict info;
   py::dict trace;
@@ -137,8 +136,7 @@ py::tuple smooth_request(const Varr& Va, const Farr& Fa, const SmoothRequest& q)
     info["alpha"] = r.alpha;
     info["stopped_early"] = r.stopped_early;
   }
-  py::tuple l = topo ? labels_tuple(*topo, r.labels)
-                     : labels_tuple(r.labels.empty() ? EdgeLabels{} : EdgeLabels{unique_edges(mesh.F), r.labels});
+  py::tuple l = labels_tuple(mesh.F, std::move(r.labels));
   return py::make_tuple(from_positions(r.V), l[0], l[1], trace, info);
 }
 

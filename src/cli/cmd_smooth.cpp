@@ -273,7 +273,6 @@ void add_smooth(CLI::App& root, Globals& g) {
     const std::uint64_t in_core = static_cast<std::uint64_t>(mesh.num_vertices()) * kInCoreBytesPerVertex;
     const bool blocked = q.method == "auto" && (o->blocks > 0 || in_core > available);
     const auto start = std::chrono::steady_clock::now();
-    std::optional<Topology> topo_storage;
     SmoothOutcome r;
     BlockedReport blocks_report;
     if (blocked) {
@@ -287,13 +286,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       r = run_smooth_in_blocks(mesh, q, b, &blocks_report);
     } else {
       // The topology is handed over: the default frees it before it reorders a mesh in
-      // scattered order (denoise_consuming); the labels below come from the faces then.
-      if (q.method == "auto") {
-        r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
-      } else {
-        topo_storage.emplace(build_topology(mesh.F, mesh.num_vertices()));
-        r = run_smooth(mesh, *topo_storage, q);
-      }
+      // scattered order (denoise_consuming); the labels below come from the faces.
+      r = run_smooth_consuming(mesh, build_topology(mesh.F, mesh.num_vertices()), q);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!o->trace.empty()) {  // a metropolis option: the vertex or the coupled trace
@@ -303,7 +297,7 @@ void add_smooth(CLI::App& root, Globals& g) {
     const Mesh out{r.V, mesh.F};
     save_mesh(o->output, out, o->encoding, input.attributes, g);
     if (!r.labels.empty() && (!o->labels.empty() || !o->ridges.empty())) {
-      const EdgeLabels el = topo_storage ? to_edge_labels(*topo_storage, r.labels) : EdgeLabels{unique_edges(mesh.F), r.labels};
+      const EdgeLabels el{unique_edges(mesh.F), r.labels};  // build_topology's edge order
       if (!o->labels.empty()) write_edge_labels(o->labels, el);
       if (!o->ridges.empty()) write_ridges_obj(o->ridges, out.V, el);
     }

@@ -110,18 +110,7 @@ Reordered::Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>
 Positions Reordered::to_caller(const Positions& V) const { return kept_order() ? V : rows_back(V, order_); }
 
 std::vector<double> Reordered::edges_to_caller(const std::vector<double>& values) const {
-  if (kept_order()) return values;
-  const Topology& t = *caller_topology_;
-  std::vector<double> out(values.size());
-  for (int e = 0; e < t.num_edges; ++e) {
-    const int a = rank_[t.edge_vertices[e][0]], b = rank_[t.edge_vertices[e][1]];
-    for (int g : topology_.vertex_edges.row(a))
-      if (topology_.edge_vertices[g][0] == b || topology_.edge_vertices[g][1] == b) {
-        out[e] = values[g];
-        break;
-      }
-  }
-  return out;
+  return kept_order() ? values : edge_values_back(topology_, order_, values);
 }
 
 }  // namespace mrfmesh::reorder

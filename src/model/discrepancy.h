@@ -32,24 +32,17 @@ void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, i
 /// scratch that is free at that moment).
 void face_area_normals(const Topology& t, const Triangles& F, PositionsView X, int threads, Eigen::Map<Positions> face);
 
-/// Vertex v's term with `area_normal(f)` giving face f's area normal (one place for the term
-/// whichever way the normals come).
-template <class AreaNormal>
-[[gnu::always_inline]] inline double normal_residual_term_with(const Topology& t, AreaNormal&& area_normal, PositionsView X,
-                                                               PositionsView X0, int v) {
+/// Vertex v's term from the faces' area normals `face` (face_area_normals: an array, or a map
+/// of a lent buffer).
+template <class FaceNormals>
+[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const FaceNormals& face, PositionsView X,
+                                                          PositionsView X0, int v) {
   Vec3 n = Vec3::Zero();
-  for (int f : t.vertex_faces.row(v)) n += area_normal(f);
+  for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
   const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
   const double len = n.norm();
   const double along = len > 0 ? d.dot(n / len) : 0;
   return len > 0 ? along * along : d.squaredNorm();
-}
-
-/// The term from the normals face_area_normals stored.
-template <class FaceNormals>
-[[gnu::always_inline]] inline double normal_residual_term(const Topology& t, const FaceNormals& face, PositionsView X,
-                                                          PositionsView X0, int v) {
-  return normal_residual_term_with(t, [&face](int f) { return Vec3(face.row(f)); }, X, X0, v);
 }
 
 }  // namespace mrfmesh::model
