@@ -445,28 +445,49 @@ TEST(Denoise, SameResultForAnyThreadCount) {
   EXPECT_TRUE(denoise(noisy, t, one).V == denoise(noisy, t, two).V);
 }
 
+// m with its vertices in a shuffled order (a fixed Fisher-Yates), faces renumbered: a mesh
+// whose file order is scattered, as scans often are.
+namespace {
+Mesh shuffled(const Mesh& m, std::uint64_t seed) {
+  std::vector<int> order(m.num_vertices());
+  for (int i = 0; i < m.num_vertices(); ++i) order[i] = i;
+  std::uint64_t x = seed;
+  for (int i = m.num_vertices() - 1; i > 0; --i) {  // Fisher-Yates with a fixed LCG
+    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
+    std::swap(order[i], order[static_cast<int>((x >> 33) % static_cast<std::uint64_t>(i + 1))]);
+  }
+  std::vector<int> rank(order.size());
+  for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
+  Mesh out{Positions(m.V.rows(), 3), m.F};
+  for (int i = 0; i < m.num_vertices(); ++i) out.V.row(i) = m.V.row(order[i]);
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) out.F(f, k) = rank[m.F(f, k)];
+  return out;
+}
+}  // namespace
+
+// The reordering rule (reorder::worth_reordering): a generated cube, listed face by face, is
+// local and kept; shuffled, and the subdivided sphere (each level appends its edge midpoints),
+// are reordered, and breadth-first order then more than halves their median edge span (what
+// the rule stands for without the search).
+TEST(Reorder, ScatteredMeshesAreReorderedLocalOnesKept) {
+  const Mesh cube = make_cube(20).mesh;
+  const Topology t = build_topology(cube.F, cube.num_vertices());
+  EXPECT_TRUE(reorder::breadth_first_if_worth(t).empty()) << "span " << reorder::median_edge_span(t);
+  for (const Mesh& m : {shuffled(cube, 1), shuffled(cube, 2), make_sphere(5).mesh}) {
+    const Topology s = build_topology(m.F, m.num_vertices());
+    const std::vector<int> order = reorder::breadth_first_if_worth(s);
+    ASSERT_EQ(static_cast<int>(order.size()), m.num_vertices());
+    EXPECT_LT(2 * reorder::median_edge_span(s, reorder::inverse(order)), reorder::median_edge_span(s));
+  }
+}
+
 // denoise_consuming (denoise.h) is denoise bit for bit, and gives the mesh back as it was: on
 // meshes in shuffled vertex order (so that both reorder them), for the normal field (its
 // labels renumbered back), the low-pass with outliers replaced (step 0 in place), pins, and a
 // clean cube, which is left unchanged.
 TEST(Denoise, ConsumingIsDenoiseBitForBitAndGivesTheMeshBack) {
-  const auto shuffled = [](const Mesh& m, std::uint64_t seed) {
-    std::vector<int> order(m.num_vertices());
-    for (int i = 0; i < m.num_vertices(); ++i) order[i] = i;
-    std::uint64_t x = seed;
-    for (int i = m.num_vertices() - 1; i > 0; --i) {  // Fisher-Yates with a fixed LCG
-      x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-      std::swap(order[i], order[static_cast<int>((x >> 33) % static_cast<std::uint64_t>(i + 1))]);
-    }
-    std::vector<int> rank(order.size());
-    for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
-    Mesh out{Positions(m.V.rows(), 3), m.F};
-    for (int i = 0; i < m.num_vertices(); ++i) out.V.row(i) = m.V.row(order[i]);
-    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-      for (int k = 0; k < 3; ++k) out.F(f, k) = rank[m.F(f, k)];
-    return out;
-  };
-  Mesh cube = make_cube(8).mesh;
+    Mesh cube = make_cube(8).mesh;
   cube.V = add_gaussian_noise(cube, 0.2, 3);
   Mesh spiky = make_sphere(4).mesh;
   spiky.V = add_gaussian_noise(spiky, 0.05, 4);

@@ -432,18 +432,20 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
 // (a run from a file holds them only for this): the block count, the mean edge length, the
 // noise and the order the rounds run in. each_edge(visit): every edge once, in the order of
 // build_topology's edges (the run in memory lists them once; a run from a file enumerates
-// them from the adjacency, having no room for the list).
+// them from the adjacency, having no room for the list). `wants_order`: the breadth-first order
+// itself, for a scattered mesh (a run from a file only needs to know that it is scattered).
 struct Start {
   int count = 1;
   double l = 0;
   NoiseEstimate noise;
   std::vector<outliers::Replacement> outliers;  // step 0 (outliers.h), in the caller's numbering
-  std::vector<int> order, rank;  // breadth-first order and its inverse; empty: the file's order
+  bool scattered = false;        // worth_reordering: the models run in breadth-first order
+  std::vector<int> order, rank;  // breadth-first order and its inverse (when asked for); empty: the file's order
 };
 
 template <class EachEdge>
 Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, const DenoiseOptions& o,
-                      const BlockedOptions& bo, int threads, block::Communicator& comm) {
+                      const BlockedOptions& bo, int threads, block::Communicator& comm, bool wants_order) {
   if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
   if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
   if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
@@ -463,15 +465,17 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, con
     // The models measure the mesh they are given, the replaced one (as in core).
     if (!s.outliers.empty()) s.l = mean_edge_length_after(mesh, vf, edges, lengths, s.outliers);
   }
-  // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise).
+  // Breadth-first when the file's order is scattered (as reorder::Reordered decides for denoise:
+  // from the file order's spans and n alone).
+  if (!reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), n)) return s;
+  s.scattered = true;
+  if (!wants_order) return s;
   std::vector<int> around;
   s.order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
     block::sorted_neighbours(vf, mesh.F, v, around);
     for (int u : around) visit(u);
   });
   s.rank = reorder::inverse(s.order);
-  if (!reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), reorder::median_edge_span(each_edge, s.rank)))
-    s.order.clear(), s.rank.clear();
   return s;
 }
 
@@ -508,7 +512,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   const auto each_edge = [&](auto&& visit) {
     for (std::uint64_t key : edges) visit(edge_end(key, 0), edge_end(key, 1));
   };
-  const Start start = start_in_blocks(mesh, vf, each_edge, o, bo, threads, comm);
+  const Start start = start_in_blocks(mesh, vf, each_edge, o, bo, threads, comm, true);
   DenoiseResult r;
   r.noise = start.noise;
   if (!(r.noise.sigma > 0)) {
@@ -611,7 +615,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
       throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh repairs it)");
     }
     start = start_in_blocks(
-        whole, vf, [&](auto&& visit) { for_each_edge(vf, whole.F, n, visit); }, o, bo, threads, comm);
+        whole, vf, [&](auto&& visit) { for_each_edge(vf, whole.F, n, visit); }, o, bo, threads, comm, false);
     V = std::move(whole.V);
   }
   DenoiseResult r;
@@ -624,9 +628,9 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     if (out) *out = report;
     return r;
   }
-  if (!start.order.empty())
-    throw NotRunnableFromFile(in.path + ": the vertex order is scattered (breadth-first order would halve its median "
-                              "edge span), and a run from the file keeps the file's order");
+  if (start.scattered)
+    throw NotRunnableFromFile(in.path + ": the vertex order is scattered (its median edge span is above 2 sqrt(#V), and "
+                              "the default reorders such a mesh), and a run from the file keeps the file's order");
   std::vector<int> pinned = o.pinned;
   std::sort(pinned.begin(), pinned.end());
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);

@@ -92,9 +92,8 @@ double median_edge_span(const Topology& t, const std::vector<int>& rank) {
 }
 
 std::vector<int> breadth_first_if_worth(const Topology& t) {
-  std::vector<int> order = breadth_first_order(t);
-  if (!worth_reordering(median_edge_span(t), median_edge_span(t, inverse(order)))) return {};  // already local enough
-  return order;
+  if (!worth_reordering(median_edge_span(t), t.num_vertices)) return {};  // already local enough
+  return breadth_first_order(t);
 }
 
 Reordered::Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned)

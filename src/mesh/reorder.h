@@ -6,6 +6,7 @@
 // are returned in the caller's order.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
@@ -103,19 +104,28 @@ double median_edge_span(ForEachEdge&& for_each_edge, const std::vector<int>& ran
   return static_cast<double>(bucket << kLowBits | i);
 }
 
-/// Whether breadth-first order is worth a copy: it must at least halve the median edge span.
-inline bool worth_reordering(double span_in_file_order, double span_in_bfs_order) {
-  return 2 * span_in_bfs_order < span_in_file_order;
+/// Whether breadth-first order is worth a copy: the order's median edge span is more than
+/// 2 sqrt(n). A breadth-first order of a surface has a span about its front, which on a surface of
+/// n vertices is of order sqrt(n) (on the 90 CGAL data meshes of >= 200 vertices: median 1.27
+/// sqrt(n), 10% and 90% quantiles 0.67 and 1.67), so a file above twice that is one breadth-first
+/// order would about halve. The rule needs no breadth-first search: a mesh in blocks (or on
+/// several processes) decides it from its own edges' spans and n alone. It replaced the measured
+/// comparison (breadth-first span below half the file's, docs/defaults.md): on those meshes the
+/// file span over sqrt(n) is at most 1.59 where that rule kept the order (fandisk) and at least
+/// 2.44 where it reordered (patch-30), so the two agree on every one of them.
+inline bool worth_reordering(double span_in_file_order, long long num_vertices) {
+  return span_in_file_order > 2 * std::sqrt(static_cast<double>(num_vertices));
 }
 
-/// breadth_first_order(t) when worth_reordering says it is worth a copy (Reordered), else empty.
+/// breadth_first_order(t) when worth_reordering says it is worth a copy (Reordered), else empty
+/// (and no search is made).
 std::vector<int> breadth_first_if_worth(const Topology& t);
 
 /// The caller's mesh in breadth_first_order, with everything a solver needs to run on it and
 /// hand its results back in the caller's numbering. The order is kept (nothing is copied) when
-/// breadth-first order would not halve the median edge span: small files and generated grids
-/// are already local (fandisk 128 against ~100, the generated cube 99), bunny00 is not (8687
-/// against 319). Not copyable: it may refer to the caller's mesh and topology.
+/// the median edge span is at most 2 sqrt(n) (worth_reordering): small files and generated
+/// grids are already local (fandisk 128 against 161, the generated 1M cube 99 against 2000),
+/// bunny00 is not (8687 against 388). Not copyable: it may refer to the caller's mesh and topology.
 class Reordered {
  public:
   Reordered(const Mesh& mesh, const Topology& t, const std::vector<int>& pinned);
