@@ -142,3 +142,55 @@ TEST(DenoiseFile, RefusesWhatItCannotRunFrom) {
   EXPECT_THROW(denoise_file_in_blocks(temp("missing.ply"), temp("out.ply"), {}, {.blocks = 2}), InputError);
   EXPECT_FALSE(std::filesystem::exists(temp("out.ply")));
 }
+
+// The checks of read_mesh run on the blocks (FileBlocks::extract with its check), each block
+// checking the vertices whose faces are all in its region: a fault is found by the block that
+// owns it, in whichever block it lies, and named by its numbers in the file.
+TEST(DenoiseFile, FindsFaultsInAnyBlock) {
+  Mesh cube = make_cube(10).mesh;
+  cube.V = add_gaussian_noise(cube, 0.2, 3);
+  const Eigen::Index F = cube.F.rows();
+  const auto refused = [&](const Mesh& m, const std::string& name) {
+    write_mesh(temp(name), m);
+    for (int blocks : {1, 5, 9}) {
+      try {
+        denoise_file_in_blocks(temp(name), temp("out.ply"), {}, {.blocks = blocks});
+        ADD_FAILURE() << name << " ran from the file in " << blocks << " blocks";
+      } catch (const NotRunnableFromFile& e) {
+        EXPECT_FALSE(std::filesystem::exists(temp("out.ply")));
+        if (blocks == 9) return std::string(e.what());
+      }
+    }
+    return std::string();
+  };
+  for (const Eigen::Index f : {Eigen::Index{0}, F / 2, F - 1}) {
+    // A face repeated at the end (read_mesh removes the copy): its edges have three faces.
+    Mesh twice = cube;
+    twice.F.conservativeResize(F + 1, 3);
+    twice.F.row(F) = cube.F.row(f);
+    const std::string why = refused(twice, "twice.ply");
+    bool named = false;  // one of the face's edges, by its vertices in the file
+    for (int k = 0; k < 3; ++k) {
+      const int a = cube.F(f, k), b = cube.F(f, (k + 1) % 3);
+      named |= why.find("non-manifold edge (" + std::to_string(std::min(a, b)) + ", " + std::to_string(std::max(a, b)) +
+                        ") is shared by 3 faces") != std::string::npos;
+    }
+    EXPECT_TRUE(named) << why;
+  }
+  // Two cubes joined at one corner, the second one's copy of it dropped: a pinch point
+  // (read_mesh splits it), found by the block that owns the corner.
+  Mesh pinched = cube;
+  const int n = static_cast<int>(cube.V.rows());
+  int corner = 0;  // the cube's lowest corner
+  for (int v = 0; v < n; ++v)
+    if (cube.V.row(v).sum() < cube.V.row(corner).sum()) corner = v;
+  const auto copy = [&](int v) { return v == corner ? corner : n + (v < corner ? v : v - 1); };
+  pinched.V.conservativeResize(2 * n - 1, 3);
+  pinched.F.conservativeResize(2 * F, 3);
+  for (int v = 0; v < n; ++v)
+    if (v != corner) pinched.V.row(copy(v)) = 2 * cube.V.row(corner) - cube.V.row(v);
+  for (Eigen::Index f = 0; f < F; ++f)
+    for (int k = 0; k < 3; ++k) pinched.F(F + f, k) = copy(cube.F(f, k));
+  const std::string pinch = refused(pinched, "pinched.ply");
+  EXPECT_NE(pinch.find("vertex " + std::to_string(corner) + " joins 2 fans"), std::string::npos) << pinch;
+}

@@ -348,6 +348,34 @@ double mean_edge_length_after(const Mesh& mesh, const Csr& vf, long long edges, 
   return sum.value() / static_cast<double>(std::max(1LL, edges));
 }
 
+// The patch fits of the noise estimate (estimate_noise) on the sampled vertices (index %
+// stride = 0) that `block` owns, into their slots of rms and dofs (noise_samples.h).
+void fit_samples(const Block& block, int stride, double l, int threads, std::vector<double>& rms, std::vector<int>& dofs) {
+  std::vector<int> mine;
+  for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+    if (block.owned_vertices[i] && block.vertex_ids[i] % stride == 0) mine.push_back(static_cast<int>(i));
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<int> ring;
+#pragma omp for schedule(dynamic, 64)
+    for (size_t j = 0; j < mine.size(); ++j) {
+      const int v = mine[j];
+      const local_fit::PatchFit fit = local_fit::fit_two_ring(block.t, block.mesh.V, block.mesh.F, v, 1.0 / l, false, ring);
+      const int i = block.vertex_ids[v] / stride;
+      rms[i] = fit.ok ? fit.rms : -1;
+      dofs[i] = fit.dof;
+    }
+  }
+}
+
+// The estimate from the processes' fits: each sample was fitted by one process, the others
+// hold -1 (and a dof that is not read).
+NoiseEstimate shared_noise(std::vector<double>& rms, std::vector<int>& dofs, int n, block::Communicator& comm) {
+  comm.max(rms);
+  comm.max(dofs);
+  return noise_from_samples(rms, dofs, n);
+}
+
 // The noise estimate (estimate_noise) in blocks of the caller's mesh with 3-ring halos.
 NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int threads, block::Communicator& comm, double l) {
   const int n = mesh.num_vertices();
@@ -357,29 +385,47 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
   std::vector<int> dofs(samples, 0);
   const std::vector<int> owner = block::morton_blocks(mesh.V, count);
   block::ExtractScratch ex;
-  for (int b = 0; b < count; ++b) {
-    if (block::rank_of_block(b, count, comm.size()) != comm.rank()) continue;
-    const Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
-    std::vector<int> mine;
-    for (size_t i = 0; i < block.vertex_ids.size(); ++i)
-      if (block.owned_vertices[i] && block.vertex_ids[i] % stride == 0) mine.push_back(static_cast<int>(i));
-#pragma omp parallel num_threads(threads)
-    {
-      std::vector<int> ring;
-#pragma omp for schedule(dynamic, 64)
-      for (size_t j = 0; j < mine.size(); ++j) {
-        const int v = mine[j];
-        const local_fit::PatchFit fit = local_fit::fit_two_ring(block.t, block.mesh.V, block.mesh.F, v, 1.0 / l, false, ring);
-        const int i = block.vertex_ids[v] / stride;
-        rms[i] = fit.ok ? fit.rms : -1;
-        dofs[i] = fit.dof;
-      }
-    }
+  for (int b = 0; b < count; ++b)
+    if (block::rank_of_block(b, count, comm.size()) == comm.rank())
+      fit_samples(block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex), stride, l, threads, rms, dofs);
+  return shared_noise(rms, dofs, n, comm);
+}
+
+// The replacements (sorted by vertex) into the rows of the block's vertices they move.
+void take_replacements(Block& block, const std::vector<outliers::Replacement>& all) {
+  for (const outliers::Replacement& r : all) {
+    const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
+    if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
   }
-  // Each sample was fitted by one rank; the others hold -1 (and a dof that is not read).
-  comm.max(rms);
-  comm.max(dofs);
-  return noise_from_samples(rms, dofs, n);
+}
+
+// One block's part of an outlier pass (outliers::run_passes): the replacements so far into
+// its positions, then the rule on the candidates it owns (every own vertex on the first pass,
+// candidates null), pinned ones (sorted) excepted. Its finds, in global numbers, into `found`.
+void test_block(Block& block, const std::vector<int>* candidates, const std::vector<outliers::Replacement>& all,
+                const std::vector<int>& pinned, double sigma, double z, int threads, std::vector<outliers::Replacement>& found) {
+  take_replacements(block, all);
+  std::vector<int> tested;  // local numbers
+  for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
+    const int v = block.vertex_ids[i];
+    if (!block.owned_vertices[i] || std::binary_search(pinned.begin(), pinned.end(), v)) continue;
+    if (!candidates || std::binary_search(candidates->begin(), candidates->end(), v)) tested.push_back(static_cast<int>(i));
+  }
+  outliers::test_candidates(block.t, block.mesh.V, block.mesh.F, tested, sigma, z, threads,
+                            [&](int v) { return block.vertex_ids[v]; }, found);
+}
+
+// Every process's finds of a pass to every process, into `found`.
+void share_finds(const std::vector<outliers::Replacement>& mine, block::Communicator& comm,
+                 std::vector<outliers::Replacement>& found) {
+  std::vector<int> ids;
+  std::vector<double> rows;
+  for (const outliers::Replacement& r : mine) {
+    ids.push_back(r.vertex);
+    rows.insert(rows.end(), {r.position.x(), r.position.y(), r.position.z()});
+  }
+  comm.share_rows(ids, rows);
+  for (size_t i = 0; i < ids.size(); ++i) found.push_back({ids[i], Vec3(rows[3 * i], rows[3 * i + 1], rows[3 * i + 2])});
 }
 
 // The outliers (outliers::find) in blocks of the caller's mesh with 3-ring halos: each pass
@@ -394,8 +440,9 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
   const double z = outliers::family_wise_z(mesh.num_vertices());
   const std::vector<int> owner = block::morton_blocks(mesh.V, count);
   block::ExtractScratch ex;
-  return outliers::run_passes(vf, mesh.F, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
-                                              std::vector<Replacement>& found) {
+  const auto next = [&](const std::vector<Replacement>& now) { return outliers::two_rings_of(vf, mesh.F, now); };
+  return outliers::run_passes(next, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
+                                        std::vector<Replacement>& found) {
     std::vector<char> busy(count, candidates == nullptr);
     if (candidates)
       for (int c : *candidates) busy[owner[c]] = 1;
@@ -403,28 +450,9 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
     for (int b = 0; b < count; ++b) {
       if (!busy[b] || block::rank_of_block(b, count, comm.size()) != comm.rank()) continue;
       Block block = block::extract_block(mesh, vf, owner, b, kNoiseHalo, ex);
-      for (const Replacement& r : all) {
-        const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
-        if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
-      }
-      std::vector<int> tested;  // local numbers
-      for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
-        const int v = block.vertex_ids[i];
-        if (!block.owned_vertices[i] || std::binary_search(pinned.begin(), pinned.end(), v)) continue;
-        if (!candidates || std::binary_search(candidates->begin(), candidates->end(), v)) tested.push_back(static_cast<int>(i));
-      }
-      outliers::test_candidates(block.t, block.mesh.V, block.mesh.F, tested, sigma * l, z, threads,
-                                [&](int v) { return block.vertex_ids[v]; }, mine);
+      test_block(block, candidates, all, pinned, sigma * l, z, threads, mine);
     }
-    // Every process's finds to every process.
-    std::vector<int> ids;
-    std::vector<double> rows;
-    for (const Replacement& r : mine) {
-      ids.push_back(r.vertex);
-      rows.insert(rows.end(), {r.position.x(), r.position.y(), r.position.z()});
-    }
-    comm.share_rows(ids, rows);
-    for (size_t i = 0; i < ids.size(); ++i) found.push_back({ids[i], Vec3(rows[3 * i], rows[3 * i + 1], rows[3 * i + 2])});
+    share_finds(mine, comm, found);
   });
 }
 
@@ -432,26 +460,37 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
 // (a run from a file holds them only for this): the block count, the mean edge length, the
 // noise and the order the rounds run in. each_edge(visit): every edge once, in the order of
 // build_topology's edges (the run in memory lists them once; a run from a file enumerates
-// them from the adjacency, having no room for the list). `wants_order`: the breadth-first order
-// itself, for a scattered mesh (a run from a file only needs to know that it is scattered).
+// them from the adjacency, having no room for the list). A run from a file measures the same
+// on its blocks (start_from_file_blocks).
 struct Start {
   int count = 1;
   double l = 0;
   NoiseEstimate noise;
   std::vector<outliers::Replacement> outliers;  // step 0 (outliers.h), in the caller's numbering
   bool scattered = false;        // worth_reordering: the models run in breadth-first order
-  std::vector<int> order, rank;  // breadth-first order and its inverse (when asked for); empty: the file's order
+  std::vector<int> order, rank;  // breadth-first order and its inverse (start_in_blocks); empty: the file's order
 };
 
-template <class EachEdge>
-Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, const DenoiseOptions& o,
-                      const BlockedOptions& bo, int threads, block::Communicator& comm, bool wants_order) {
+// The rounds' halo (halo_rings: what a round of the normal field reaches; its rounds and
+// sweeps do not depend on the measured noise), or the request's.
+int rounds_halo(const BlockedOptions& bo, const DenoiseOptions& o) {
+  return bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field);
+}
+
+// The block count of a request (block_count), after its checks.
+int blocks_for(const BlockedOptions& bo, const DenoiseOptions& o, int n) {
   if (bo.blocks < 0) throw UsageError("the number of blocks must be >= 0 (0 = from the memory budget)");
   if (bo.blocks > kMaxBlocks) throw UsageError("the number of blocks must be at most " + std::to_string(kMaxBlocks));
   if (bo.halo < 0) throw UsageError("the halo must be >= 0 rings (0 = what the rounds need)");
+  return std::min(block_count(bo, n, rounds_halo(bo, o)), kMaxBlocks);
+}
+
+template <class EachEdge>
+Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, const DenoiseOptions& o,
+                      const BlockedOptions& bo, int threads, block::Communicator& comm) {
   Start s;
   const int n = mesh.num_vertices();
-  s.count = std::min(block_count(bo, n, bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field)), kMaxBlocks);
+  s.count = blocks_for(bo, o, n);
   util::ExactSum lengths;
   long long edges = 0;
   s.l = mean_edge_length(mesh, each_edge, lengths, edges);
@@ -469,13 +508,158 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, EachEdge&& each_edge, con
   // from the file order's spans and n alone).
   if (!reorder::worth_reordering(reorder::median_edge_span(each_edge, {}), n)) return s;
   s.scattered = true;
-  if (!wants_order) return s;
   std::vector<int> around;
   s.order = reorder::breadth_first_order(n, [&](int v, auto&& visit) {
     block::sorted_neighbours(vf, mesh.F, v, around);
     for (int u : around) visit(u);
   });
   s.rank = reorder::inverse(s.order);
+  return s;
+}
+
+// A length for the cells FileBlocks finds a block's region in (any positive length gives the
+// same blocks; a region too small is widened): the mean edge length of the file's first faces,
+// counted once per face.
+double cell_length(const io::PlyLayout& in, const Positions& V) {
+  double sum = 0;
+  long long count = 0;
+  io::for_each_ply_face_chunk(in, [&](int, const int* c, int faces) {
+    for (int i = 0; i < 3 * faces; i += 3)
+      for (int k = 0; k < 3; ++k) {
+        sum += (V.row(c[i + k]) - V.row(c[i + (k + 1) % 3])).norm();
+        ++count;
+      }
+  }, 1 << 16, 0, static_cast<int>(std::min<std::int64_t>(in.num_faces, 1 << 16)));
+  const double l = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  if (l > 0 && std::isfinite(l)) return l;
+  const double extent = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm() : 0.0;
+  return extent > 0 ? extent / std::sqrt(static_cast<double>(V.rows())) : 1.0;
+}
+
+// start_in_blocks for a run from the file, measured on the rounds' blocks of this process, cut
+// out of the file, instead of the whole mesh's faces and adjacency: read_mesh's checks on
+// every block's region (FileBlocks::extract), the mean edge length and the order's spans over
+// the blocks' own edges, the noise's fits and step 0's tests on their own vertices, each pass's
+// candidates from the two-rings in the blocks. The same numbers as start_in_blocks: every sum
+// is exact and every fit and test runs on a block's topology, which orders each neighbourhood
+// as the whole mesh's (blocks.h); the halo (82 rings) holds the three rings they read. V: the
+// whole mesh's positions; `kept`: room for this process's blocks when they stay in memory
+// (null: every visit cuts its block again); they leave with step 0's replacements in their
+// positions.
+Start start_from_file_blocks(block::FileBlocks& source, const Positions& V, const std::vector<int>& owner, int count, int halo,
+                             const DenoiseOptions& o, int threads, block::Communicator& comm,
+                             std::vector<std::optional<Block>>* kept) {
+  using outliers::Replacement;
+  Start s;
+  s.count = count;
+  const int n = static_cast<int>(V.rows());
+  std::vector<int> mine;
+  for (int b = 0; b < count; ++b)
+    if (block::rank_of_block(b, count, comm.size()) == comm.rank()) mine.push_back(b);
+  const auto visit = [&](int b, bool check, auto&& step) {
+    if (kept && (*kept)[b]) return step(*(*kept)[b]);
+    Block block = source.extract(b, halo, V, check);
+    step(block);
+    if (kept) (*kept)[b] = std::move(block);
+  };
+
+  // The checks, the edges' lengths and spans. A fault any process finds stops all of them.
+  util::ExactSum lengths;
+  std::vector<long long> counts{0, 0};  // own edges, and those spanning at most scattered_span
+  const double within = reorder::scattered_span(n);
+  std::string error;
+  try {
+    for (int b : mine)
+      visit(b, true, [&](const Block& block) {
+        for (int e = 0; e < block.t.num_edges; ++e) {
+          if (!block.owned_edges[e]) continue;
+          const auto [a, c] = block.t.edge_vertices[e];
+          lengths.add((block.mesh.V.row(a) - block.mesh.V.row(c)).norm());
+          ++counts[0];
+          counts[1] += std::abs(block.vertex_ids[a] - block.vertex_ids[c]) <= within;
+        }
+      });
+  } catch (const NotRunnableFromFile& e) {
+    error = std::string("N") + e.what();
+  } catch (const InputError& e) {
+    error = std::string("I") + e.what();
+  }
+  comm.agree(error);
+  if (!error.empty() && error[0] == 'N') throw NotRunnableFromFile(error.substr(1));
+  if (!error.empty()) throw InputError(error.substr(1));
+  comm.sum(lengths);
+  comm.sum(counts);
+  s.l = lengths.value() / static_cast<double>(std::max(1LL, counts[0]));
+  if (!(s.l > 0) || !std::isfinite(s.l)) throw InputError("the mesh has no edge of positive length");
+
+  // The noise.
+  const int stride = noise_sample_stride(n);
+  std::vector<double> rms((n + stride - 1) / stride, -1);
+  std::vector<int> dofs(rms.size(), 0);
+  for (int b : mine) visit(b, false, [&](const Block& block) { fit_samples(block, stride, s.l, threads, rms, dofs); });
+  s.noise = shared_noise(rms, dofs, n, comm);
+  if (!(s.noise.sigma > 0)) return s;
+
+  // Step 0: the passes, each on the blocks that own a candidate.
+  if (o.replace_outliers) {
+    std::vector<int> pinned = o.pinned;
+    std::sort(pinned.begin(), pinned.end());
+    const double z = outliers::family_wise_z(n);
+    // The next pass's candidates: the own vertices within two rings of a moved one, in every
+    // block (an own vertex's two-ring lies in its block).
+    const auto next = [&](const std::vector<Replacement>& now) {
+      std::vector<double> near;  // vertex numbers, exact in a double
+      for (int b : mine)
+        visit(b, false, [&](const Block& block) {
+          std::vector<Replacement> here;  // in local numbers
+          for (const Replacement& r : now) {
+            const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
+            if (it != block.vertex_ids.end() && *it == r.vertex) here.push_back({static_cast<int>(it - block.vertex_ids.begin()), r.position});
+          }
+          for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, here))
+            if (block.owned_vertices[u]) near.push_back(block.vertex_ids[u]);
+        });
+      comm.gather(near);
+      std::vector<int> out(near.begin(), near.end());
+      std::sort(out.begin(), out.end());
+      out.erase(std::unique(out.begin(), out.end()), out.end());
+      return out;
+    };
+    s.outliers = outliers::run_passes(next, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
+                                                std::vector<Replacement>& found) {
+      std::vector<char> busy(count, candidates == nullptr);
+      if (candidates)
+        for (int c : *candidates) busy[owner[c]] = 1;
+      std::vector<Replacement> finds;
+      for (int b : mine)
+        if (busy[b]) visit(b, false, [&](Block& block) { test_block(block, candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds); });
+      share_finds(finds, comm, found);
+    });
+    // The models measure the mesh they are given, the replaced one (as in core): the own
+    // edges at a replaced vertex leave the sum with their lengths before and enter it with
+    // their lengths after (mean_edge_length_after); the kept blocks take every replacement.
+    if (!s.outliers.empty()) {
+      std::vector<int> moved;
+      for (const Replacement& r : s.outliers) moved.push_back(r.vertex);
+      const auto is_moved = [&](int v) { return std::binary_search(moved.begin(), moved.end(), v); };
+      util::ExactSum change;
+      for (int b : mine)
+        visit(b, false, [&](Block& block) {
+          take_replacements(block, s.outliers);
+          for (int e = 0; e < block.t.num_edges; ++e) {
+            const auto [a, c] = block.t.edge_vertices[e];
+            const int ga = block.vertex_ids[a], gc = block.vertex_ids[c];
+            if (!block.owned_edges[e] || (!is_moved(ga) && !is_moved(gc))) continue;
+            change.add(-(V.row(ga) - V.row(gc)).norm());
+            change.add((block.mesh.V.row(a) - block.mesh.V.row(c)).norm());
+          }
+        });
+      comm.sum(change);
+      lengths.add(change);
+      s.l = lengths.value() / static_cast<double>(counts[0]);
+    }
+  }
+  s.scattered = reorder::worth_reordering_counted(counts[1], counts[0]);
   return s;
 }
 
@@ -512,7 +696,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   const auto each_edge = [&](auto&& visit) {
     for (std::uint64_t key : edges) visit(edge_end(key, 0), edge_end(key, 1));
   };
-  const Start start = start_in_blocks(mesh, vf, each_edge, o, bo, threads, comm, true);
+  const Start start = start_in_blocks(mesh, vf, each_edge, o, bo, threads, comm);
   DenoiseResult r;
   r.noise = start.noise;
   if (!(r.noise.sigma > 0)) {
@@ -596,28 +780,16 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   BlockedReport report;
   report.from_file = true;
 
-  // The only phase with the whole mesh's faces and adjacency: the checks, the noise, the order.
+  // The whole mesh's positions and the block of every vertex are all this run holds over the
+  // whole mesh: the checks, the noise, step 0 and the order are measured on the rounds'
+  // blocks, cut out of the file (start_from_file_blocks).
   Positions V = io::read_ply_positions(in);
-  Start start;
-  {
-    Mesh whole{std::move(V), io::read_ply_triangles(in)};
-    Csr vf;
-    try {
-      vf = block::checked_vertex_faces(whole.F, n);
-    } catch (const block::InconsistentOrientation& e) {
-      throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh reorients them)");
-    } catch (const InputError& e) {  // a non-manifold edge: read_mesh refuses it too
-      throw InputError(in.path + ": " + e.what());
-    }
-    try {
-      block::check_needs_no_repair(whole.F, vf, n);
-    } catch (const InputError& e) {
-      throw NotRunnableFromFile(in.path + ": " + e.what() + " (read_mesh repairs it)");
-    }
-    start = start_in_blocks(
-        whole, vf, [&](auto&& visit) { for_each_edge(vf, whole.F, n, visit); }, o, bo, threads, comm, false);
-    V = std::move(whole.V);
-  }
+  const int count = blocks_for(bo, o, n);
+  const int halo = rounds_halo(bo, o);
+  const std::vector<int> owner = block::morton_blocks(V, count);
+  std::optional<FileBlocks> source(std::in_place, in, V, owner, halo * cell_length(in, V));
+  std::vector<std::optional<Block>> kept(bo.scratch.empty() ? count : 0);  // the blocks, when they stay in memory
+  const Start start = start_from_file_blocks(*source, V, owner, count, halo, o, threads, comm, kept.empty() ? nullptr : &kept);
   DenoiseResult r;
   r.noise = start.noise;
   r.outliers = static_cast<int>(start.outliers.size());
@@ -635,16 +807,18 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   std::sort(pinned.begin(), pinned.end());
   NormalMrfOptions nf = solve::default_normal_field(o, r, threads, n);
   nf.pinned.clear();
-  const std::vector<int> owner = block::morton_blocks(V, start.count);
-  const int halo = bo.halo > 0 ? bo.halo : block::halo_rings(nf);
   report.blocks = start.count;
   report.halo = halo;
-  std::optional<FileBlocks> source(std::in_place, in, V, owner, halo * start.l);
   std::vector<int> own;  // this process's vertices, when there are several
   {
     BlockParts parts(std::move(V), owner, start.count,
-                     [&](int b, const Positions& at) { return source->extract(b, halo, at); }, pinned, nf, threads, start.l,
-                     bo.scratch, report, comm);
+                     [&](int b, const Positions& at) {
+                       if (kept.empty() || !kept[b]) return source->extract(b, halo, at);
+                       Block block = std::move(*kept[b]);  // cut while measuring, with step 0's rows
+                       kept[b].reset();
+                       return block;
+                     },
+                     pinned, nf, threads, start.l, bo.scratch, report, comm);
     report.face_passes = source->face_passes();
     // Over several processes each writes its own rows of the result (write_parts.h).
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);

@@ -23,6 +23,14 @@ std::uint64_t spread_bits(std::uint64_t x) {
   return x;
 }
 
+// How a check's message names a vertex or a face: by its global number when the check runs
+// on a part in local numbers.
+struct Names {
+  std::span<const int> vertices, faces;
+  std::string vertex(int v) const { return std::to_string(vertices.empty() ? v : vertices[v]); }
+  std::string face(int f) const { return std::to_string(faces.empty() ? f : faces[f]); }
+};
+
 }  // namespace
 
 std::vector<int> morton_blocks(const Positions& V, int blocks) {
@@ -48,12 +56,13 @@ std::vector<int> morton_blocks(const Positions& V, int blocks) {
   return owner;
 }
 
-Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
+Csr checked_vertex_faces(const Triangles& F, int num_vertices, std::span<const int> vertex_ids, std::span<const int> face_ids) {
+  const Names name{vertex_ids, face_ids};
   for (int f = 0; f < F.rows(); ++f) {
     const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
     const auto bad = [num_vertices](int v) { return v < 0 || v >= num_vertices; };
     if (bad(a) || bad(b) || bad(c) || a == b || b == c || a == c)
-      throw InputError("face " + std::to_string(f) + " has an invalid or repeated corner");
+      throw InputError("face " + name.face(f) + " has an invalid or repeated corner");
   }
   Csr vf = build_csr(num_vertices, [&](auto&& emit) {
     for (int f = 0; f < F.rows(); ++f)
@@ -78,23 +87,26 @@ Csr checked_vertex_faces(const Triangles& F, int num_vertices) {
     for (size_t i = 0; i < sides.size();) {
       size_t j = i + 1;
       while (j < sides.size() && sides[j].u == sides[i].u) ++j;
-      const std::string edge = "(" + std::to_string(v) + ", " + std::to_string(sides[i].u) + ")";
+      const std::string edge = "(" + name.vertex(v) + ", " + name.vertex(sides[i].u) + ")";
       if (j - i > 2) throw InputError("non-manifold edge " + edge + " is shared by " + std::to_string(j - i) + " faces");
       if (j - i == 2 && sides[i].forward == sides[i + 1].forward)
-        throw InconsistentOrientation("faces " + std::to_string(sides[i].face) + " and " +
-                                      std::to_string(sides[i + 1].face) + " have opposite orientations across edge " + edge);
+        throw InconsistentOrientation("faces " + name.face(sides[i].face) + " and " + name.face(sides[i + 1].face) +
+                                      " have opposite orientations across edge " + edge);
       i = j;
     }
   }
   return vf;
 }
 
-void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices) {
+void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices, std::span<const std::uint8_t> checked,
+                           std::span<const int> vertex_ids, std::span<const int> face_ids) {
+  const Names name{vertex_ids, face_ids};
   std::vector<std::array<int, 4>> keyed;  // sorted corners and the face
   std::vector<int> fan;                   // per face around v, its fan (union-find parent)
   for (int v = 0; v < num_vertices; ++v) {
+    if (!checked.empty() && !checked[v]) continue;
     const std::span<const int> faces = vf.row(v);
-    if (faces.empty()) throw InputError("vertex " + std::to_string(v) + " is used by no face");
+    if (faces.empty()) throw InputError("vertex " + name.vertex(v) + " is used by no face");
     keyed.clear();
     for (int f : faces) {
       std::array<int, 4> k{F(f, 0), F(f, 1), F(f, 2), f};
@@ -104,7 +116,7 @@ void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices) 
     std::sort(keyed.begin(), keyed.end());
     for (size_t i = 1; i < keyed.size(); ++i)
       if (std::equal(keyed[i].begin(), keyed[i].begin() + 3, keyed[i - 1].begin()))
-        throw InputError("faces " + std::to_string(keyed[i - 1][3]) + " and " + std::to_string(keyed[i][3]) +
+        throw InputError("faces " + name.face(keyed[i - 1][3]) + " and " + name.face(keyed[i][3]) +
                          " use the same three vertices");
     // Two faces at v are in one fan when they share an edge at v (another corner).
     fan.resize(faces.size());
@@ -121,7 +133,7 @@ void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices) 
     int fans = 0;
     for (size_t i = 0; i < faces.size(); ++i) fans += root(static_cast<int>(i)) == static_cast<int>(i);
     if (fans > 1)
-      throw InputError("vertex " + std::to_string(v) + " joins " + std::to_string(fans) +
+      throw InputError("vertex " + name.vertex(v) + " joins " + std::to_string(fans) +
                        " fans of faces that share no edge (a pinch point)");
   }
 }

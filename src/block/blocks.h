@@ -8,6 +8,7 @@
 // mesh, as long as the halo is wider than the steps reach (halo_rings).
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "mesh/ownership.h"
@@ -32,13 +33,19 @@ struct InconsistentOrientation : InputError {
 /// Throws InputError, as build_topology does and with its messages, for a face with an
 /// invalid or repeated corner, an edge of more than two faces, or two faces of opposite
 /// orientation across an edge: a block would otherwise fail with its own local numbers.
-Csr checked_vertex_faces(const Triangles& F, int num_vertices);
+/// `vertex_ids`, `face_ids` (when given): the global numbers the message names, for a part
+/// of a mesh in local numbers (a block's region); the checks are the part's own.
+Csr checked_vertex_faces(const Triangles& F, int num_vertices, std::span<const int> vertex_ids = {},
+                         std::span<const int> face_ids = {});
 
 /// \brief Throws InputError naming the first vertex or face that read_mesh would repair
 /// (validate.h) rather than keep: a vertex no face uses, two faces on the same three vertices,
 /// a vertex whose faces form more than one fan (a pinch point). A mesh read without those
 /// repairs (io/ply_stream.h) is then the mesh read_mesh gives. `vf`: checked_vertex_faces.
-void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices);
+/// `checked` (when given): only the vertices flagged 1 are checked (in a part of a mesh, those
+/// whose faces are all in it); `vertex_ids`, `face_ids` as for checked_vertex_faces.
+void check_needs_no_repair(const Triangles& F, const Csr& vf, int num_vertices, std::span<const std::uint8_t> checked = {},
+                           std::span<const int> vertex_ids = {}, std::span<const int> face_ids = {});
 
 /// The neighbours of v in increasing order (the order of a topology's vertex_edges rows),
 /// from the faces around it (vf: checked_vertex_faces). Into `out`, cleared first.

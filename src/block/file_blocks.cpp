@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "mrfmesh/errors.h"
 
 namespace mrfmesh::block {
 namespace {
@@ -40,21 +43,22 @@ std::uint64_t FileBlocks::cell_key(const Positions& V, int v, double cell) const
   return pack(c[0], c[1], c[2]);
 }
 
-Block FileBlocks::extract(int b, int halo, const Positions& V) {
+Block FileBlocks::extract(int b, int halo, const Positions& V, bool check) {
   for (double cell = cell_;; cell *= 2) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
-    Block block = cut(b, halo, V, cell, escaped);
+    Block block = cut(b, halo, V, cell, check, escaped);
     if (!escaped) return block;
   }
 }
 
-Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool& escaped) {
+Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool check, bool& escaped) {
   const int n = static_cast<int>(V.rows());
   // The cells of b's own vertices, widened by kCellsPerHalo cells each way.
   constexpr int reach = kCellsPerHalo;
   std::vector<std::uint64_t> own;
   for (int v = 0; v < n; ++v)
     if (owner_[v] == b) own.push_back(cell_key(V, v, cell));
+  const size_t owned = own.size();
   std::sort(own.begin(), own.end());
   own.erase(std::unique(own.begin(), own.end()), own.end());
   std::vector<std::uint64_t> near;
@@ -101,6 +105,7 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool& es
     for (int k = 0; k < 3; ++k) region.F(static_cast<Eigen::Index>(f), k) = local_[corners[3 * f + k]];
   for (int v : ids) local_[v] = -1;
   const int m = static_cast<int>(ids.size());
+  if (check) check_region(b, region, ids, face_ids, region_owner, owned);
   const Csr vf = build_csr(m, [&](auto&& emit) {
     for (Eigen::Index f = 0; f < region.F.rows(); ++f)
       for (int k = 0; k < 3; ++k) emit(region.F(f, k), static_cast<int>(f));
@@ -113,6 +118,25 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool& es
   }
   for (int& f : block.face_ids) f = face_ids[f];
   return block;
+}
+
+void FileBlocks::check_region(int b, const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
+                              const std::vector<int>& region_owner, size_t owned) const {
+  // An own vertex that no face uses is in no region.
+  if (static_cast<size_t>(std::count(region_owner.begin(), region_owner.end(), b)) != owned)
+    for (int v = 0; v < static_cast<int>(owner_.size()); ++v)
+      if (owner_[v] == b && !std::binary_search(ids.begin(), ids.end(), v))
+        throw NotRunnableFromFile(layout_.path + ": vertex " + std::to_string(v) + " is used by no face (read_mesh removes it)");
+  // A candidate has all its faces in the region; the others may lack some, which only hides
+  // a fault their own block finds (fewer faces make no edge non-manifold or misoriented).
+  std::vector<std::uint8_t> whole(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) whole[i] = candidate_[ids[i]];
+  try {
+    const Csr vf = checked_vertex_faces(region.F, static_cast<int>(ids.size()), ids, face_ids);
+    check_needs_no_repair(region.F, vf, static_cast<int>(ids.size()), whole, ids, face_ids);
+  } catch (const InputError& e) {
+    throw NotRunnableFromFile(layout_.path + ": " + e.what() + " (read_mesh repairs or refuses it)");
+  }
 }
 
 }  // namespace mrfmesh::block

@@ -24,15 +24,21 @@ class FileBlocks {
   FileBlocks(const io::PlyLayout& layout, const Positions& V, const std::vector<int>& owner, double cell);
 
   /// Block b with `halo` rings and positions V (the whole mesh's), as
-  /// extract_block(whole mesh, vf, owner, b, halo) gives it.
-  Block extract(int b, int halo, const Positions& V);
+  /// extract_block(whole mesh, vf, owner, b, halo) gives it. With `check`, the region is first
+  /// checked as read_mesh would check the whole mesh, on the vertices whose faces are all in
+  /// it (b's own among them): NotRunnableFromFile naming what read_mesh would repair or refuse
+  /// (checked_vertex_faces, check_needs_no_repair, and an own vertex no face uses). Every
+  /// vertex is checked by its own block, so checking every block checks the whole mesh.
+  Block extract(int b, int halo, const Positions& V, bool check = false);
 
   /// Passes over the file's faces so far (one per block, more when a region was widened).
   int face_passes() const { return passes_; }
 
  private:
   std::uint64_t cell_key(const Positions& V, int v, double cell) const;
-  Block cut(int b, int halo, const Positions& V, double cell, bool& escaped);
+  Block cut(int b, int halo, const Positions& V, double cell, bool check, bool& escaped);
+  void check_region(int b, const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
+                    const std::vector<int>& region_owner, size_t owned) const;
 
   const io::PlyLayout& layout_;
   const std::vector<int>& owner_;

@@ -192,8 +192,9 @@ std::vector<Replacement> find(const Mesh& mesh, const Topology& t, double sigma,
   const double z = family_wise_z(n);
   std::optional<Positions> moved_positions;  // a copy of the positions once something moves
   std::vector<int> tested;
-  return run_passes(t.vertex_faces, mesh.F, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
-                                                std::vector<Replacement>& found) {
+  const auto next = [&](const std::vector<Replacement>& now) { return two_rings_of(t.vertex_faces, mesh.F, now); };
+  return run_passes(next, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
+                              std::vector<Replacement>& found) {
     if (!all.empty()) {
       if (!moved_positions) moved_positions.emplace(mesh.V);
       apply(all, *moved_positions);

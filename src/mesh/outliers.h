@@ -86,10 +86,11 @@ void test_candidates(const Topology& t, const Positions& X, const Triangles& F, 
 
 /// The passes, one driver for the whole mesh and for blocks: `pass(candidates, all, found)`
 /// appends one pass's finds to `found` (candidates null on the first pass: every vertex; all:
-/// the replacements so far, sorted, which the pass's positions must carry). The passes stop
-/// when one finds nothing, or after kMaxPasses. The result is sorted by vertex.
-template <class Pass>
-std::vector<Replacement> run_passes(const Csr& vertex_faces, const Triangles& F, Pass&& pass) {
+/// the replacements so far, sorted, which the pass's positions must carry); `next(now)` gives
+/// the next pass's candidates from a pass's finds (sorted by vertex): two_rings_of them. The
+/// passes stop when one finds nothing, or after kMaxPasses. The result is sorted by vertex.
+template <class Next, class Pass>
+std::vector<Replacement> run_passes(Next&& next, Pass&& pass) {
   std::vector<Replacement> all;
   std::vector<int> candidates;
   for (int p = 0; p < kMaxPasses; ++p) {
@@ -99,7 +100,7 @@ std::vector<Replacement> run_passes(const Csr& vertex_faces, const Triangles& F,
     // Jacobi: every test of a pass read the positions from before it.
     std::sort(now.begin(), now.end(), [](const Replacement& a, const Replacement& b) { return a.vertex < b.vertex; });
     merge_pass(all, now);
-    candidates = two_rings_of(vertex_faces, F, now);
+    candidates = next(now);
   }
   return all;
 }

@@ -113,9 +113,15 @@ double median_edge_span(ForEachEdge&& for_each_edge, const std::vector<int>& ran
 /// comparison (breadth-first span below half the file's, docs/defaults.md): on those meshes the
 /// file span over sqrt(n) is at most 1.59 where that rule kept the order (fandisk) and at least
 /// 2.44 where it reordered (patch-30), so the two agree on every one of them.
+inline double scattered_span(long long num_vertices) { return 2 * std::sqrt(static_cast<double>(num_vertices)); }
 inline bool worth_reordering(double span_in_file_order, long long num_vertices) {
-  return span_in_file_order > 2 * std::sqrt(static_cast<double>(num_vertices));
+  return span_in_file_order > scattered_span(num_vertices);
 }
+
+/// worth_reordering from counts, for edges spread over blocks: `within` of the `edges` edges
+/// span at most scattered_span(#V). The median (the element at index edges / 2 of the sorted
+/// spans) is above it exactly when at most edges / 2 of them are within it.
+inline bool worth_reordering_counted(long long within, long long edges) { return edges > 0 && within <= edges / 2; }
 
 /// breadth_first_order(t) when worth_reordering says it is worth a copy (Reordered), else empty
 /// (and no search is made).
