@@ -57,6 +57,7 @@ add_library(mrfmesh_lib
   src/block/write_parts.cpp
   src/block/block_store.cpp
   src/block/blocked_denoise.cpp
+  src/block/measure_blocks.cpp
   src/block/blocked_low_pass.cpp
   src/solve/normal_field.cpp
   src/solve/normal_labels.cpp
