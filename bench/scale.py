@@ -65,8 +65,8 @@ def main():
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
     print(f"bumpy torus: {nv} vertices, {nf} faces" if a.torus else f"cube n = {a.n}: {nv} vertices, {nf} faces")
-    # A run from the file reads the positions once and the faces once for its checks, once per
-    # pass that cuts blocks, and once to copy them to the output.
+    # A run from the file reads the positions once, the faces once per pass that cuts blocks
+    # (the checks and the measuring run on those blocks) and once to copy them to the output.
     header = open(noisy, "rb").read(4096).index(b"end_header\n") + len(b"end_header\n")
     vertex_bytes, face_bytes = 24 * nv, 13 * nf
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
@@ -84,7 +84,7 @@ def main():
         held = m.group(3) if m and m.group(3) else "-"
         w = re.search(r"([\d.]+) MB written and ([\d.]+) MB read", log)
         f = re.search(r"cut from the file in (\d+) passes", log)
-        read = f"{(header + vertex_bytes + (int(f.group(1)) + 2) * face_bytes) / 1e6:.0f} ({f.group(1)} + 2)" if f else "-"
+        read = f"{(header + vertex_bytes + (int(f.group(1)) + 1) * face_bytes) / 1e6:.0f} ({f.group(1)} + 1)" if f else "-"
         if base is None:
             base = out
             ratio, same = "1", "-"
