@@ -67,12 +67,12 @@ inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
 /// What reading the mesh needs for a run in blocks, for the reader's guard: reading alone.
 inline constexpr MemoryNeed kBlockedReaderNeed = kReaderNeed;
 
-/// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh while it
-/// measures the mesh (positions, faces, adjacency, the breadth-first order and the noise's
-/// blocks), and beside its blocks during the rounds (positions, the block of every vertex,
-/// per-vertex marks and the region being cut), counted from the arrays. With them, the 20M
-/// cube under --memory 2G peaked at 1.994 GiB (docs/scale.md).
-inline constexpr std::uint64_t kFileStartBytesPerVertex = 100;
+/// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh beside its
+/// blocks (positions, the block of every vertex, per-vertex marks and the region being cut),
+/// counted from the arrays; it measures the mesh on the same blocks, so that phase needs no
+/// more (until 2026-12-24, late, it held the whole mesh's faces and adjacency: 100 bytes per
+/// vertex). With the earlier figures, the 20M cube under --memory 2G peaked at 1.994 GiB
+/// (docs/scale.md).
 inline constexpr std::uint64_t kFileBlockedBytesPerVertex = 40;
 
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:

@@ -31,6 +31,14 @@ struct Names {
   std::string face(int f) const { return std::to_string(faces.empty() ? f : faces[f]); }
 };
 
+// "(a, b)". Appended piece by piece: GCC 12 warns (-Wrestrict, a false positive) on
+// "(" + std::string&& here.
+std::string fmt_edge(const std::string& a, const std::string& b) {
+  std::string edge = "(";
+  edge.append(a).append(", ").append(b).append(")");
+  return edge;
+}
+
 }  // namespace
 
 std::vector<int> morton_blocks(const Positions& V, int blocks) {
@@ -87,7 +95,7 @@ Csr checked_vertex_faces(const Triangles& F, int num_vertices, std::span<const i
     for (size_t i = 0; i < sides.size();) {
       size_t j = i + 1;
       while (j < sides.size() && sides[j].u == sides[i].u) ++j;
-      const std::string edge = "(" + name.vertex(v) + ", " + name.vertex(sides[i].u) + ")";
+      const std::string edge = fmt_edge(name.vertex(v), name.vertex(sides[i].u));
       if (j - i > 2) throw InputError("non-manifold edge " + edge + " is shared by " + std::to_string(j - i) + " faces");
       if (j - i == 2 && sides[i].forward == sides[i + 1].forward)
         throw InconsistentOrientation("faces " + name.face(sides[i].face) + " and " + name.face(sides[i + 1].face) +

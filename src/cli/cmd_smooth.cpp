@@ -246,13 +246,12 @@ void add_smooth(CLI::App& root, Globals& g) {
       if (const std::optional<io::PlyLayout> layout = io::streamable_ply(o->input)) {
         const auto n = static_cast<std::uint64_t>(layout->num_vertices);
         if (o->blocks > 0 || n * kInCoreBytesPerVertex > available) {
-          const std::uint64_t whole = n * kFileBlockedBytesPerVertex, start = n * kFileStartBytesPerVertex;
-          const std::uint64_t least = std::max(start, whole + 1000 * kBlockBytesPerVertex);
-          const BlockedOptions b =
-              blocked_options(*o, budget, available, whole, least,
-                              fmt::format("a run in blocks from {} needs about {:.0f} MB while it measures the mesh ({} "
-                                          "vertices) and {:.0f} MB beside its blocks",
-                                          o->input, start / 1e6, n, whole / 1e6));
+          const std::uint64_t whole = n * kFileBlockedBytesPerVertex;
+          const std::uint64_t least = whole + 1000 * kBlockBytesPerVertex;
+          const BlockedOptions b = blocked_options(
+              *o, budget, available, whole, least,
+              fmt::format("a run in blocks from {} ({} vertices) needs about {:.0f} MB beside its blocks", o->input, n,
+                          whole / 1e6));
           const auto start_time = std::chrono::steady_clock::now();
           BlockedReport report;
           try {
