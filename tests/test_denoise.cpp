@@ -146,6 +146,58 @@ TEST(NoiseEstimate, MeasuresTheNoise) {
   EXPECT_EQ(estimate_noise(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices())).sigma, 0.0);
 }
 
+// The noise floor (NoiseEstimate::floor): on pure noise over a smooth surface the lower tail
+// of the patch estimates is the noise's, so the floor is within a few percent of sigma; on a
+// coarse clean mesh the residuals are shape, flat patches have almost none, and the floor
+// falls far below the estimate. It never exceeds the estimate.
+TEST(NoiseEstimate, FloorIsTheNoiseOnNoiseAndBelowItOnShape) {
+  const Shape sphere = make_sphere(5);
+  const Topology ts = build_topology(sphere.mesh.F, sphere.mesh.num_vertices());
+  for (double sigma : {0.05, 0.2}) {
+    Mesh noisy = sphere.mesh;
+    noisy.V = add_gaussian_noise(sphere.mesh, sigma, 5);
+    const NoiseEstimate e = estimate_noise(noisy, ts);
+    std::printf("sphere sigma %.2f: estimate %.4f, floor %.4f\n", sigma, e.sigma, e.floor);
+    EXPECT_LE(e.floor, e.sigma);
+    EXPECT_GT(e.floor, 0.9 * e.sigma);
+  }
+  REQUIRE_CGAL_MESH("elephant");
+  const Mesh elephant = read_mesh(cgal_mesh("elephant"));
+  const NoiseEstimate e = estimate_noise(elephant, build_topology(elephant.F, elephant.num_vertices()));
+  std::printf("clean elephant: estimate %.4f, floor %.4f\n", e.sigma, e.floor);
+  EXPECT_GT(e.sigma, 0.0);
+  EXPECT_LT(e.floor, 0.7 * e.sigma);
+}
+
+// The discrepancy bound (LowPassOptions::max_normal_move; docs/defaults.md, step 4b): the
+// kept iterate moves the surface no further than the bound, a first iterate beyond it is
+// shortened to it, and the default sets it to the noise floor. On the clean elephant the
+// bound holds its move down (less than without it), and no bound gives the unbounded bits.
+TEST(LowPass, MovesNoFurtherThanTheDiscrepancyBound) {
+  REQUIRE_CGAL_MESH("elephant");
+  const Mesh elephant = read_mesh(cgal_mesh("elephant"));
+  const Topology t = build_topology(elephant.F, elephant.num_vertices());
+  const DenoiseResult r = denoise(elephant, t);
+  ASSERT_EQ(r.model, DenoiseModel::LowPass);
+  std::printf("clean elephant: noise %.4f, floor %.4f, moved %.4f in %d pairs (first step %.3f)\n", r.noise.sigma,
+              r.noise.floor, r.low_pass.normal_move, r.low_pass.iterations, r.low_pass.first_step);
+  EXPECT_LE(r.low_pass.normal_move, r.noise.floor * (1 + 1e-12));
+  LowPassOptions free;
+  free.sigma = r.noise.sigma;
+  const LowPassResult unbounded = low_pass(elephant, t, free);
+  EXPECT_GT(unbounded.normal_move, r.noise.floor) << "the bound did not bind";
+  LowPassOptions bounded = free;
+  bounded.max_normal_move = r.noise.floor;
+  const LowPassResult held = low_pass(elephant, t, bounded);
+  EXPECT_TRUE(held.V == r.V);
+  EXPECT_LE(held.normal_move, r.noise.floor * (1 + 1e-12));
+  // A bound far above every move changes nothing.
+  bounded.max_normal_move = 100;
+  EXPECT_TRUE(low_pass(elephant, t, bounded).V == unbounded.V);
+  bounded.max_normal_move = -1;
+  EXPECT_THROW(low_pass(elephant, t, bounded), UsageError);
+}
+
 // SURE stops the low-pass at a finite number of iterations on noise; its risk estimate is
 // close to the true squared error along the normals (Stein: unbiased for a linear filter);
 // the bank keeps the filter of lowest risk; pinned vertices stay; with no iteration, or

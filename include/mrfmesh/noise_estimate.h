@@ -15,6 +15,15 @@ struct NoiseEstimate {
   int fits = 0;       ///< fitted patches (vertices whose two rings held enough points)
   int dof = 0;        ///< median residual degrees of freedom of a fit (points - 10)
   bool too_small = false;  ///< sigma is 0 because the mesh holds too few disjoint patches (or none)
+  /// The noise floor, <= sigma: the tightest upper bound on the noise the lower tail of the
+  /// patch estimates gives. Shape only adds to a patch's residual, so the q-quantile of the
+  /// s_v over the same quantile of sqrt(chi2_nu / nu) bounds sigma for every q; the bound is
+  /// taken at each q from 1% to 10% (steps of 0.5%), each at the upper 97.7% confidence limit
+  /// of its quantile (the order statistic 2 binomial standard deviations above q), and the
+  /// lowest is the floor. On noisy meshes it is close to sigma (the 27 development inputs:
+  /// 0.83-1.0 of it); on a coarse clean mesh, whose residuals are shape, it is far below
+  /// (docs/defaults.md, step 4b).
+  double floor = 0;
 };
 
 /// \brief Estimates the noise of mesh.V (#V by 3) on its connectivity t (built from mesh.F).

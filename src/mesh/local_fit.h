@@ -33,6 +33,17 @@ inline double chi_ratio_quantile(int nu, double z) {
   return std::sqrt(std::max(c, 0.0) * c * c);
 }
 
+/// z with P(N(0, 1) < z) = p, p in (0, 1): bisection on erfc to the last bit.
+inline double normal_quantile(double p) {
+  double lo = -40, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid == lo || mid == hi) break;
+    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+  }
+  return hi;
+}
+
 /// The closed two-ring of v (v, its neighbours and theirs), sorted by vertex, into `ring`.
 void closed_two_ring(const Topology& t, int v, std::vector<int>& ring);
 

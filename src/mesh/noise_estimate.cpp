@@ -32,6 +32,29 @@ constexpr int kMinDisjointPatches = 10;
 constexpr int kMaxFits = 50000;
 constexpr double kNormalQuantile10 = -1.2815515655446004;  // z of the 10% quantile of N(0, 1)
 
+// The floor's quantiles: from 1% to the estimate's 10%, in steps of 0.5%; each read at the
+// order statistic this many binomial standard deviations above it (its upper confidence
+// limit, 97.7%): on a small mesh a low quantile is a few patches, and the lowest of several
+// noisy bounds would read below the noise.
+constexpr double kFloorLowest = 0.01, kFloorStep = 0.005, kFloorConfidence = 2.0;
+
+// NoiseEstimate::floor from the patch estimates s, whose first q + 1 are the lowest (after
+// nth_element at q, the 10% quantile's rank), dof the median degrees of freedom, sigma the
+// estimate (the floor's upper end).
+double noise_floor(std::vector<double>& s, std::ptrdiff_t q, int dof, double sigma) {
+  std::sort(s.begin(), s.begin() + q + 1);
+  const double n = static_cast<double>(s.size());
+  double floor = sigma;
+  for (int i = 0;; ++i) {
+    const double p = kFloorLowest + kFloorStep * i;
+    if (p > kQuantile - 1e-12) break;
+    const double rank = p * (n - 1) + kFloorConfidence * std::sqrt(n * p * (1 - p));
+    const auto k = std::min(q, static_cast<std::ptrdiff_t>(std::ceil(rank)));
+    floor = std::min(floor, s[k] / local_fit::chi_ratio_quantile(dof, local_fit::normal_quantile(p)));
+  }
+  return floor;
+}
+
 }  // namespace
 
 int noise_sample_stride(int num_vertices) { return std::max(1, (num_vertices + kMaxFits - 1) / kMaxFits); }
@@ -55,6 +78,7 @@ NoiseEstimate noise_from_samples(const std::vector<double>& rms, const std::vect
   const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
   std::nth_element(s.begin(), s.begin() + q, s.end());
   out.sigma = s[q] / local_fit::chi_ratio_quantile(out.dof, kNormalQuantile10);  // the same quantile for pure noise
+  out.floor = noise_floor(s, q, out.dof, out.sigma);
   return out;
 }
 

@@ -102,6 +102,7 @@ void solve::validate_low_pass(const LowPassOptions& o, int num_vertices) {
   for (double band : o.pass_bands)
     require(std::isfinite(band) && band > 0 && band < 1 / o.lambda, "the pass band must be in (0, 1/lambda)");
   require(o.max_iterations >= 0 && o.patience >= 1, "iteration counts must be >= 0 (patience >= 1)");
+  require(!std::isnan(o.max_normal_move) && o.max_normal_move >= 0, "the low-pass move bound must be >= 0 (infinity: none)");
   require(o.threads >= 0, "threads must be >= 0 (0 = all cores)");
   for (int v : o.pinned)
     require(v >= 0 && v < num_vertices, "pinned vertex " + std::to_string(v) + " does not exist");

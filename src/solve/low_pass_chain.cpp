@@ -173,10 +173,13 @@ bool ChainRisk::add(const IterationSums& s) {
   const double trace = s.trace.value() / 3;  // the mean of the three probes
   const double n = static_cast<double>(free_);
   double risk = (rss + 2 * s2_ * trace) / n - s2_;
-  const double step = iterations_ == 1 ? relaxed_step(s2_, rss / n, trace / n) : 1.0;  // (above)
+  double step = iterations_ == 1 ? relaxed_step(s2_, rss / n, trace / n) : 1.0;  // (above)
+  const double move = std::sqrt(rss / static_cast<double>(vertices_));  // a whole pair's
+  if (iterations_ == 1 && step * move > cap_) step = cap_ / move;        // the discrepancy bound (above)
   if (step < 1) risk = step * step * rss / n + 2 * s2_ * (1 - step + step * trace / n) - s2_;
+  if (iterations_ > 1 && move > cap_) risk = std::numeric_limits<double>::infinity();
   risks_.push_back(risk);
-  moves_.push_back(step * std::sqrt(rss / static_cast<double>(vertices_)));
+  moves_.push_back(step * move);
   if (risk < best_risk_) {
     since_best_ = 0;
     best_iteration_ = iterations_;

@@ -82,6 +82,11 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 /// lowest at t* = sigma^2 (1 - d) / M. When t* < 1 the first iterate is X_{t*}, with that
 /// risk (first_step() = t*); later iterates are whole pairs (docs/defaults.md, step 4).
 ///
+/// The discrepancy bound (LowPassOptions::max_normal_move, docs/defaults.md, step 4b): no
+/// iterate moves the surface further than the bound, measured as the RMS move along the
+/// normals. A first iterate beyond it is shortened to it (t = bound / its move, the move
+/// being linear in t to first order); a later one beyond it has infinite risk.
+///
 /// The iterate kept is not always the lowest: by the one-standard-error rule (Breiman et al.
 /// 1984; Hastie, Tibshirani and Friedman, "The Elements of Statistical Learning", 7.10) it is
 /// the fewest pairs, from two on, whose risk is within one standard error of the lowest (the
@@ -91,7 +96,7 @@ IterationSums iteration_sums(const Topology& t, const Triangles& F, const Pair& 
 class ChainRisk {
  public:
   ChainRisk(double s2, long long vertices, long long free_vertices, const LowPassOptions& o)
-      : s2_(s2), vertices_(vertices), free_(free_vertices), patience_(o.patience), max_(o.max_iterations) {}
+      : s2_(s2), cap_(o.max_normal_move), vertices_(vertices), free_(free_vertices), patience_(o.patience), max_(o.max_iterations) {}
 
   /// Whether the chain takes another iteration.
   bool wants_more() const { return iterations_ < max_ && since_best_ < patience_; }
@@ -111,6 +116,7 @@ class ChainRisk {
 
  private:
   double s2_;
+  double cap_;  // LowPassOptions::max_normal_move
   long long vertices_, free_;
   int patience_, max_;
   int iterations_ = 0, since_best_ = 0, best_iteration_ = 0;
