@@ -21,8 +21,8 @@ struct NoiseEstimate {
   /// taken at each q from 1% to 10% (steps of 0.5%), each at the upper 97.7% confidence limit
   /// of its quantile (the order statistic 2 binomial standard deviations above q), and the
   /// lowest is the floor. On noisy meshes it is close to sigma (the 27 development inputs:
-  /// 0.83-1.0 of it); on a coarse clean mesh, whose residuals are shape, it is far below
-  /// (docs/defaults.md, step 4b).
+  /// 0.90-1.00 of it); on a coarse clean mesh, whose residuals are shape, it is far below (the
+  /// clean elephant 0.52, ChineseDragon 0.57, cheese 0.26; docs/defaults.md, step 4b).
   double floor = 0;
 };
 
