@@ -11,6 +11,7 @@
 // --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (mrfmesh/presets.h).
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -19,6 +20,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "block/blocks.h"
 #include "cli/commands.h"
 #include "cli/progress.h"
 #include "io/memory_limit.h"
@@ -133,8 +135,14 @@ void add_request_options(CLI::App& cmd, Opts& o) {
 // a block of a thousand vertices, kBlockBytesPerVertex each): refused below a --memory budget,
 // with `needs` saying why. On disk with --scratch or --memory, or when the mesh is too large;
 // --blocks alone keeps them in memory.
+// --blocks N alone keeps all N blocks in memory, each with its halo: a request whose blocks
+// would not fit is refused instead of running out of memory (many blocks on a small mesh:
+// every block's halo is the whole mesh). A block of B own vertices holds about
+// B + 6 H sqrt(B) + 3 H^2 with its halo of H rings (block_count's estimate, and the 3 H^2 of
+// a disc of H rings around a block too small to have a side), at most the whole mesh,
+// kBlockBytesPerVertex each.
 BlockedOptions blocked_options(const Opts& o, std::uint64_t budget, std::uint64_t available, std::uint64_t whole,
-                               std::uint64_t least, const std::string& needs) {
+                               std::uint64_t least, const std::string& needs, std::uint64_t vertices) {
   if (budget > 0 && budget < least)
     throw UsageError(fmt::format("--memory {}: {}; give at least {:.0f} MB", o.memory, needs, least / 1e6 + 1));
   BlockedOptions b;
@@ -142,6 +150,16 @@ BlockedOptions blocked_options(const Opts& o, std::uint64_t budget, std::uint64_
   b.memory = available > least ? available - whole : 1000 * kBlockBytesPerVertex;
   if (!o.scratch.empty() || budget > 0 || o.blocks == 0)
     b.scratch = o.scratch.empty() ? std::filesystem::temp_directory_path().string() : o.scratch;
+  if (b.scratch.empty() && o.blocks > 0) {
+    const double own = static_cast<double>(vertices) / o.blocks;
+    const double rings = block::halo_rings(NormalMrfOptions{});
+    const double halo = 6.0 * rings * std::sqrt(own) + 3.0 * rings * rings;
+    const double held = o.blocks * std::min(own + halo, static_cast<double>(vertices)) * kBlockBytesPerVertex;
+    if (whole + held > static_cast<double>(available))
+      throw UsageError(fmt::format("--blocks {}: the blocks, all in memory with their halos, would need about {:.0f} MB "
+                                   "of the {:.0f} MB available; give fewer blocks, or --scratch DIR to keep them on disk",
+                                   o.blocks, (whole + held) / 1e6, available / 1e6));
+  }
   return b;
 }
 
@@ -251,7 +269,8 @@ void add_smooth(CLI::App& root, Globals& g) {
           const BlockedOptions b = blocked_options(
               *o, budget, available, whole, least,
               fmt::format("a run in blocks from {} ({} vertices) needs about {:.0f} MB beside its blocks", o->input, n,
-                          whole / 1e6));
+                          whole / 1e6),
+              n);
           const auto start_time = std::chrono::steady_clock::now();
           BlockedReport report;
           try {
@@ -281,7 +300,8 @@ void add_smooth(CLI::App& root, Globals& g) {
       const BlockedOptions b = blocked_options(
           *o, budget, available, whole, whole + 1000 * kBlockBytesPerVertex,
           fmt::format("a run in blocks keeps about {:.0f} MB of arrays over the whole mesh ({} vertices) beside its blocks",
-                      whole / 1e6, mesh.num_vertices()));
+                      whole / 1e6, mesh.num_vertices()),
+          static_cast<std::uint64_t>(mesh.num_vertices()));
       r = run_smooth_in_blocks(mesh, q, b, &blocks_report);
     } else {
       // The topology is handed over: the default frees it before it reorders a mesh in

@@ -235,6 +235,14 @@ grep -q "apply to --method auto" bad.log || fail "unclear error for --blocks wit
 "$exe" smooth fandisk.off -o bad.ply --scratch . -q 2> bad.log && fail "--scratch alone accepted"
 [ ! -e bad.ply ] || fail "output written despite a usage error"
 
+# More blocks than memory can hold with their halos (each the whole mesh here), all kept in
+# memory: refused before any block is cut, naming --blocks and --scratch.
+"$exe" smooth fandisk.off -o many.ply --blocks 100000 -q 2> many.log
+rc=$?
+[ $rc -eq 2 ] || fail "--blocks 100000 in memory: exit $rc, expected 2: $(cat many.log)"
+grep -q -- "--blocks 100000: .*--scratch" many.log || fail "unclear error for --blocks 100000: $(cat many.log)"
+[ ! -e many.ply ] || fail "output written despite the error"
+
 # A budget below the whole-mesh arrays of a run in blocks: refused, naming what it needs.
 out=$("$exe" smooth fandisk.off -o small.ply --memory 100K 2>&1) && fail "no error for --memory 100K"
 grep -q "give at least" <<<"$out" || fail "unclear error for a small --memory: $out"
