@@ -18,8 +18,6 @@
 #include "block/measure_blocks.h"
 #include "block/write_parts.h"
 #include "io/ply_stream.h"
-#include "mesh/local_fit.h"
-#include "mesh/noise_samples.h"
 #include "mesh/outliers.h"
 #include "mesh/reorder.h"
 #include "mrfmesh/errors.h"
