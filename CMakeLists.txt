@@ -53,6 +53,7 @@ add_library(mrfmesh_lib
   src/solve/normal_mrf.cpp
   src/solve/normal_rounds.cpp
   src/block/blocks.cpp
+  src/block/partition.cpp
   src/block/file_blocks.cpp
   src/block/write_parts.cpp
   src/block/block_store.cpp

@@ -12,6 +12,7 @@
 
 #include "block/blocks.h"
 #include "block/file_blocks.h"
+#include "block/partition.h"
 #include "io/ply_stream.h"
 #include "mrfmesh/blocked.h"
 #include "mrfmesh/denoise.h"
@@ -59,6 +60,62 @@ TEST(PlyStream, ReadsWhatReadMeshReads) {
   EXPECT_EQ(io::read_ply_triangles(*layout), m.F);
   io::write_ply_streamed(temp("copy.ply"), m.V, *layout);
   EXPECT_EQ(bytes_of(temp("copy.ply")), bytes_of(path));
+}
+
+TEST(PlyStream, ReadsRowsByTheirIds) {
+  const std::string path = temp("cube_rows.ply");
+  const Mesh m = noisy_cube(path);
+  const auto layout = io::streamable_ply(path);
+  ASSERT_TRUE(layout);
+  const std::vector<int> ids{0, 1, 2, 77, 300, 301, m.num_vertices() - 1};
+  const Positions rows = io::read_ply_rows(*layout, ids);
+  ASSERT_EQ(rows.rows(), static_cast<Eigen::Index>(ids.size()));
+  for (size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(rows.row(static_cast<Eigen::Index>(i)), m.V.row(ids[i])) << ids[i];
+  int seen = 0;
+  io::for_each_ply_position_chunk(*layout, [&](int first, const Positions& chunk) {
+    EXPECT_EQ(first, 100);
+    EXPECT_TRUE(same_bits(chunk, m.V.middleRows(100, 50)));
+    seen += static_cast<int>(chunk.rows());
+  }, 100, 150);
+  EXPECT_EQ(seen, 50);
+  EXPECT_THROW(io::read_ply_rows(*layout, {m.num_vertices()}), InputError);
+}
+
+// The blocks are code ranges of equal counts (partition.h), the same from the positions in
+// memory and from the file, and the block of a vertex follows from its position.
+TEST(Partition, CodeRangesOfEqualCountsFromMemoryOrTheFile) {
+  const std::string path = temp("cube_ranges.ply");
+  const Mesh m = noisy_cube(path);
+  const int n = m.num_vertices();
+  const auto layout = io::streamable_ply(path);
+  ASSERT_TRUE(layout);
+  block::Communicator one;
+  for (const int blocks : {1, 2, 6, 7, n, n + 98}) {
+    const block::CodeRanges want = block::code_ranges(m.V, blocks);
+    const block::CodeRanges got = block::code_ranges(*layout, blocks, one);
+    EXPECT_EQ(want.first, got.first) << blocks << " blocks";
+    EXPECT_EQ(want.lo, got.lo);
+    EXPECT_EQ(want.hi, got.hi);
+    ASSERT_EQ(want.count(), blocks);
+    const std::vector<int> owner = block::morton_blocks(m.V, blocks);
+    std::vector<int> counts(blocks, 0);
+    for (int v = 0; v < n; ++v) ++counts[owner[v]];
+    // The noisy cube has no two vertices of one code: every block holds its share.
+    for (int b = 0; b < blocks; ++b) {
+      const long long from = (static_cast<long long>(b) * n + blocks - 1) / blocks;
+      const long long to = (static_cast<long long>(b + 1) * n + blocks - 1) / blocks;
+      EXPECT_EQ(counts[b], to - from) << "block " << b << " of " << blocks;
+    }
+    // Code order is block order.
+    for (int v = 0; v < n; ++v)
+      for (int u : {0, n / 2, n - 1})
+        if (want.code(m.V.row(v).transpose()) < want.code(m.V.row(u).transpose())) EXPECT_LE(owner[v], owner[u]);
+  }
+  // Vertices of one position stay in one block, however the counts fall.
+  Positions V(40, 3);
+  for (int i = 0; i < 40; ++i) V.row(i) = (i < 30 ? Vec3(1, 2, 3) : Vec3(i, 0, 0)).transpose();
+  const std::vector<int> owner = block::morton_blocks(V, 4);
+  for (int i = 1; i < 30; ++i) EXPECT_EQ(owner[i], owner[0]);
 }
 
 TEST(PlyStream, SaysWhyAFileDoesNotStream) {

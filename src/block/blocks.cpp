@@ -12,17 +12,6 @@
 namespace mrfmesh::block {
 namespace {
 
-// The 21 low bits of x spread to every third bit (the Morton interleave of one axis).
-std::uint64_t spread_bits(std::uint64_t x) {
-  x &= 0x1fffff;
-  x = (x | x << 32) & 0x1f00000000ffffULL;
-  x = (x | x << 16) & 0x1f0000ff0000ffULL;
-  x = (x | x << 8) & 0x100f00f00f00f00fULL;
-  x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-  x = (x | x << 2) & 0x1249249249249249ULL;
-  return x;
-}
-
 // How a check's message names a vertex or a face: by its global number when the check runs
 // on a part in local numbers.
 struct Names {
@@ -40,29 +29,6 @@ std::string fmt_edge(const std::string& a, const std::string& b) {
 }
 
 }  // namespace
-
-std::vector<int> morton_blocks(const Positions& V, int blocks) {
-  const int n = static_cast<int>(V.rows());
-  std::vector<int> owner(n, 0);
-  if (n == 0 || blocks <= 1) return owner;
-  const Vec3 lo = V.colwise().minCoeff(), hi = V.colwise().maxCoeff();
-  constexpr double kCells = (1 << 21) - 1;
-  std::vector<std::uint64_t> code(n);
-  for (int v = 0; v < n; ++v) {
-    std::uint64_t c = 0;
-    for (int k = 0; k < 3; ++k) {
-      const double extent = hi[k] - lo[k];
-      const double q = extent > 0 ? std::floor((V(v, k) - lo[k]) / extent * kCells) : 0.0;
-      c |= spread_bits(static_cast<std::uint64_t>(std::clamp(q, 0.0, kCells))) << k;
-    }
-    code[v] = c;
-  }
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
-  for (long long i = 0; i < n; ++i) owner[order[i]] = static_cast<int>(i * blocks / n);
-  return owner;
-}
 
 Csr checked_vertex_faces(const Triangles& F, int num_vertices, std::span<const int> vertex_ids, std::span<const int> face_ids) {
   const Names name{vertex_ids, face_ids};

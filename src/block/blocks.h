@@ -11,6 +11,7 @@
 #include <span>
 #include <vector>
 
+#include "block/partition.h"
 #include "mesh/ownership.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/mesh.h"
@@ -18,11 +19,6 @@
 #include "mrfmesh/topology.h"
 
 namespace mrfmesh::block {
-
-/// The block of every vertex: the vertices sorted along a Morton (Z-order) curve of their
-/// positions in the bounding box (ties by index), cut into `blocks` runs of equal length.
-/// Deterministic; blocks >= 1 (more blocks than vertices leaves the last ones empty).
-std::vector<int> morton_blocks(const Positions& V, int blocks);
 
 /// Two faces of opposite orientation across an edge (read_mesh reorients such a file).
 struct InconsistentOrientation : InputError {

@@ -87,24 +87,59 @@ R decode(Scalar t, const unsigned char* b, bool swap) {
 double decode_real(Scalar t, const unsigned char* b, bool swap) { return decode<double>(t, b, swap); }
 std::int64_t decode_integer(Scalar t, const unsigned char* b, bool swap) { return decode<std::int64_t>(t, b, swap); }
 
-Positions read_ply_positions(const PlyLayout& L) {
-  Reader in(L.path);
-  Positions V(L.num_vertices, 3);
-  constexpr int kChunk = 1 << 16;
-  std::vector<unsigned char> buffer(kChunk * L.vertex_stride);
-  for (int first = 0; first < L.num_vertices; first += kChunk) {
-    const int count = std::min(kChunk, L.num_vertices - first);
-    const std::uint64_t at = L.vertex_offset + static_cast<std::uint64_t>(first) * L.vertex_stride;
-    in.read(at, buffer.data(), count * L.vertex_stride);
-    for (int i = 0; i < count; ++i) {
-      const unsigned char* record = buffer.data() + i * L.vertex_stride;
-      std::array<double, 3> p;
-      for (int k = 0; k < 3; ++k) p[k] = V(first + i, k) = decode_real(L.xyz_type[k], record + L.xyz_offset[k], L.swap);
-      if (const char* problem = nonfinite_problem(p))
-        fail(L.path, fmt::format("vertex {} has {} at byte {}", first + i, problem, at + i * L.vertex_stride));
-    }
+namespace {
+
+constexpr int kPositionChunk = 1 << 16;
+
+// Rows [first, first + count) of the file into rows 0.. of `out` (resized), through `buffer`.
+void read_position_rows(const PlyLayout& L, Reader& in, int first, int count, std::vector<unsigned char>& buffer,
+                        Positions& out) {
+  buffer.resize(static_cast<std::size_t>(count) * L.vertex_stride);
+  out.resize(count, 3);
+  const std::uint64_t at = L.vertex_offset + static_cast<std::uint64_t>(first) * L.vertex_stride;
+  in.read(at, buffer.data(), buffer.size());
+  for (int i = 0; i < count; ++i) {
+    const unsigned char* record = buffer.data() + i * L.vertex_stride;
+    std::array<double, 3> p;
+    for (int k = 0; k < 3; ++k) p[k] = out(i, k) = decode_real(L.xyz_type[k], record + L.xyz_offset[k], L.swap);
+    if (const char* problem = nonfinite_problem(p))
+      fail(L.path, fmt::format("vertex {} has {} at byte {}", first + i, problem, at + i * L.vertex_stride));
   }
+}
+
+}  // namespace
+
+void for_each_ply_position_chunk(const PlyLayout& L, const std::function<void(int, const Positions&)>& visit, int begin,
+                                 int end) {
+  if (end < 0) end = L.num_vertices;
+  Reader in(L.path);
+  std::vector<unsigned char> buffer;
+  Positions rows;
+  for (int first = begin; first < end; first += kPositionChunk) {
+    read_position_rows(L, in, first, std::min(kPositionChunk, end - first), buffer, rows);
+    visit(first, rows);
+  }
+}
+
+Positions read_ply_positions(const PlyLayout& L) {
+  Positions V(L.num_vertices, 3);
+  for_each_ply_position_chunk(L, [&](int first, const Positions& rows) { V.middleRows(first, rows.rows()) = rows; });
   return V;
+}
+
+Positions read_ply_rows(const PlyLayout& L, const std::vector<int>& ids) {
+  Positions out(static_cast<Eigen::Index>(ids.size()), 3);
+  if (ids.empty()) return out;
+  Reader in(L.path);
+  std::vector<unsigned char> buffer;
+  Positions rows;
+  for (std::size_t i = 0; i < ids.size();) {  // the chunk from each id not yet read
+    const int first = ids[i];
+    if (first < 0 || first >= L.num_vertices) fail(L.path, fmt::format("vertex {} is not in the file", first));
+    read_position_rows(L, in, first, std::min(kPositionChunk, L.num_vertices - first), buffer, rows);
+    for (; i < ids.size() && ids[i] < first + rows.rows(); ++i) out.row(static_cast<Eigen::Index>(i)) = rows.row(ids[i] - first);
+  }
+  return out;
 }
 
 void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, const int*, int)>& visit, int chunk, int begin,

@@ -53,6 +53,16 @@ std::optional<PlyLayout> streamable_ply(const std::string& path, std::string* wh
 /// at byte B" (read_mesh's words) for a non-finite one.
 Positions read_ply_positions(const PlyLayout& layout);
 
+/// \brief The positions in file order, 2^16 rows at a time: visit(first vertex, rows); only
+/// vertices [begin, end) when given (end -1: to the last). Throws as read_ply_positions.
+void for_each_ply_position_chunk(const PlyLayout& layout, const std::function<void(int, const Positions&)>& visit,
+                                 int begin = 0, int end = -1);
+
+/// \brief The rows of vertices `ids` (increasing, in the file), in that order, reading only the
+/// chunks that hold them. Throws as read_ply_positions for a non-finite coordinate among the
+/// rows read.
+Positions read_ply_rows(const PlyLayout& layout, const std::vector<int>& ids);
+
 /// \brief The faces in file order, `chunk` at a time: visit(first face, corners, count), the
 /// corners 3 per face; only faces [begin, end) when given (end -1: to the last). Throws
 /// InputError naming the face and its byte for a corner out of range, NotRunnableFromFile for
