@@ -302,7 +302,7 @@ TEST(Blocked, LowPassBatchNeedsItsHalo) {
   block::ExtractScratch ex;
   const double l = mean_edge_length(t, m.V);
   const auto run = [&](int cut) {
-    block::LowPassBlocks in{P.num_vertices(), 6, &owner, 11, [&](int b) { return block::extract_block(P, vf, owner, b, cut, ex); },
+    block::LowPassBlocks in{P.num_vertices(), 6, 11, [&](int b) { return block::extract_block(P, vf, owner, b, cut, ex); },
                             {}, l, "", {}};
     block::Communicator one;
     BlockedReport report;

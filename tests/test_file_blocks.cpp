@@ -147,14 +147,16 @@ TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
   const std::vector<int> owner = block::morton_blocks(m.V, 6);
   const auto layout = io::streamable_ply(path);
   ASSERT_TRUE(layout);
+  block::Communicator one;
+  const block::CodeRanges ranges = block::code_ranges(*layout, 6, one);
   block::ExtractScratch ex;
   // Cells of 10 and of 0.5 edge lengths for 8 rings: the small cells start with a region
   // far narrower than the halo, which must be widened several times.
   for (const double cell : {10.0, 0.5}) {
-    block::FileBlocks source(*layout, m.V, owner, cell);
+    block::FileBlocks source(*layout, ranges, cell);
     for (int b = 0; b < 6; ++b) {
       const block::Block want = block::extract_block(m, vf, owner, b, 8, ex);
-      const block::Block got = source.extract(b, 8, m.V);
+      const block::Block got = source.extract(b, 8);
       EXPECT_EQ(want.vertex_ids, got.vertex_ids) << "block " << b << ", cell " << cell;
       EXPECT_EQ(want.face_ids, got.face_ids) << "block " << b;
       EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << "block " << b;
@@ -162,6 +164,7 @@ TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
       EXPECT_EQ(want.owned_vertices, got.owned_vertices);
       EXPECT_EQ(want.owned_faces, got.owned_faces);
       EXPECT_EQ(want.owned_edges, got.owned_edges);
+      EXPECT_EQ(want.vertex_blocks, got.vertex_blocks);
     }
     if (cell < 1) EXPECT_GT(source.face_passes(), 12) << "the small cells never made a region grow";
     else EXPECT_EQ(source.face_passes(), 6);

@@ -130,6 +130,7 @@ void BlockStore::save_static(const Block& b, const std::vector<std::uint8_t>& mo
   f.put_matrix(b.mesh.V);
   f.put_matrix(b.mesh.F);
   f.put_vector(b.vertex_ids);
+  f.put_vector(b.vertex_blocks);
   f.put_value(b.t.num_vertices);
   f.put_value(b.t.num_faces);
   f.put_value(b.t.num_edges);
@@ -150,6 +151,7 @@ void BlockStore::load_static(int id, Block& b, std::vector<std::uint8_t>& movabl
   f.get_matrix(b.mesh.V);
   f.get_matrix(b.mesh.F);
   b.vertex_ids = f.get_vector<int>();
+  b.vertex_blocks = f.get_vector<int>();
   b.t.num_vertices = f.get_value<int>();
   b.t.num_faces = f.get_value<int>();
   b.t.num_edges = f.get_value<int>();

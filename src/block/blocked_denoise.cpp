@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <utility>
@@ -15,6 +16,7 @@
 #include "block/blocked_low_pass.h"
 #include "block/blocks.h"
 #include "block/file_blocks.h"
+#include "block/held_rows.h"
 #include "block/measure_blocks.h"
 #include "block/write_parts.h"
 #include "io/ply_stream.h"
@@ -30,6 +32,8 @@ namespace mrfmesh {
 namespace {
 
 using block::Block;
+using block::HeldRows;
+using block::CodeRanges;
 using block::edge_key;
 using block::for_each_edge;
 using block::Start;
@@ -43,11 +47,12 @@ constexpr int kLowPassHalo = 3;
 // (block_store.h): the Parts of solve::run_normal_rounds.
 class BlockParts {
  public:
-  // `V`: the whole mesh's positions; `extract(b, V)`: block b with its halo at positions V
-  // (extract_block's).
-  BlockParts(Positions V, const std::vector<int>& owner, int count, const std::function<Block(int, const Positions&)>& extract,
-             const std::vector<int>& pinned, const NormalMrfOptions& o, int threads, double l, const std::string& scratch,
-             BlockedReport& report, block::Communicator& comm)
+  // `V`: the positions the rounds start from, of every vertex, or (V.all false) none yet: then
+  // `read_held` gives the rows of the vertices this process's blocks hold, once they are
+  // cut. `extract(b)`: block b with its halo at those positions (extract_block's).
+  BlockParts(HeldRows V, const std::function<Positions(const std::vector<int>&)>& read_held, int count,
+             const std::function<Block(int)>& extract, const std::vector<int>& pinned, const NormalMrfOptions& o, int threads,
+             double l, const std::string& scratch, BlockedReport& report, block::Communicator& comm)
       : o_(o), threads_(threads), l_(l), V_(std::move(V)), report_(report), comm_(comm) {
     if (!scratch.empty()) store_.emplace(scratch);
     halo_from_.resize(comm_.size());
@@ -55,7 +60,8 @@ class BlockParts {
     for (int b = 0; b < count; ++b) {
       if (block::rank_of_block(b, count, comm_.size()) != comm_.rank()) continue;
       mine_.push_back(b);
-      auto block = std::make_unique<Block>(extract(b, V_));
+      auto block = std::make_unique<Block>(extract(b));
+      if (!V_.all) V_.ids.insert(V_.ids.end(), block->vertex_ids.begin(), block->vertex_ids.end());
       // Per vertex held: pinned or not, owned by the block, or owned by another rank (then its
       // row comes from there between rounds).
       std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
@@ -63,7 +69,8 @@ class BlockParts {
         const int v = block->vertex_ids[i];
         movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
         if (block->owned_vertices[i] && comm_.size() > 1) my_vertices_.push_back(v);  // only sent to other ranks
-        if (const int r = block::rank_of_block(owner[v], count, comm_.size()); r != comm_.rank()) halo_from_[r].push_back(v);
+        if (const int r = block::rank_of_block(block->vertex_blocks[i], count, comm_.size()); r != comm_.rank())
+          halo_from_[r].push_back(v);
       }
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
       report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
@@ -75,6 +82,12 @@ class BlockParts {
         s.part = std::make_unique<NormalRoundsPart>(s.block->mesh, s.block->t, s.block->ownership(), std::move(movable), o_,
                                                     threads_, l_);
       }
+    }
+    if (!V_.all) {
+      std::sort(V_.ids.begin(), V_.ids.end());
+      V_.ids.erase(std::unique(V_.ids.begin(), V_.ids.end()), V_.ids.end());
+      V_.ids.shrink_to_fit();
+      V_.rows = read_held(V_.ids);
     }
   }
 
@@ -136,20 +149,23 @@ class BlockParts {
     if (comm_.size() > 1 && !everything) {
       std::vector<std::vector<double>> out(comm_.size()), in;
       for (int r = 0; r < comm_.size(); ++r)
-        for (int v : halo_to_[r]) out[r].insert(out[r].end(), {V_(v, 0), V_(v, 1), V_(v, 2)});
+        for (int v : halo_to_[r]) {
+          const auto row = V_.row(v);
+          out[r].insert(out[r].end(), {row(0), row(1), row(2)});
+        }
       comm_.exchange(out, in);
       for (int r = 0; r < comm_.size(); ++r)
         for (size_t i = 0; i < halo_from_[r].size(); ++i)
-          for (int k = 0; k < 3; ++k) V_(halo_from_[r][i], k) = in[r][3 * i + k];
+          V_.row(halo_from_[r][i]) = Eigen::RowVector3d(in[r][3 * i], in[r][3 * i + 1], in[r][3 * i + 2]);
     } else if (comm_.size() > 1) {
-      // The other ranks' vertices: every rank sends the rows it owns.
+      // The other ranks' vertices: every rank sends the rows it owns (V_ holds every vertex).
       std::vector<int> ids = my_vertices_;
       std::vector<double> rows(3 * ids.size());
       for (size_t i = 0; i < ids.size(); ++i)
-        for (int k = 0; k < 3; ++k) rows[3 * i + k] = V_(ids[i], k);
+        for (int k = 0; k < 3; ++k) rows[3 * i + k] = V_.rows(ids[i], k);
       comm_.share_rows(ids, rows);
       for (size_t i = 0; i < ids.size(); ++i)
-        for (int k = 0; k < 3; ++k) V_(ids[i], k) = rows[3 * i + k];
+        for (int k = 0; k < 3; ++k) V_.rows(ids[i], k) = rows[3 * i + k];
     }
     for (int b : mine_) slots_[b].refreshed = false;
   }
@@ -180,10 +196,16 @@ class BlockParts {
       for (int b : mine_) publish_rows(slots_[b], slots_[b].part->positions());
   }
 
-  Positions& positions() { return V_; }
-  /// The vertices this process's blocks own (filled when there are several processes),
-  /// handed over at the end of the run.
-  std::vector<int> take_own_vertices() { return std::move(my_vertices_); }
+  HeldRows& positions() { return V_; }
+  /// The rows of the vertices this process's blocks own (when there are several processes),
+  /// taken at the end of the run.
+  HeldRows take_own_rows() {
+    std::vector<int> ids = std::move(my_vertices_);
+    std::sort(ids.begin(), ids.end());
+    Positions rows(static_cast<Eigen::Index>(ids.size()), 3);
+    for (size_t i = 0; i < ids.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = V_.row(ids[i]);
+    return HeldRows::some(std::move(ids), std::move(rows));
+  }
   std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
   std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
 
@@ -246,7 +268,7 @@ class BlockParts {
   const NormalMrfOptions& o_;
   int threads_;
   double l_;
-  Positions V_;  // the whole mesh's positions as of the last published round
+  HeldRows V_;  // the positions of the held vertices as of the last published round
   BlockedReport& report_;
   block::Communicator& comm_;
   std::optional<block::BlockStore> store_;
@@ -326,7 +348,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   report.blocks = start.count;
   report.halo = halo;
   {
-    BlockParts parts(P.V, owner, start.count, [&](int b, const Positions&) { return block::extract_block(P, pvf, owner, b, halo, ex); },
+    BlockParts parts(HeldRows::every(P.V), {}, start.count, [&](int b) { return block::extract_block(P, pvf, owner, b, halo, ex); },
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
     r.normal_field = run_rounds(parts, nf, n, P.F.rows(), start.l);
     // Labels per edge of the caller's topology: its edges in key order.
@@ -336,7 +358,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
       const auto it = std::lower_bound(edges.begin(), edges.end(), edge_key(ca, cb));
       r.normal_field.labels[it - edges.begin()] = label;
     });
-    Positions& V = parts.positions();
+    Positions& V = parts.positions().rows;
     if (reordered) {
       r.normal_field.V.resize(n, 3);
       for (int i = 0; i < n; ++i) r.normal_field.V.row(start.order[i]) = V.row(i);
@@ -350,7 +372,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
     // The smooth model, in the same blocks (block/blocked_low_pass.h).
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
     const int lhalo = std::max(halo, kLowPassHalo);
-    const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return block::extract_block(P, pvf, owner, b, lhalo, ex); },
+    const LowPassBlocks lb{n, start.count, lhalo, [&](int b) { return block::extract_block(P, pvf, owner, b, lhalo, ex); },
                            pinned, start.l, bo.scratch, {}};
     LowPassResult low = low_pass_in_blocks(lb, lp, comm, true, nullptr, report);
     if (reordered) {
@@ -371,24 +393,55 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   const int threads = solve::validate_denoise(o, n);
   BlockedReport report;
   report.from_file = true;
+  const bool alone = comm.size() == 1;
 
-  // The whole mesh's positions and the block of every vertex are all this run holds over the
-  // whole mesh: the checks, the noise, step 0 and the order are measured on the rounds'
-  // blocks, cut out of the file (start_from_file_blocks).
-  Positions V = io::read_ply_positions(in);
+  // Nothing over the whole mesh is held on a rank of several, but one bit per vertex while a
+  // block is cut: the blocks are code ranges (partition.h), cut out of the file
+  // (file_blocks.h), and the checks, the noise, step 0 and the order are measured on them
+  // (start_from_file_blocks). One process holds the positions of every vertex between rounds,
+  // as it holds every block.
   const int count = block::blocks_for(bo, o, n);
   const int halo = block::rounds_halo(bo, o);
-  const std::vector<int> owner = block::morton_blocks(V, count);
-  std::optional<FileBlocks> source(std::in_place, in, V, owner, halo * block::cell_length(in, V));
+  const CodeRanges ranges = block::code_ranges(in, count, comm);
+  std::optional<FileBlocks> source(std::in_place, in, ranges, halo * block::cell_length(in, ranges));
   std::vector<std::optional<Block>> kept(bo.scratch.empty() ? count : 0);  // the blocks, when they stay in memory
-  const Start start = block::start_from_file_blocks(*source, V, owner, count, halo, o, threads, comm, kept.empty() ? nullptr : &kept);
+  const Start start = block::start_from_file_blocks(*source, count, halo, o, threads, comm, kept.empty() ? nullptr : &kept);
   DenoiseResult r;
   r.noise = start.noise;
   r.outliers = static_cast<int>(start.outliers.size());
-  outliers::apply(start.outliers, V);  // step 0: the models take the replaced positions as the input
-  if (!(r.noise.sigma > 0)) {
-    if (comm.rank() == 0) io::write_ply_streamed(output, V, in);
-    r.V = std::move(V);
+  // The input's rows of `ids` with step 0's replacements (the models' input), and a block at
+  // those positions.
+  const auto input_rows = [&](const std::vector<int>& ids) {
+    Positions rows = io::read_ply_rows(in, ids);
+    for (const outliers::Replacement& x : start.outliers)
+      if (const auto it = std::lower_bound(ids.begin(), ids.end(), x.vertex); it != ids.end() && *it == x.vertex)
+        rows.row(it - ids.begin()) = x.position.transpose();
+    return rows;
+  };
+  const auto cut = [&](int b, int rings) {
+    Block block = source->extract(b, rings);
+    take_replacements(block, start.outliers);
+    return block;
+  };
+  // The result, each rank its own rows (write_parts.h), or one process all of them.
+  const auto write = [&](HeldRows rows) {
+    if (alone) {
+      io::write_ply_streamed(output, rows.rows, in);
+      r.V = std::move(rows.rows);
+    } else {
+      write_ply_in_parts(output, rows, in, comm);
+    }
+  };
+  if (!(r.noise.sigma > 0)) {  // the input as it is (no outliers without noise), each rank its share of it
+    if (alone) {
+      write(HeldRows::every(io::read_ply_positions(in)));
+    } else {
+      std::vector<int> share(static_cast<size_t>(static_cast<long long>(n) * (comm.rank() + 1) / comm.size() -
+                                                 static_cast<long long>(n) * comm.rank() / comm.size()));
+      std::iota(share.begin(), share.end(), static_cast<int>(static_cast<long long>(n) * comm.rank() / comm.size()));
+      Positions rows = io::read_ply_rows(in, share);
+      write(HeldRows::some(std::move(share), std::move(rows)));
+    }
     if (out) *out = report;
     return r;
   }
@@ -401,46 +454,45 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   nf.pinned.clear();
   report.blocks = start.count;
   report.halo = halo;
-  std::vector<int> own;  // this process's vertices, when there are several
+  HeldRows result;
   {
-    BlockParts parts(std::move(V), owner, start.count,
-                     [&](int b, const Positions& at) {
-                       if (kept.empty() || !kept[b]) return source->extract(b, halo, at);
+    HeldRows start_rows = HeldRows::some({}, {});  // on a rank of several: its blocks' rows, once they are cut
+    if (alone) {
+      start_rows = HeldRows::every(io::read_ply_positions(in));
+      outliers::apply(start.outliers, start_rows.rows);
+    }
+    BlockParts parts(std::move(start_rows), input_rows, start.count,
+                     [&](int b) {
+                       if (kept.empty() || !kept[b]) return cut(b, halo);
                        Block block = std::move(*kept[b]);  // cut while measuring, with step 0's rows
                        kept[b].reset();
                        return block;
                      },
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
     report.face_passes = source->face_passes();
-    // Over several processes each writes its own rows of the result (write_parts.h).
-    r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, comm.size() > 1);
-    r.normal_field.V = std::move(parts.positions());
-    own = parts.take_own_vertices();
+    // Over several processes each writes its own rows of the result.
+    r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, !alone);
+    result = alone ? std::move(parts.positions()) : parts.take_own_rows();
     report.bytes_written = parts.bytes_written();
     report.bytes_read = parts.bytes_read();
   }
   if (solve::accept_normal_field(o, r)) {
-    if (comm.size() > 1)
-      write_ply_in_parts(output, r.V, std::move(own), in, comm);  // r.V: valid on this rank's vertices only
-    else
-      io::write_ply_streamed(output, r.V, in);
+    write(std::move(result));
   } else {
     // The smooth model in the same blocks (block/blocked_low_pass.h), cut out of the file at
-    // its positions; those and the cutting's arrays are freed once every block is cut.
+    // the input's positions; the cutting's arrays are freed once every block is cut.
+    result = {};
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
-    std::optional<Positions> X0(io::read_ply_positions(in));
-    outliers::apply(start.outliers, *X0);
     const int lhalo = std::max(halo, kLowPassHalo);
-    const LowPassBlocks lb{n, start.count, &owner, lhalo, [&](int b) { return source->extract(b, lhalo, *X0); }, pinned,
-                           start.l, bo.scratch, [&] {
+    const LowPassBlocks lb{n, start.count, lhalo, [&](int b) { return cut(b, lhalo); }, pinned, start.l, bo.scratch, [&] {
                              report.face_passes = source->face_passes();
                              source.reset();
-                             X0.reset();
                            }};
+    std::vector<int> own;
     LowPassResult low = low_pass_in_blocks(lb, lp, comm, false, &own, report);
+    Positions rows = std::move(low.V);
     solve::take_low_pass(std::move(low), 0, r);
-    if (comm.size() > 1) write_ply_in_parts(output, r.V, std::move(own), in, comm);
-    else io::write_ply_streamed(output, r.V, in);
+    write(alone ? HeldRows::every(std::move(rows)) : HeldRows::some(std::move(own), std::move(rows)));
   }
   r.labels.clear();
   if (out) *out = report;

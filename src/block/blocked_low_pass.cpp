@@ -42,18 +42,16 @@ enum class Squares { None, Last, All };
 class LowPassParts {
  public:
   LowPassParts(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, int threads)
-      : in_(in), o_(o), comm_(comm), threads_(threads), s2_(o.sigma * o.sigma), owner_(*in.owner) {
+      : in_(in), o_(o), comm_(comm), threads_(threads), s2_(o.sigma * o.sigma) {
     if (!in_.scratch.empty()) store_.emplace(in_.scratch);
     std::vector<int> pinned = in_.pinned;
     std::sort(pinned.begin(), pinned.end());
     pinned.erase(std::unique(pinned.begin(), pinned.end()), pinned.end());
     free_vertices_ = in_.vertices - static_cast<long long>(pinned.size());
-    // Each vertex's place among its block's own vertices (they are kept in increasing order).
-    slot_.resize(in_.vertices);
-    std::vector<int> filled(in_.count, 0);
-    for (int v = 0; v < in_.vertices; ++v) slot_[v] = filled[owner_[v]]++;
     halo_from_.resize(comm_.size());
+    std::vector<std::vector<std::pair<int, int>>> from(comm_.size());  // (vertex, its block) per owning rank
     parts_.resize(in_.count);
+    own_ids_.resize(in_.count);
     for (auto& generation : rows_) generation.resize(in_.count);
     for (int b = 0; b < in_.count; ++b) {
       if (rank_of_block(b, in_.count, comm_.size()) != comm_.rank()) continue;
@@ -63,18 +61,29 @@ class LowPassParts {
       for (size_t i = 0; i < block.vertex_ids.size(); ++i) {
         const int v = block.vertex_ids[i];
         movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
-        if (block.owned_vertices[i] && comm_.size() > 1) my_vertices_.push_back(v);
-        if (const int r = rank_of(v); r != comm_.rank()) halo_from_[r].push_back(v);
+        if (block.owned_vertices[i]) {
+          own_ids_[b].push_back(v);
+          if (comm_.size() > 1) my_vertices_.push_back(v);
+        }
+        if (const int r = rank_of_block(block.vertex_blocks[i], in_.count, comm_.size()); r != comm_.rank())
+          from[r].push_back({v, block.vertex_blocks[i]});
       }
       if (store_) store_->save_static(block, movable);
       else parts_[b] = make_part(std::move(block), std::move(movable));
     }
     if (in_.extracted) in_.extracted();
-    for (auto& ids : halo_from_) {
-      std::sort(ids.begin(), ids.end());
-      ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    // The halo's vertices with their blocks, so that their owners find the rows.
+    std::vector<std::vector<int>> from_blocks(comm_.size());
+    for (int r = 0; r < comm_.size(); ++r) {
+      std::sort(from[r].begin(), from[r].end());
+      from[r].erase(std::unique(from[r].begin(), from[r].end()), from[r].end());
+      for (const auto& [v, c] : from[r]) {
+        halo_from_[r].push_back(v);
+        from_blocks[r].push_back(c);
+      }
     }
     comm_.exchange(halo_from_, halo_to_);
+    comm_.exchange(from_blocks, halo_to_blocks_);
     foreign_.resize(comm_.size());
   }
 
@@ -123,9 +132,14 @@ class LowPassParts {
   }
 
   // The result: the input's rows, or with `take` the last batch's positions times l; pinned
-  // vertices keep their input rows exactly (as in core). Rows of this process's own vertices.
-  void result(Positions& V, bool take) {
-    V.resize(in_.vertices, 3);
+  // vertices keep their input rows exactly (as in core). Rows of this process's own vertices:
+  // with `ids` (this process's own vertices, increasing) in that order, else at their
+  // numbers in #V rows.
+  void result(Positions& V, bool take, const std::vector<int>* ids) {
+    V.resize(ids ? static_cast<Eigen::Index>(ids->size()) : in_.vertices, 3);
+    const auto at = [&](int v) {
+      return ids ? static_cast<Eigen::Index>(std::lower_bound(ids->begin(), ids->end(), v) - ids->begin()) : v;
+    };
     for (int b : mine_) {
       std::unique_ptr<Part> loaded;
       const Part& p = acquire(b, loaded);
@@ -135,21 +149,24 @@ class LowPassParts {
         if (!p.block.owned_vertices[i]) continue;
         const int v = p.block.vertex_ids[i];
         if (take && p.movable[i])
-          for (int c = 0; c < 3; ++c) V(v, c) = rows[kRow * k + c] * in_.l;
+          for (int c = 0; c < 3; ++c) V(at(v), c) = rows[kRow * k + c] * in_.l;
         else
-          V.row(v) = p.block.mesh.V.row(static_cast<Eigen::Index>(i));
+          V.row(at(v)) = p.block.mesh.V.row(static_cast<Eigen::Index>(i));
         ++k;
       }
     }
   }
 
-  std::vector<int> take_own_vertices() { return std::move(my_vertices_); }
+  /// This process's own vertices (filled when there are several), increasing.
+  std::vector<int> own_vertices() const {
+    std::vector<int> ids = my_vertices_;
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  }
   std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
   std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
 
  private:
-  int rank_of(int v) const { return rank_of_block(owner_[v], in_.count, comm_.size()); }
-
   std::unique_ptr<Part> make_part(Block block, std::vector<std::uint8_t> movable) const {
     auto p = std::make_unique<Part>();
     p->block = std::move(block);
@@ -188,18 +205,19 @@ class LowPassParts {
   }
   std::vector<double> load_rows(int b, int gen) { return store_ ? store_->load_doubles(b, slot_name(gen)) : rows_[gen][b]; }
 
-  // The rows of ids (vertices of this process) of generation `gen` into out (kRow per id, in
-  // the order of ids): each owning block's rows are loaded once.
-  void rows_of(const std::vector<int>& ids, std::vector<double>& out, int gen) {
+  // The rows of ids (vertices of this process, of blocks `blocks`) of generation `gen` into
+  // out (kRow per id, in the order of ids): each owning block's rows are loaded once, a
+  // vertex's row found at its place among the block's own vertices.
+  void rows_of(const std::vector<int>& ids, const std::vector<int>& blocks, std::vector<double>& out, int gen) {
     out.resize(kRow * ids.size());
     std::vector<int> order(ids.size());
     for (size_t i = 0; i < ids.size(); ++i) order[i] = static_cast<int>(i);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return owner_[ids[a]] < owner_[ids[c]]; });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int c) { return blocks[a] < blocks[c]; });
     int loaded_block = -1;
     std::vector<double> rows;
     const std::vector<double>* from = nullptr;
     for (int i : order) {
-      const int c = owner_[ids[i]];
+      const int c = blocks[i];
       if (c != loaded_block) {
         loaded_block = c;
         if (store_) {
@@ -209,7 +227,9 @@ class LowPassParts {
           from = &rows_[gen][c];
         }
       }
-      std::copy_n(from->data() + kRow * slot_[ids[i]], kRow, out.data() + kRow * i);
+      const std::vector<int>& own = own_ids_[c];
+      const auto slot = std::lower_bound(own.begin(), own.end(), ids[i]) - own.begin();
+      std::copy_n(from->data() + kRow * slot, kRow, out.data() + kRow * i);
     }
   }
 
@@ -217,13 +237,14 @@ class LowPassParts {
   // rows exchanged after that batch.
   void refresh(const Part& p, Pair& Y, int gen) {
     const std::vector<std::vector<double>>& foreign = gen == kPilot ? foreign_pilot_ : foreign_;
-    std::vector<int> local_ids;  // vertices of this process
-    std::vector<int> at;         // their rows in Y
+    std::vector<int> local_ids, local_blocks;  // vertices of this process, and their blocks
+    std::vector<int> at;                       // their rows in Y
     for (size_t i = 0; i < p.block.vertex_ids.size(); ++i) {
       const int v = p.block.vertex_ids[i];
-      const int r = rank_of(v);
+      const int r = rank_of_block(p.block.vertex_blocks[i], in_.count, comm_.size());
       if (r == comm_.rank()) {
         local_ids.push_back(v);
+        local_blocks.push_back(p.block.vertex_blocks[i]);
         at.push_back(static_cast<int>(i));
         continue;
       }
@@ -232,7 +253,7 @@ class LowPassParts {
       for (int c = 0; c < kRow; ++c) Y(static_cast<Eigen::Index>(i), c) = foreign[r][kRow * k + c];
     }
     std::vector<double> rows;
-    rows_of(local_ids, rows, gen);
+    rows_of(local_ids, local_blocks, rows, gen);
     for (size_t j = 0; j < at.size(); ++j)
       for (int c = 0; c < kRow; ++c) Y(at[j], c) = rows[kRow * j + c];
   }
@@ -241,7 +262,7 @@ class LowPassParts {
   void exchange_halo() {
     if (comm_.size() == 1) return;
     std::vector<std::vector<double>> out(comm_.size());
-    for (int r = 0; r < comm_.size(); ++r) rows_of(halo_to_[r], out[r], current_);
+    for (int r = 0; r < comm_.size(); ++r) rows_of(halo_to_[r], halo_to_blocks_[r], out[r], current_);
     comm_.exchange(out, foreign_);
   }
 
@@ -250,17 +271,17 @@ class LowPassParts {
   Communicator& comm_;
   int threads_;
   double s2_;  // sigma^2
-  const std::vector<int>& owner_;
   std::optional<BlockStore> store_;
   long long free_vertices_ = 0;
-  std::vector<int> slot_;  // each vertex's place among its block's own vertices
+  std::vector<std::vector<int>> own_ids_;  // each block of this process: its own vertices, increasing
   std::vector<int> mine_, my_vertices_;
   std::vector<std::unique_ptr<Part>> parts_;  // in memory (no store)
   std::vector<std::vector<double>> rows_[3];  // in memory: each block's own rows, two generations and the pilot's
   int current_ = 0;                           // the generation of the last batch
   // halo_from_[r]: this process's halo vertices that rank r owns (sorted), foreign_[r] their
-  // rows of the last batch; halo_to_[r]: this process's vertices that rank r's blocks hold.
-  std::vector<std::vector<int>> halo_from_, halo_to_;
+  // rows of the last batch; halo_to_[r]: this process's vertices that rank r's blocks hold,
+  // halo_to_blocks_[r] their blocks.
+  std::vector<std::vector<int>> halo_from_, halo_to_, halo_to_blocks_;
   std::vector<std::vector<double>> foreign_, foreign_pilot_;
 };
 
@@ -338,8 +359,9 @@ LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& 
   LowPassResult r;
   r.sigma = o.sigma;
   if (kept >= 0) lp::describe_chain(chains[kept], r);  // the rows of the last batch are its best iterate
-  parts.result(r.V, kept >= 0);
-  std::vector<int> mine = parts.take_own_vertices();
+  const bool whole = everything || comm.size() == 1;
+  std::vector<int> mine = parts.own_vertices();
+  parts.result(r.V, kept >= 0, whole ? nullptr : &mine);
   if (everything && comm.size() > 1) {
     std::vector<double> rows(3 * mine.size());
     for (size_t i = 0; i < mine.size(); ++i)

@@ -12,8 +12,8 @@
 // core; the iterations computed past the stop are dropped. The chain of lowest risk is then
 // run again to its best iteration (the filter is deterministic), instead of keeping every
 // block's best iterate. With a scratch directory one block is in memory at a time, and the
-// rows of each batch wait on disk; no array over the whole mesh is held but the block of
-// every vertex and its place in that block (8 bytes per vertex). Internal to src/.
+// rows of each batch wait on disk. Nothing over the whole mesh is held: a row is found by its
+// block (Block::vertex_blocks) and its place among that block's own vertices. Internal to src/.
 
 #include <functional>
 #include <string>
@@ -29,7 +29,6 @@ namespace mrfmesh::block {
 struct LowPassBlocks {
   int vertices = 0;                         ///< of the whole mesh
   int count = 1;                            ///< blocks
-  const std::vector<int>* owner = nullptr;  ///< the block of every vertex (morton_blocks)
   int halo = 3;                             ///< rings around each block, >= 3 (one pair per batch)
   std::function<Block(int)> extract;        ///< block b with its halo at the input positions
   std::vector<int> pinned;                  ///< in the blocks' numbering
@@ -39,10 +38,9 @@ struct LowPassBlocks {
 };
 
 /// \brief low_pass (mrfmesh/low_pass.h) with options `o` (sigma > 0, validated) in blocks
-/// spread over the processes of `comm`. The result's V has #V rows: with `everything`, all of
-/// them on every process; else only the rows of this process's own vertices are set (all of
-/// them in one process), and `own` (when given) receives those vertices. Adds the scratch
-/// bytes and the batches to `report`.
+/// spread over the processes of `comm`. The result's V: in one process, or with `everything`
+/// on every process, all #V rows; else the rows of this process's own vertices, which `own`
+/// receives (increasing), in that order. Adds the scratch bytes and the batches to `report`.
 LowPassResult low_pass_in_blocks(const LowPassBlocks& in, const LowPassOptions& o, Communicator& comm, bool everything,
                                  std::vector<int>* own, BlockedReport& report);
 

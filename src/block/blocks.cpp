@@ -162,7 +162,11 @@ Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& own
   for (size_t i = 0; i < out.face_ids.size(); ++i)
     for (int k = 0; k < 3; ++k) out.mesh.F(static_cast<Eigen::Index>(i), k) = local[mesh.F(out.face_ids[i], k)];
   out.owned_vertices.resize(ids.size());
-  for (size_t i = 0; i < ids.size(); ++i) out.owned_vertices[i] = owner[ids[i]] == b;
+  out.vertex_blocks.resize(ids.size());
+  for (size_t i = 0; i < ids.size(); ++i) {
+    out.vertex_blocks[i] = owner[ids[i]];
+    out.owned_vertices[i] = owner[ids[i]] == b;
+  }
   for (int v : ids) local[v] = -1;
 
   out.t = build_topology(out.mesh.F, out.mesh.num_vertices());

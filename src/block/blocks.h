@@ -53,6 +53,7 @@ struct Block {
   Mesh mesh;                     ///< positions and faces of the part, in local numbers
   std::vector<int> vertex_ids;   ///< global index of every local vertex, increasing
   std::vector<int> face_ids;     ///< global index of every local face, increasing
+  std::vector<int> vertex_blocks;  ///< the block that owns every local vertex (where its row comes from)
   Topology t;                    ///< of mesh.F
   std::vector<std::uint8_t> owned_vertices, owned_faces, owned_edges;  ///< 1 = this block's
   Ownership ownership() const { return {owned_vertices, owned_faces, owned_edges}; }

@@ -28,42 +28,46 @@ std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
 
 }  // namespace
 
-FileBlocks::FileBlocks(const io::PlyLayout& layout, const Positions& V, const std::vector<int>& owner, double cell)
-    : layout_(layout), owner_(owner), cell_(cell) {
-  lo_ = V.rows() > 0 ? Vec3(V.colwise().minCoeff()) : Vec3::Zero();
-  const double extent = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).maxCoeff() : 0.0;
+FileBlocks::FileBlocks(const io::PlyLayout& layout, const CodeRanges& ranges, double cell)
+    : layout_(layout), ranges_(ranges), lo_(ranges.lo), cell_(cell) {
+  const double extent = (ranges.hi - ranges.lo).maxCoeff();
   // A cell no smaller than the grid allows (the superset only grows with the cell).
   cell_ = std::max({cell_ / kCellsPerHalo, extent / static_cast<double>(kAxisCells - 2), 1e-300});
 }
 
-std::uint64_t FileBlocks::cell_key(const Positions& V, int v, double cell) const {
+std::uint64_t FileBlocks::cell_key(const Vec3& p, double cell) const {
   std::int64_t c[3];
   for (int k = 0; k < 3; ++k)
-    c[k] = std::clamp(static_cast<std::int64_t>(std::floor((V(v, k) - lo_[k]) / cell)), std::int64_t{0}, kAxisCells - 1);
+    c[k] = std::clamp(static_cast<std::int64_t>(std::floor((p[k] - lo_[k]) / cell)), std::int64_t{0}, kAxisCells - 1);
   return pack(c[0], c[1], c[2]);
 }
 
-Block FileBlocks::extract(int b, int halo, const Positions& V, bool check) {
+Block FileBlocks::extract(int b, int halo, bool check) {
   for (double cell = cell_;; cell *= 2) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
-    Block block = cut(b, halo, V, cell, check, escaped);
+    Block block = cut(b, halo, cell, check, escaped);
     if (!escaped) return block;
   }
 }
 
-Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool check, bool& escaped) {
-  const int n = static_cast<int>(V.rows());
+Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped) {
+  const int n = layout_.num_vertices;
   // The cells of b's own vertices, widened by kCellsPerHalo cells each way.
   constexpr int reach = kCellsPerHalo;
-  std::vector<std::uint64_t> own;
-  for (int v = 0; v < n; ++v)
-    if (owner_[v] == b) own.push_back(cell_key(V, v, cell));
-  const size_t owned = own.size();
-  std::sort(own.begin(), own.end());
-  own.erase(std::unique(own.begin(), own.end()), own.end());
+  std::vector<std::uint64_t> own_cells;
+  std::vector<int> own;  // b's vertices
+  io::for_each_ply_position_chunk(layout_, [&](int first, const Positions& rows) {
+    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+      if (const Vec3 p = rows.row(i).transpose(); ranges_.block_of(p) == b) {
+        own_cells.push_back(cell_key(p, cell));
+        own.push_back(first + static_cast<int>(i));
+      }
+  });
+  std::sort(own_cells.begin(), own_cells.end());
+  own_cells.erase(std::unique(own_cells.begin(), own_cells.end()), own_cells.end());
   std::vector<std::uint64_t> near;
   const std::uint64_t mask = kAxisCells - 1;
-  for (std::uint64_t key : own) {
+  for (std::uint64_t key : own_cells) {
     const std::int64_t x = static_cast<std::int64_t>(key >> (2 * kAxisBits)), y = static_cast<std::int64_t>((key >> kAxisBits) & mask),
                        z = static_cast<std::int64_t>(key & mask);
     for (std::int64_t i = std::max<std::int64_t>(0, x - reach); i <= std::min(kAxisCells - 1, x + reach); ++i)
@@ -73,15 +77,21 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool che
   }
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
-  candidate_.assign(n, 0);
-  for (int v = 0; v < n; ++v) candidate_[v] = std::binary_search(near.begin(), near.end(), cell_key(V, v, cell));
+  candidate_.assign((static_cast<size_t>(n) + 63) / 64, 0);
+  io::for_each_ply_position_chunk(layout_, [&](int first, const Positions& rows) {
+    for (Eigen::Index i = 0; i < rows.rows(); ++i)
+      if (std::binary_search(near.begin(), near.end(), cell_key(rows.row(i).transpose(), cell))) {
+        const size_t v = static_cast<size_t>(first) + static_cast<size_t>(i);
+        candidate_[v >> 6] |= std::uint64_t{1} << (v & 63);
+      }
+  });
 
   // Every face that touches a candidate, in file order, and the vertices they use.
   std::vector<int> face_ids, corners;
   ++passes_;
   io::for_each_ply_face_chunk(layout_, [&](int first, const int* c, int count) {
     for (int i = 0; i < count; ++i)
-      if (candidate_[c[3 * i]] || candidate_[c[3 * i + 1]] || candidate_[c[3 * i + 2]]) {
+      if (is_candidate(c[3 * i]) || is_candidate(c[3 * i + 1]) || is_candidate(c[3 * i + 2])) {
         face_ids.push_back(first + i);
         corners.insert(corners.end(), c + 3 * i, c + 3 * i + 3);
       }
@@ -89,23 +99,21 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool che
   std::vector<int> ids = corners;
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  if (local_.size() != static_cast<size_t>(n)) local_.assign(n, -1);
-  for (size_t i = 0; i < ids.size(); ++i) local_[ids[i]] = static_cast<int>(i);
 
-  // The region as a mesh of its own, numbered in the global order.
+  // The region as a mesh of its own, numbered in the global order, its vertices' blocks
+  // from their positions in the file.
   Mesh region;
-  region.V.resize(static_cast<Eigen::Index>(ids.size()), 3);
+  region.V = io::read_ply_rows(layout_, ids);
   std::vector<int> region_owner(ids.size());
-  for (size_t i = 0; i < ids.size(); ++i) {
-    region.V.row(static_cast<Eigen::Index>(i)) = V.row(ids[i]);
-    region_owner[i] = owner_[ids[i]];
-  }
+  for (size_t i = 0; i < ids.size(); ++i) region_owner[i] = ranges_.block_of(region.V.row(static_cast<Eigen::Index>(i)).transpose());
   region.F.resize(static_cast<Eigen::Index>(face_ids.size()), 3);
   for (size_t f = 0; f < face_ids.size(); ++f)
-    for (int k = 0; k < 3; ++k) region.F(static_cast<Eigen::Index>(f), k) = local_[corners[3 * f + k]];
-  for (int v : ids) local_[v] = -1;
+    for (int k = 0; k < 3; ++k)
+      region.F(static_cast<Eigen::Index>(f), k) =
+          static_cast<int>(std::lower_bound(ids.begin(), ids.end(), corners[3 * f + k]) - ids.begin());
+  corners = {};
   const int m = static_cast<int>(ids.size());
-  if (check) check_region(b, region, ids, face_ids, region_owner, owned);
+  if (check) check_region(region, ids, face_ids, own);
   const Csr vf = build_csr(m, [&](auto&& emit) {
     for (Eigen::Index f = 0; f < region.F.rows(); ++f)
       for (int k = 0; k < 3; ++k) emit(region.F(f, k), static_cast<int>(f));
@@ -114,23 +122,22 @@ Block FileBlocks::cut(int b, int halo, const Positions& V, double cell, bool che
   // Back to the whole mesh's numbers; a vertex that is not a candidate may lack faces.
   for (int& v : block.vertex_ids) {
     v = ids[v];
-    if (!candidate_[v]) escaped = true;
+    if (!is_candidate(v)) escaped = true;
   }
   for (int& f : block.face_ids) f = face_ids[f];
   return block;
 }
 
-void FileBlocks::check_region(int b, const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
-                              const std::vector<int>& region_owner, size_t owned) const {
+void FileBlocks::check_region(const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
+                              const std::vector<int>& own) const {
   // An own vertex that no face uses is in no region.
-  if (static_cast<size_t>(std::count(region_owner.begin(), region_owner.end(), b)) != owned)
-    for (int v = 0; v < static_cast<int>(owner_.size()); ++v)
-      if (owner_[v] == b && !std::binary_search(ids.begin(), ids.end(), v))
-        throw NotRunnableFromFile(layout_.path + ": vertex " + std::to_string(v) + " is used by no face (read_mesh removes it)");
+  for (int v : own)
+    if (!std::binary_search(ids.begin(), ids.end(), v))
+      throw NotRunnableFromFile(layout_.path + ": vertex " + std::to_string(v) + " is used by no face (read_mesh removes it)");
   // A candidate has all its faces in the region; the others may lack some, which only hides
   // a fault their own block finds (fewer faces make no edge non-manifold or misoriented).
   std::vector<std::uint8_t> whole(ids.size());
-  for (size_t i = 0; i < ids.size(); ++i) whole[i] = candidate_[ids[i]];
+  for (size_t i = 0; i < ids.size(); ++i) whole[i] = is_candidate(ids[i]);
   try {
     const Csr vf = checked_vertex_faces(region.F, static_cast<int>(ids.size()), ids, face_ids);
     check_needs_no_repair(region.F, vf, static_cast<int>(ids.size()), whole, ids, face_ids);

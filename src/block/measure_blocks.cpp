@@ -3,6 +3,7 @@
 #include "block/measure_blocks.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -127,14 +128,6 @@ NoiseEstimate blocked_noise(const Mesh& mesh, const Csr& vf, int count, int thre
   return shared_noise(rms, dofs, n, comm);
 }
 
-// The replacements (sorted by vertex) into the rows of the block's vertices they move.
-void take_replacements(Block& block, const std::vector<outliers::Replacement>& all) {
-  for (const outliers::Replacement& r : all) {
-    const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
-    if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
-  }
-}
-
 // One block's part of an outlier pass (outliers::run_passes): the replacements so far into
 // its positions, then the rule on the candidates it owns (every own vertex on the first pass,
 // candidates null), pinned ones (sorted) excepted. Its finds, in global numbers, into `found`.
@@ -194,6 +187,13 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
 
 }  // namespace
 
+void take_replacements(Block& block, const std::vector<outliers::Replacement>& all) {
+  for (const outliers::Replacement& r : all) {
+    const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
+    if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
+  }
+}
+
 int rounds_halo(const BlockedOptions& bo, const DenoiseOptions& o) {
   return bo.halo > 0 ? bo.halo : block::halo_rings(o.normal_field);
 }
@@ -238,35 +238,37 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, const std::vector<std::ui
   return s;
 }
 
-double cell_length(const io::PlyLayout& in, const Positions& V) {
+double cell_length(const io::PlyLayout& in, const CodeRanges& ranges) {
+  const int faces = static_cast<int>(std::min<std::int64_t>(in.num_faces, 1 << 16));
+  std::vector<int> corners;
+  io::for_each_ply_face_chunk(in, [&](int, const int* c, int count) { corners.insert(corners.end(), c, c + 3 * count); }, 1 << 16, 0,
+                              faces);
+  std::vector<int> ids = corners;
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const Positions rows = io::read_ply_rows(in, ids);
+  const auto at = [&](int v) { return rows.row(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin()); };
   double sum = 0;
-  long long count = 0;
-  io::for_each_ply_face_chunk(in, [&](int, const int* c, int faces) {
-    for (int i = 0; i < 3 * faces; i += 3)
-      for (int k = 0; k < 3; ++k) {
-        sum += (V.row(c[i + k]) - V.row(c[i + (k + 1) % 3])).norm();
-        ++count;
-      }
-  }, 1 << 16, 0, static_cast<int>(std::min<std::int64_t>(in.num_faces, 1 << 16)));
-  const double l = count > 0 ? sum / static_cast<double>(count) : 0.0;
+  for (size_t i = 0; i < corners.size(); i += 3)
+    for (size_t k = 0; k < 3; ++k) sum += (at(corners[i + k]) - at(corners[i + (k + 1) % 3])).norm();
+  const double l = !corners.empty() ? sum / static_cast<double>(corners.size()) : 0.0;
   if (l > 0 && std::isfinite(l)) return l;
-  const double extent = V.rows() > 0 ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm() : 0.0;
-  return extent > 0 ? extent / std::sqrt(static_cast<double>(V.rows())) : 1.0;
+  const double extent = (ranges.hi - ranges.lo).norm();
+  return extent > 0 ? extent / std::sqrt(static_cast<double>(std::max(1, in.num_vertices))) : 1.0;
 }
 
-Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::vector<int>& owner, int count, int halo,
-                             const DenoiseOptions& o, int threads, Communicator& comm,
+Start start_from_file_blocks(FileBlocks& source, int count, int halo, const DenoiseOptions& o, int threads, Communicator& comm,
                              std::vector<std::optional<Block>>* kept) {
   using outliers::Replacement;
   Start s;
   s.count = count;
-  const int n = static_cast<int>(V.rows());
+  const int n = source.layout().num_vertices;
   std::vector<int> mine;
   for (int b = 0; b < count; ++b)
     if (block::rank_of_block(b, count, comm.size()) == comm.rank()) mine.push_back(b);
   const auto visit = [&](int b, bool check, auto&& step) {
     if (kept && (*kept)[b]) return step(*(*kept)[b]);
-    Block block = source.extract(b, halo, V, check);
+    Block block = source.extract(b, halo, check);
     step(block);
     if (kept) (*kept)[b] = std::move(block);
   };
@@ -314,9 +316,12 @@ Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::
     std::sort(pinned.begin(), pinned.end());
     const double z = outliers::family_wise_z(n);
     // The next pass's candidates: the own vertices within two rings of a moved one, in every
-    // block (an own vertex's two-ring lies in its block).
+    // block (an own vertex's two-ring lies in its block); `busy`, this process's blocks that
+    // own one.
+    std::vector<char> busy(count, 1);
     const auto next = [&](const std::vector<Replacement>& now) {
       std::vector<double> near;  // vertex numbers, exact in a double
+      std::fill(busy.begin(), busy.end(), 0);
       for (int b : mine)
         visit(b, false, [&](const Block& block) {
           std::vector<Replacement> here;  // in local numbers
@@ -325,7 +330,10 @@ Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::
             if (it != block.vertex_ids.end() && *it == r.vertex) here.push_back({static_cast<int>(it - block.vertex_ids.begin()), r.position});
           }
           for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, here))
-            if (block.owned_vertices[u]) near.push_back(block.vertex_ids[u]);
+            if (block.owned_vertices[u]) {
+              near.push_back(block.vertex_ids[u]);
+              busy[b] = 1;
+            }
         });
       comm.gather(near);
       std::vector<int> out(near.begin(), near.end());
@@ -335,9 +343,6 @@ Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::
     };
     s.outliers = outliers::run_passes(next, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
                                                 std::vector<Replacement>& found) {
-      std::vector<char> busy(count, candidates == nullptr);
-      if (candidates)
-        for (int c : *candidates) busy[owner[c]] = 1;
       std::vector<Replacement> finds;
       for (int b : mine)
         if (busy[b]) visit(b, false, [&](Block& block) { test_block(block, candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds); });
@@ -349,6 +354,9 @@ Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::
     if (!s.outliers.empty()) {
       std::vector<int> moved;
       for (const Replacement& r : s.outliers) moved.push_back(r.vertex);
+      // Their rows in the file: the blocks may hold replaced rows already.
+      const Positions before = io::read_ply_rows(source.layout(), moved);
+      Positions ends(2, 3);
       const auto is_moved = [&](int v) { return std::binary_search(moved.begin(), moved.end(), v); };
       util::ExactSum change;
       for (int b : mine)
@@ -358,7 +366,13 @@ Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::
             const auto [a, c] = block.t.edge_vertices[e];
             const int ga = block.vertex_ids[a], gc = block.vertex_ids[c];
             if (!block.owned_edges[e] || (!is_moved(ga) && !is_moved(gc))) continue;
-            change.add(-(V.row(ga) - V.row(gc)).norm());
+            // The length as the first visit summed it: the difference of two position rows.
+            for (const auto [row, local, v] : {std::array{0, a, ga}, std::array{1, c, gc}}) {
+              const auto it = std::lower_bound(moved.begin(), moved.end(), v);
+              if (it != moved.end() && *it == v) ends.row(row) = before.row(it - moved.begin());
+              else ends.row(row) = block.mesh.V.row(local);
+            }
+            change.add(-(ends.row(0) - ends.row(1)).norm());
             change.add((block.mesh.V.row(a) - block.mesh.V.row(c)).norm());
           }
         });

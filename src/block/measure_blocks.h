@@ -67,21 +67,24 @@ Start start_in_blocks(const Mesh& mesh, const Csr& vf, const std::vector<std::ui
 /// A length for the cells FileBlocks finds a block's region in (any positive length gives the
 /// same blocks; a region too small is widened): the mean edge length of the file's first
 /// faces, each edge counted once per face.
-double cell_length(const io::PlyLayout& in, const Positions& V);
+double cell_length(const io::PlyLayout& in, const CodeRanges& ranges);
 
 /// \brief start_in_blocks for a run from the file, measured on this process's blocks of the
-/// rounds (`owner`, `count`, `halo`), cut out of the file by `source`, instead of the whole
-/// mesh's faces and adjacency: read_mesh's checks on every block's region
-/// (FileBlocks::extract with its check; a fault any process finds stops all of them), the mean
-/// edge length and the order's spans over the blocks' own edges, the noise's fits and step 0's
-/// tests on their own vertices, each pass's candidates from the two-rings in the blocks. The
-/// same numbers as start_in_blocks: every sum is exact and every fit and test runs on a
-/// block's topology, which orders each neighbourhood as the whole mesh's (blocks.h); the halo
-/// holds the three rings they read. V: the whole mesh's positions. `kept`: room for this
-/// process's blocks when they stay in memory (#blocks entries; null: every visit cuts its
-/// block again); they leave with step 0's replacements in their positions. Order: no
-/// breadth-first order is made (a scattered file is not run from the file).
-Start start_from_file_blocks(FileBlocks& source, const Positions& V, const std::vector<int>& owner, int count, int halo,
-                             const DenoiseOptions& o, int threads, Communicator& comm, std::vector<std::optional<Block>>* kept);
+/// rounds (`count` of them with `halo` rings), cut out of the file by `source`, instead of the
+/// whole mesh: read_mesh's checks on every block's region (FileBlocks::extract with its
+/// check; a fault any process finds stops all of them), the mean edge length and the order's
+/// spans over the blocks' own edges, the noise's fits and step 0's tests on their own
+/// vertices, each pass's candidates from the two-rings in the blocks. The same numbers as
+/// start_in_blocks: every sum is exact and every fit and test runs on a block's topology,
+/// which orders each neighbourhood as the whole mesh's (blocks.h); the halo holds the three
+/// rings they read. `kept`: room for this process's blocks when they stay in memory (#blocks
+/// entries; null: every visit cuts its block again); they leave with step 0's replacements
+/// in their positions. Order: no breadth-first order is made (a scattered file is not run
+/// from the file).
+Start start_from_file_blocks(FileBlocks& source, int count, int halo, const DenoiseOptions& o, int threads, Communicator& comm,
+                             std::vector<std::optional<Block>>* kept);
+
+/// The replacements (sorted by vertex) into the rows of the block's vertices they move.
+void take_replacements(Block& block, const std::vector<outliers::Replacement>& all);
 
 }  // namespace mrfmesh::block

@@ -20,22 +20,22 @@ namespace {
 int first_face(std::int64_t faces, int rank, int size) { return static_cast<int>(faces * rank / size); }
 
 // This rank's rows and its share of the faces (copied from the input) into the open file.
-void write_part(const std::string& output, int fd, std::uint64_t header_bytes, const Positions& V, const std::vector<int>& mine,
+void write_part(const std::string& output, int fd, std::uint64_t header_bytes, const HeldRows& mine,
                 const io::PlyLayout& faces_from, const Communicator& comm) {
-  io::write_ply_rows_at(output, fd, header_bytes, V, mine);
-  io::write_ply_faces_at(output, fd, header_bytes + io::kPlyVertexBytes * static_cast<std::uint64_t>(V.rows()), faces_from,
+  io::write_ply_rows_at(output, fd, header_bytes, mine.rows, mine.ids);
+  io::write_ply_faces_at(output, fd, header_bytes + io::kPlyVertexBytes * static_cast<std::uint64_t>(faces_from.num_vertices), faces_from,
                          first_face(faces_from.num_faces, comm.rank(), comm.size()),
                          first_face(faces_from.num_faces, comm.rank() + 1, comm.size()));
 }
 
 // This rank's part into the temporary file `name`, synced (on a shared file system each
 // writer's data must be durable before rank 0 renames the file).
-void write_own_part(const std::string& output, const std::string& name, std::uint64_t header_bytes, const Positions& V,
-                    const std::vector<int>& mine, const io::PlyLayout& faces_from, const Communicator& comm) {
+void write_own_part(const std::string& output, const std::string& name, std::uint64_t header_bytes, const HeldRows& mine,
+                    const io::PlyLayout& faces_from, const Communicator& comm) {
   const int fd = ::open(name.c_str(), O_WRONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(output + ": cannot write its part: " + std::strerror(errno));
   try {
-    write_part(output, fd, header_bytes, V, mine, faces_from, comm);
+    write_part(output, fd, header_bytes, mine, faces_from, comm);
   } catch (...) {
     ::close(fd);
     throw;
@@ -47,16 +47,14 @@ void write_own_part(const std::string& output, const std::string& name, std::uin
 
 }  // namespace
 
-void write_ply_in_parts(const std::string& output, const Positions& V, std::vector<int> mine,
-                        const io::PlyLayout& faces_from, Communicator& comm) {
-  std::sort(mine.begin(), mine.end());
-  const std::string header = io::ply_streamed_header(V.rows(), faces_from.num_faces);
+void write_ply_in_parts(const std::string& output, const HeldRows& mine, const io::PlyLayout& faces_from, Communicator& comm) {
+  const std::string header = io::ply_streamed_header(faces_from.num_vertices, faces_from.num_faces);
   if (comm.rank() != 0) {
     std::string name, error;
     comm.broadcast(name);  // empty: rank 0 failed before the file was ready
     if (!name.empty()) {
       try {
-        write_own_part(output, name, header.size(), V, mine, faces_from, comm);
+        write_own_part(output, name, header.size(), mine, faces_from, comm);
       } catch (const std::exception& e) {
         error = e.what();
       }
@@ -78,7 +76,7 @@ void write_ply_in_parts(const std::string& output, const Positions& V, std::vect
       comm.broadcast(name);  // the others write their parts while this rank writes its own
       if (!name.empty()) {
         try {
-          write_part(output, fd, header.size(), V, mine, faces_from, comm);
+          write_part(output, fd, header.size(), mine, faces_from, comm);
         } catch (const std::exception& e) {
           error = e.what();
         }

@@ -15,15 +15,15 @@
 #include <vector>
 
 #include "block/communicator.h"
+#include "block/held_rows.h"
 #include "io/ply_stream.h"
 #include "mrfmesh/mesh.h"
 
 namespace mrfmesh::block {
 
-/// Collective. V: #V by 3, valid at least on `mine`, the vertices this rank owns (each vertex
-/// owned by exactly one rank; any order). Throws InputError (the same on every rank) when
-/// any part could not be written.
-void write_ply_in_parts(const std::string& output, const Positions& V, std::vector<int> mine,
-                        const io::PlyLayout& faces_from, Communicator& comm);
+/// Collective. `mine`: the rows of the vertices this rank writes (ids increasing; each vertex
+/// of the file written by exactly one rank); the file has faces_from's vertex count. Throws
+/// InputError (the same on every rank) when any part could not be written.
+void write_ply_in_parts(const std::string& output, const HeldRows& mine, const io::PlyLayout& faces_from, Communicator& comm);
 
 }  // namespace mrfmesh::block

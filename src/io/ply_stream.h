@@ -88,8 +88,9 @@ std::string ply_streamed_header(std::int64_t vertices, std::int64_t faces);
 /// the vertex section starting at `header_bytes`. InputError naming `path` on failure.
 void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first,
                        int count);
-/// The rows `ids` (increasing), each run of consecutive ids in one go.
-void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
+/// The vertices `ids` (increasing) with `rows` (one per id, in that order), each run of
+/// consecutive ids in one go. InputError naming the vertex for a non-finite coordinate.
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& rows,
                        const std::vector<int>& ids);
 /// The faces [begin, end) of `faces_from` (end -1: to the last) at their places in the face
 /// section that starts at `offset` of the file open as `fd`, in chunks.

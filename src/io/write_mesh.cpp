@@ -517,15 +517,16 @@ void write_out_at(const std::string& path, int fd, std::uint64_t offset, Out& ou
   out.clear();
 }
 
-// Rows [first, first + count) of V through `out`, one write per 2^16 rows.
-void write_rows(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first, int count,
-                Out& out) {
+// Rows [from, from + count) of `rows` through `out`, at the places of vertices [first, first +
+// count), one write per 2^16 rows.
+void write_rows(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& rows, int from, int first,
+                int count, Out& out) {
   constexpr int kPiece = 1 << 16;
-  for (int begin = first; begin < first + count; begin += kPiece) {
-    const int end = std::min(first + count, begin + kPiece);
-    for (int v = begin; v < end; ++v)
-      for (int k = 0; k < 3; ++k) out.f64(V(v, k));
-    write_out_at(path, fd, header_bytes + kPlyVertexBytes * static_cast<std::uint64_t>(begin), out);
+  for (int begin = 0; begin < count; begin += kPiece) {
+    const int end = std::min(count, begin + kPiece);
+    for (int i = begin; i < end; ++i)
+      for (int k = 0; k < 3; ++k) out.f64(rows(from + i, k));
+    write_out_at(path, fd, header_bytes + kPlyVertexBytes * static_cast<std::uint64_t>(first + begin), out);
   }
 }
 
@@ -534,16 +535,20 @@ void write_rows(const std::string& path, int fd, std::uint64_t header_bytes, con
 void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V, int first,
                        int count) {
   Out out;
-  write_rows(path, fd, header_bytes, V, first, count, out);
+  write_rows(path, fd, header_bytes, V, first, first, count, out);
 }
 
-void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& V,
+void write_ply_rows_at(const std::string& path, int fd, std::uint64_t header_bytes, const Positions& rows,
                        const std::vector<int>& ids) {
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(rows(static_cast<Eigen::Index>(i), k)))
+        fail(path, fmt::format("cannot write: vertex {} has a non-finite coordinate", ids[i]));
   Out out;  // one buffer for every run
   for (std::size_t i = 0; i < ids.size();) {  // each run of consecutive ids at once
     std::size_t end = i + 1;
     while (end < ids.size() && ids[end] == ids[end - 1] + 1) ++end;
-    write_rows(path, fd, header_bytes, V, ids[i], static_cast<int>(end - i), out);
+    write_rows(path, fd, header_bytes, rows, static_cast<int>(i), ids[i], static_cast<int>(end - i), out);
     i = end;
   }
 }
