@@ -65,12 +65,11 @@ def main():
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
     print(f"bumpy torus: {nv} vertices, {nf} faces" if a.torus else f"cube n = {a.n}: {nv} vertices, {nf} faces")
-    # A run from the file reads the positions once, the faces once per pass that cuts blocks
-    # (the checks and the measuring run on those blocks) and once to copy them to the output.
-    header = open(noisy, "rb").read(4096).index(b"end_header\n") + len(b"end_header\n")
-    vertex_bytes, face_bytes = 24 * nv, 13 * nf
+    # What a run from the file read from the input, as it counts it: the positions twice per
+    # cut of a block (its own cells, its candidates) and the region's rows, the faces once per
+    # cut and once to copy them to the output.
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
-          "scratch MB written | scratch MB read | input MB read (passes over its faces) | same bytes as in core |")
+          "scratch MB written | scratch MB read | input MB read (passes over its faces: cuts + output) | same bytes as in core |")
     print("|---|---|---|---|---|---|---|---|---|---|")
     base, first_np = None, None
     for name, cmd in runs:
@@ -84,7 +83,8 @@ def main():
         held = m.group(3) if m and m.group(3) else "-"
         w = re.search(r"([\d.]+) MB written and ([\d.]+) MB read", log)
         f = re.search(r"cut from the file in (\d+) passes", log)
-        read = f"{(header + vertex_bytes + (int(f.group(1)) + 1) * face_bytes) / 1e6:.0f} ({f.group(1)} + 1)" if f else "-"
+        mb = re.search(r"passes over its faces \(([\d.]+) MB read from it\)", log)
+        read = f"{float(mb.group(1)):.0f} ({f.group(1)} + 1)" if f and mb else "-"
         if base is None:
             base = out
             ratio, same = "1", "-"

@@ -394,6 +394,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   BlockedReport report;
   report.from_file = true;
   const bool alone = comm.size() == 1;
+  const std::uint64_t read_before = *in.bytes_read;
 
   // Nothing over the whole mesh is held on a rank of several, but one bit per vertex while a
   // block is cut: the blocks are code ranges (partition.h), cut out of the file
@@ -442,6 +443,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
       Positions rows = io::read_ply_rows(in, share);
       write(HeldRows::some(std::move(share), std::move(rows)));
     }
+    report.input_bytes_read = *in.bytes_read - read_before;
     if (out) *out = report;
     return r;
   }
@@ -495,6 +497,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     write(alone ? HeldRows::every(std::move(rows)) : HeldRows::some(std::move(own), std::move(rows)));
   }
   r.labels.clear();
+  report.input_bytes_read = *in.bytes_read - read_before;
   if (out) *out = report;
   return r;
 }

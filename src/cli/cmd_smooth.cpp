@@ -168,7 +168,9 @@ std::string blocks_summary(const BlockedReport& r, int num_vertices) {
   return fmt::format("{} blocks with {}-ring halos ({:.2f} vertices per vertex, largest {}){}, {:.1f} MB written and "
                      "{:.1f} MB read{}",
                      r.blocks, r.halo, static_cast<double>(r.part_vertices) / std::max(1, num_vertices), r.largest_part,
-                     r.from_file ? fmt::format(", cut from the file in {} passes over its faces", r.face_passes) : "",
+                     r.from_file ? fmt::format(", cut from the file in {} passes over its faces ({:.1f} MB read from it)", r.face_passes,
+                                                           static_cast<double>(r.input_bytes_read) / 1e6)
+                                 : "",
                      r.bytes_written / 1e6, r.bytes_read / 1e6, r.low_pass_batches > 0 ? fmt::format("; low-pass in {} batches", r.low_pass_batches) : "");
 }
 

@@ -30,16 +30,19 @@ T load(const unsigned char* bytes, bool swap) {
 // A file read by offsets, in pieces.
 class Reader {
  public:
-  explicit Reader(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb"), &std::fclose) {
-    if (!file_) fail(path, fmt::format("cannot open: {}", std::strerror(errno)));
+  explicit Reader(const PlyLayout& layout)
+      : path_(layout.path), counter_(*layout.bytes_read), file_(std::fopen(path_.c_str(), "rb"), &std::fclose) {
+    if (!file_) fail(path_, fmt::format("cannot open: {}", std::strerror(errno)));
   }
   void read(std::uint64_t offset, unsigned char* out, std::size_t bytes) {
     if (fseeko(file_.get(), static_cast<off_t>(offset), SEEK_SET) != 0 || std::fread(out, 1, bytes, file_.get()) != bytes)
       fail(path_, fmt::format("truncated or unreadable at byte {}", offset));
+    counter_ += bytes;
   }
 
  private:
   const std::string& path_;
+  std::atomic<std::uint64_t>& counter_;
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
 };
 
@@ -112,7 +115,7 @@ void read_position_rows(const PlyLayout& L, Reader& in, int first, int count, st
 void for_each_ply_position_chunk(const PlyLayout& L, const std::function<void(int, const Positions&)>& visit, int begin,
                                  int end) {
   if (end < 0) end = L.num_vertices;
-  Reader in(L.path);
+  Reader in(L);
   std::vector<unsigned char> buffer;
   Positions rows;
   for (int first = begin; first < end; first += kPositionChunk) {
@@ -130,7 +133,7 @@ Positions read_ply_positions(const PlyLayout& L) {
 Positions read_ply_rows(const PlyLayout& L, const std::vector<int>& ids) {
   Positions out(static_cast<Eigen::Index>(ids.size()), 3);
   if (ids.empty()) return out;
-  Reader in(L.path);
+  Reader in(L);
   std::vector<unsigned char> buffer;
   Positions rows;
   for (std::size_t i = 0; i < ids.size();) {  // the chunk from each id not yet read
@@ -145,7 +148,7 @@ Positions read_ply_rows(const PlyLayout& L, const std::vector<int>& ids) {
 void for_each_ply_face_chunk(const PlyLayout& L, const std::function<void(int, const int*, int)>& visit, int chunk, int begin,
                              int end) {
   if (end < 0) end = L.num_faces;
-  Reader in(L.path);
+  Reader in(L);
   const std::size_t stride = L.face_stride(), count_size = scalar_size(L.count_type), index_size = scalar_size(L.index_type);
   std::vector<unsigned char> buffer(static_cast<std::size_t>(chunk) * stride);
   std::vector<int> corners(3 * static_cast<std::size_t>(chunk));

@@ -7,8 +7,10 @@
 // repair or keep as an attribute goes through read_mesh instead (`why` says what).
 
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +41,8 @@ struct PlyLayout {
   std::uint64_t face_offset = 0;      ///< file offset of the first face record
   Scalar count_type = Scalar::UInt8, index_type = Scalar::Int32;
   std::size_t face_stride() const { return scalar_size(count_type) + 3 * scalar_size(index_type); }
+  /// Bytes read from the file through this layout and its copies by the functions below.
+  std::shared_ptr<std::atomic<std::uint64_t>> bytes_read = std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
 /// \brief The layout of `path` when it can be streamed, else nullopt with the reason in
