@@ -43,7 +43,9 @@ for s in "${io_sources[@]}"; do
 done
 wait
 for f in "${formats[@]}"; do
-  clang++-14 "${flags[@]}" "fuzz/fuzz_$f.cpp" "${objs[@]}" -lfmt -o "$out/fuzz_$f" &
+  extra=()
+  [ "$f" = plystream ] && extra=(src/block/partition.cpp)  # the blocks' code ranges, read from the file
+  clang++-14 "${flags[@]}" "fuzz/fuzz_$f.cpp" "${extra[@]}" "${objs[@]}" -lfmt -o "$out/fuzz_$f" &
 done
 wait
 

@@ -10,8 +10,9 @@
 // Scales: the noise estimate, the reorder decision, the normal field, and the smooth
 // low-pass model for a mesh the normal field does not explain (in batches of iterations
 // between halo refreshes, block/blocked_low_pass.h). denoise_in_blocks takes the
-// mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead, and holds
-// the whole mesh's positions and the block of every vertex beside its blocks.
+// mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead: one process
+// holds the positions of every vertex beside its blocks, a rank of several only its blocks'
+// rows (docs/scale.md).
 
 #include <cstdint>
 #include <string>
@@ -68,12 +69,13 @@ inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
 /// What reading the mesh needs for a run in blocks, for the reader's guard: reading alone.
 inline constexpr MemoryNeed kBlockedReaderNeed = kReaderNeed;
 
-/// A run from a file (denoise_file_in_blocks): bytes per vertex of the whole mesh beside its
-/// blocks (positions, the block of every vertex, per-vertex marks and the region being cut),
-/// counted from the arrays; it measures the mesh on the same blocks, so that phase needs no
-/// more (until 2026-12-24, late, it held the whole mesh's faces and adjacency: 100 bytes per
-/// vertex). With the earlier figures, the 20M cube under --memory 2G peaked at 1.994 GiB
-/// (docs/scale.md).
+/// A run from a file (denoise_file_in_blocks) in one process: bytes per vertex of the whole
+/// mesh beside its blocks (the positions between rounds, 24; the low-pass's own ids, 4; the
+/// candidate bits and the region being cut), counted from the arrays, with a margin; the
+/// codes of the partition (8) are freed before any block is cut. It measures the mesh on the
+/// same blocks, so that phase needs no more (until 2026-12-24, late, it held the whole
+/// mesh's faces and adjacency: 100 bytes per vertex). A rank of several holds less: the rows
+/// of its blocks' vertices (docs/scale.md).
 inline constexpr std::uint64_t kFileBlockedBytesPerVertex = 40;
 
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
