@@ -45,12 +45,22 @@ std::uint64_t FileBlocks::cell_key(const Vec3& p, double cell) const {
 Block FileBlocks::extract(int b, int halo, bool check) {
   for (double cell = cell_;; cell *= 2) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
-    Block block = cut(b, halo, cell, check, escaped);
-    if (!escaped) return block;
+    std::vector<std::uint64_t> near;
+    Block block = cut(b, halo, cell, check, escaped, near);
+    if (escaped) continue;
+    regions_[b] = {cell, std::move(near)};
+    return block;
   }
 }
 
-Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped) {
+bool FileBlocks::may_hold(int b, const Vec3& p) const {
+  const auto it = regions_.find(b);
+  if (it == regions_.end()) return true;
+  const Region& r = it->second;
+  return std::binary_search(r.cells.begin(), r.cells.end(), cell_key(p, r.cell));
+}
+
+Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped, std::vector<std::uint64_t>& near) {
   const int n = layout_.num_vertices;
   // The cells of b's own vertices, widened by kCellsPerHalo cells each way.
   constexpr int reach = kCellsPerHalo;
@@ -65,7 +75,7 @@ Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped) {
   });
   std::sort(own_cells.begin(), own_cells.end());
   own_cells.erase(std::unique(own_cells.begin(), own_cells.end()), own_cells.end());
-  std::vector<std::uint64_t> near;
+  near.clear();
   const std::uint64_t mask = kAxisCells - 1;
   for (std::uint64_t key : own_cells) {
     const std::int64_t x = static_cast<std::int64_t>(key >> (2 * kAxisBits)), y = static_cast<std::int64_t>((key >> kAxisBits) & mask),

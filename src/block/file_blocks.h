@@ -13,6 +13,7 @@
 // vertex (the candidates).
 
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "block/blocks.h"
@@ -35,13 +36,18 @@ class FileBlocks {
   /// own block, so checking every block checks the whole mesh.
   Block extract(int b, int halo, bool check = false);
 
+  /// Whether block b's part may hold the vertex at file position p: false only when p is
+  /// outside the region b was last cut from (every vertex of the part is in it). True for a
+  /// block never cut.
+  bool may_hold(int b, const Vec3& p) const;
+
   /// Passes over the file's faces so far (one per block, more when a region was widened).
   int face_passes() const { return passes_; }
   const io::PlyLayout& layout() const { return layout_; }
 
  private:
   std::uint64_t cell_key(const Vec3& p, double cell) const;
-  Block cut(int b, int halo, double cell, bool check, bool& escaped);
+  Block cut(int b, int halo, double cell, bool check, bool& escaped, std::vector<std::uint64_t>& near);
   bool is_candidate(int v) const { return (candidate_[static_cast<size_t>(v) >> 6] >> (v & 63)) & 1; }
   void check_region(const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
                     const std::vector<int>& own) const;
@@ -51,6 +57,11 @@ class FileBlocks {
   Vec3 lo_;
   double cell_;
   std::vector<std::uint64_t> candidate_;  // one bit per vertex, reused
+  struct Region {
+    double cell = 0;
+    std::vector<std::uint64_t> cells;  // sorted keys of the candidates' cells
+  };
+  std::map<int, Region> regions_;  // of the blocks cut so far, as last cut
   ExtractScratch scratch_;
   int passes_ = 0;
 };

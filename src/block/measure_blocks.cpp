@@ -315,37 +315,41 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
     std::vector<int> pinned = o.pinned;
     std::sort(pinned.begin(), pinned.end());
     const double z = outliers::family_wise_z(n);
-    // The next pass's candidates: the own vertices within two rings of a moved one, in every
-    // block (an own vertex's two-ring lies in its block); `busy`, this process's blocks that
-    // own one.
-    std::vector<char> busy(count, 1);
+    // A later pass tests the own vertices within two rings of a vertex the pass before moved
+    // (an own vertex's two-ring lies in its block). They are found in the same visit that
+    // tests them, on the blocks whose part may hold a moved vertex (FileBlocks::may_hold, from
+    // the moved vertices' rows in the file): one visit per pass of the blocks near a find.
+    std::vector<Replacement> last;  // the finds of the pass before
+    std::vector<char> near(count, 0);
     const auto next = [&](const std::vector<Replacement>& now) {
-      std::vector<double> near;  // vertex numbers, exact in a double
-      std::fill(busy.begin(), busy.end(), 0);
-      for (int b : mine)
-        visit(b, false, [&](const Block& block) {
-          std::vector<Replacement> here;  // in local numbers
-          for (const Replacement& r : now) {
+      last = now;
+      std::vector<int> ids;
+      for (const Replacement& r : now) ids.push_back(r.vertex);
+      const Positions rows = io::read_ply_rows(source.layout(), ids);
+      for (int b : mine) {
+        near[b] = 0;
+        for (Eigen::Index i = 0; i < rows.rows() && !near[b]; ++i) near[b] = source.may_hold(b, rows.row(i).transpose());
+      }
+      return std::vector<int>();  // each block finds its own candidates (below)
+    };
+    s.outliers = outliers::run_passes(next, [&](const std::vector<int>* later, const std::vector<Replacement>& all,
+                                                std::vector<Replacement>& found) {
+      std::vector<Replacement> finds;
+      for (int b : mine) {
+        if (later && !near[b]) continue;
+        visit(b, false, [&](Block& block) {
+          if (!later) return test_block(block, nullptr, all, pinned, s.noise.sigma * s.l, z, threads, finds);
+          std::vector<Replacement> here;  // the last pass's finds in the block, in local numbers
+          for (const Replacement& r : last) {
             const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
             if (it != block.vertex_ids.end() && *it == r.vertex) here.push_back({static_cast<int>(it - block.vertex_ids.begin()), r.position});
           }
+          std::vector<int> candidates;  // global numbers, increasing (vertex_ids is)
           for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, here))
-            if (block.owned_vertices[u]) {
-              near.push_back(block.vertex_ids[u]);
-              busy[b] = 1;
-            }
+            if (block.owned_vertices[u]) candidates.push_back(block.vertex_ids[u]);
+          if (!candidates.empty()) test_block(block, &candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds);
         });
-      comm.gather(near);
-      std::vector<int> out(near.begin(), near.end());
-      std::sort(out.begin(), out.end());
-      out.erase(std::unique(out.begin(), out.end()), out.end());
-      return out;
-    };
-    s.outliers = outliers::run_passes(next, [&](const std::vector<int>* candidates, const std::vector<Replacement>& all,
-                                                std::vector<Replacement>& found) {
-      std::vector<Replacement> finds;
-      for (int b : mine)
-        if (busy[b]) visit(b, false, [&](Block& block) { test_block(block, candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds); });
+      }
       share_finds(finds, comm, found);
     });
     // The models measure the mesh they are given, the replaced one (as in core): the own
