@@ -165,10 +165,37 @@ TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
       EXPECT_EQ(want.owned_faces, got.owned_faces);
       EXPECT_EQ(want.owned_edges, got.owned_edges);
       EXPECT_EQ(want.vertex_blocks, got.vertex_blocks);
+      // Every vertex of the part lies in the region it was cut from (step 0 skips a block
+      // whose region holds no moved vertex).
+      for (int v : got.vertex_ids) EXPECT_TRUE(source.may_hold(b, m.V.row(v).transpose())) << "vertex " << v;
     }
     if (cell < 1) EXPECT_GT(source.face_passes(), 12) << "the small cells never made a region grow";
     else EXPECT_EQ(source.face_passes(), 6);
   }
+}
+
+// A block's region leaves out the far side of a larger mesh, so that step 0 can skip blocks
+// far from every moved vertex.
+TEST(FileBlocks, RegionsHoldTheirPartsAndLeaveOutFarVertices) {
+  const std::string path = temp("cube40.ply");
+  Mesh m = make_cube(40).mesh;
+  write_mesh(path, m);
+  const auto layout = io::streamable_ply(path);
+  ASSERT_TRUE(layout);
+  block::Communicator one;
+  const block::CodeRanges ranges = block::code_ranges(*layout, 12, one);
+  block::FileBlocks source(*layout, ranges, 3.0);
+  for (int b = 0; b < 12; ++b) {
+    const block::Block got = source.extract(b, 3);
+    int outside = 0;
+    for (int v = 0; v < m.num_vertices(); ++v) {
+      const bool may = source.may_hold(b, m.V.row(v).transpose());
+      if (std::binary_search(got.vertex_ids.begin(), got.vertex_ids.end(), v)) EXPECT_TRUE(may) << "vertex " << v;
+      outside += !may;
+    }
+    EXPECT_GT(outside, m.num_vertices() / 2) << "block " << b << " of 12";
+  }
+  EXPECT_TRUE(source.may_hold(12 + 1, m.V.row(0).transpose())) << "a block never cut";
 }
 
 TEST(DenoiseFile, WritesTheBytesOfTheInCoreResult) {
