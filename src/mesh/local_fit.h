@@ -9,6 +9,7 @@
 
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
+#include "util/bisect.h"
 
 namespace mrfmesh::local_fit {
 
@@ -35,13 +36,7 @@ inline double chi_ratio_quantile(int nu, double z) {
 
 /// z with P(N(0, 1) < z) = p, p in (0, 1): bisection on erfc to the last bit.
 inline double normal_quantile(double p) {
-  double lo = -40, hi = 40;
-  for (int i = 0; i < 200; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid == lo || mid == hi) break;
-    (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
-  }
-  return hi;
+  return util::bisect(-40, 40, [p](double z) { return 0.5 * std::erfc(-z / std::sqrt(2.0)) < p; });
 }
 
 /// The closed two-ring of v (v, its neighbours and theirs), sorted by vertex, into `ring`.

@@ -12,6 +12,7 @@
 #include "mesh/local_fit.h"
 #include "mrfmesh/geometry.h"
 #include "util/threads.h"
+#include "util/bisect.h"
 
 namespace mrfmesh::outliers {
 namespace {
@@ -67,13 +68,7 @@ bool fit_quadric(const std::vector<Vec3>& local, const std::vector<char>& keep, 
 double family_wise_z(int n) {
   // P(|N(0, 1)| > z) = erfc(z / sqrt 2), decreasing in z: bisection to the last bit.
   const double p = kFamilyWiseP / std::max(1, n);
-  double lo = 0, hi = 40;
-  for (int i = 0; i < 200 && hi - lo > 0; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (mid == lo || mid == hi) break;
-    (std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
-  }
-  return hi;
+  return util::bisect(0, 40, [p](double z) { return std::erfc(z / std::sqrt(2.0)) > p; });
 }
 
 bool test_vertex(const Topology& t, const Positions& X, int v, double sigma, double z, Vec3& position,
