@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -50,27 +51,45 @@ class BlockParts {
   // `V`: the positions the rounds start from, of every vertex, or (V.all false) none yet: then
   // `read_held` gives the rows of the vertices this process's blocks hold, once they are
   // cut. `extract(b)`: block b with its halo at those positions (extract_block's).
-  BlockParts(HeldRows V, const std::function<Positions(const std::vector<int>&)>& read_held, int count,
+  BlockParts(int vertices, HeldRows V, const std::function<Positions(const std::vector<int>&)>& read_held, int count,
              const std::function<Block(int)>& extract, const std::vector<int>& pinned, const NormalMrfOptions& o, int threads,
              double l, const std::string& scratch, BlockedReport& report, block::Communicator& comm)
-      : o_(o), threads_(threads), l_(l), V_(std::move(V)), report_(report), comm_(comm) {
+      : o_(o), threads_(threads), l_(l), V_(std::move(V)), read_held_(read_held), report_(report), comm_(comm),
+        vertices_(vertices) {
     if (!scratch.empty()) store_.emplace(scratch);
+    // On disk and without every vertex's row: a block's halo rows of this process's other
+    // blocks come from the files they leave for it (Neighbour), and V_ holds only the rows
+    // exchanged with other ranks.
+    by_file_ = store_ && !V_.all;
     halo_from_.resize(comm_.size());
     slots_.resize(count);
+    if (by_file_) {
+      from_.resize(count);
+      to_.resize(count);
+    }
     for (int b = 0; b < count; ++b) {
       if (block::rank_of_block(b, count, comm_.size()) != comm_.rank()) continue;
       mine_.push_back(b);
       auto block = std::make_unique<Block>(extract(b));
-      if (!V_.all) V_.ids.insert(V_.ids.end(), block->vertex_ids.begin(), block->vertex_ids.end());
+      if (!V_.all && !by_file_) V_.ids.insert(V_.ids.end(), block->vertex_ids.begin(), block->vertex_ids.end());
       // Per vertex held: pinned or not, owned by the block, or owned by another rank (then its
       // row comes from there between rounds).
       std::vector<std::uint8_t> movable(block->vertex_ids.size(), 1);
+      std::map<int, std::vector<int>> from;  // by_file_: the halo's vertices of this process's other blocks
       for (size_t i = 0; i < block->vertex_ids.size(); ++i) {
         const int v = block->vertex_ids[i];
         movable[i] = !std::binary_search(pinned.begin(), pinned.end(), v);
         if (block->owned_vertices[i] && comm_.size() > 1) my_vertices_.push_back(v);  // only sent to other ranks
-        if (const int r = block::rank_of_block(block->vertex_blocks[i], count, comm_.size()); r != comm_.rank())
+        const int c = block->vertex_blocks[i];
+        if (const int r = block::rank_of_block(c, count, comm_.size()); r != comm_.rank()) {
           halo_from_[r].push_back(v);
+        } else if (by_file_ && c != b) {
+          from[c].push_back(v);
+        }
+      }
+      for (auto& [c, ids] : from) {
+        to_[c].push_back(b);
+        from_[b].push_back({c, std::move(ids)});
       }
       report_.part_vertices += static_cast<long long>(block->vertex_ids.size());
       report_.largest_part = std::max(report_.largest_part, static_cast<long long>(block->vertex_ids.size()));
@@ -83,12 +102,7 @@ class BlockParts {
                                                     threads_, l_);
       }
     }
-    if (!V_.all) {
-      std::sort(V_.ids.begin(), V_.ids.end());
-      V_.ids.erase(std::unique(V_.ids.begin(), V_.ids.end()), V_.ids.end());
-      V_.ids.shrink_to_fit();
-      V_.rows = read_held(V_.ids);
-    }
+    if (!V_.all && !by_file_) hold(std::move(V_.ids));
   }
 
   // Between rounds each rank receives the rows of its halo from their owners: the ids
@@ -99,6 +113,12 @@ class BlockParts {
       ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
     }
     comm_.exchange(halo_from_, halo_to_);
+    if (!by_file_) return;
+    // The rows that cross ranks: this rank's halo from the others, its vertices they hold.
+    std::vector<int> ids;
+    for (const auto& list : {std::cref(halo_from_), std::cref(halo_to_)})
+      for (const auto& part : list.get()) ids.insert(ids.end(), part.begin(), part.end());
+    hold(std::move(ids));
   }
 
   template <class Step>
@@ -200,16 +220,43 @@ class BlockParts {
   /// The rows of the vertices this process's blocks own (when there are several processes),
   /// taken at the end of the run.
   HeldRows take_own_rows() {
-    std::vector<int> ids = std::move(my_vertices_);
-    std::sort(ids.begin(), ids.end());
-    Positions rows(static_cast<Eigen::Index>(ids.size()), 3);
-    for (size_t i = 0; i < ids.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = V_.row(ids[i]);
-    return HeldRows::some(std::move(ids), std::move(rows));
+    if (!by_file_) {
+      std::vector<int> ids = std::move(my_vertices_);
+      std::sort(ids.begin(), ids.end());
+      Positions rows(static_cast<Eigen::Index>(ids.size()), 3);
+      for (size_t i = 0; i < ids.size(); ++i) rows.row(static_cast<Eigen::Index>(i)) = V_.row(ids[i]);
+      return HeldRows::some(std::move(ids), std::move(rows));
+    }
+    // From the blocks' states, one block at a time: in one process every vertex's row.
+    std::vector<int> ids;
+    if (comm_.size() > 1) {
+      ids = std::move(my_vertices_);
+      std::sort(ids.begin(), ids.end());
+    }
+    HeldRows out = comm_.size() > 1 ? HeldRows::some(std::move(ids), {}) : HeldRows::every({});
+    out.rows.resize(comm_.size() > 1 ? static_cast<Eigen::Index>(out.ids.size()) : vertices_, 3);
+    for (int b : mine_) {
+      const Positions& P = acquire(b).positions();
+      const Block& block = *slots_[b].block;
+      for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+        if (block.owned_vertices[i]) out.row(block.vertex_ids[i]) = P.row(static_cast<Eigen::Index>(i));
+      release(b, false);
+    }
+    return out;
   }
   std::uint64_t bytes_written() const { return store_ ? store_->bytes_written() : 0; }
   std::uint64_t bytes_read() const { return store_ ? store_->bytes_read() : 0; }
 
  private:
+  // A block of this process whose own rows another of its blocks holds: those vertices.
+  struct Neighbour {
+    int block;
+    std::vector<int> ids;  // increasing
+  };
+  const Neighbour& neighbour(int b, int c) const {
+    return *std::find_if(from_[b].begin(), from_[b].end(), [c](const Neighbour& x) { return x.block == c; });
+  }
+
   struct Slot {
     std::unique_ptr<Block> block;
     std::unique_ptr<NormalRoundsPart> part;
@@ -220,8 +267,49 @@ class BlockParts {
 
   void publish_rows(const Slot& s, const Positions& P) {
     const Block& block = *s.block;
+    if (!by_file_) {
+      for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+        if (block.owned_vertices[i]) V_.row(block.vertex_ids[i]) = P.row(static_cast<Eigen::Index>(i));
+      return;
+    }
+    // The rows other ranks take, and a file for each of this process's blocks that holds
+    // some of this block's vertices.
     for (size_t i = 0; i < block.vertex_ids.size(); ++i)
-      if (block.owned_vertices[i]) V_.row(block.vertex_ids[i]) = P.row(static_cast<Eigen::Index>(i));
+      if (const int v = block.vertex_ids[i]; block.owned_vertices[i] && V_.holds(v)) V_.row(v) = P.row(static_cast<Eigen::Index>(i));
+    for (int to : to_[block.id]) {
+      const Neighbour& x = neighbour(to, block.id);
+      std::vector<double> rows;
+      rows.reserve(3 * x.ids.size());
+      for (int v : x.ids) {
+        const auto i = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), v) - block.vertex_ids.begin();
+        rows.insert(rows.end(), {P(i, 0), P(i, 1), P(i, 2)});
+      }
+      store_->save_doubles(to, "from" + std::to_string(block.id), rows);
+    }
+  }
+
+  // The halo rows of block b: from the files of this process's blocks and from V_ (the
+  // other ranks' vertices); its own rows are its state's.
+  void refresh_from_files(int b, Positions& P) {
+    const Block& block = *slots_[b].block;
+    const auto local = [&](int v) { return std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), v) - block.vertex_ids.begin(); };
+    for (const Neighbour& x : from_[b]) {
+      const std::vector<double> rows = store_->load_doubles(b, "from" + std::to_string(x.block));
+      for (size_t j = 0; j < x.ids.size(); ++j) P.row(local(x.ids[j])) = Eigen::RowVector3d(rows[3 * j], rows[3 * j + 1], rows[3 * j + 2]);
+    }
+    for (size_t i = 0; i < block.vertex_ids.size(); ++i)
+      if (block::rank_of_block(block.vertex_blocks[i], static_cast<int>(slots_.size()), comm_.size()) != comm_.rank())
+        P.row(static_cast<Eigen::Index>(i)) = V_.row(block.vertex_ids[i]);
+  }
+
+
+  // V_ becomes the rows of `ids` (any order, repeats allowed) at the input's positions.
+  void hold(std::vector<int> ids) {
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    ids.shrink_to_fit();
+    Positions rows = read_held_(ids);
+    V_ = HeldRows::some(std::move(ids), std::move(rows));
   }
 
   NormalRoundsPart& acquire(int b) {
@@ -236,7 +324,9 @@ class BlockParts {
     }
     if (!s.refreshed) {
       Positions& P = s.part->positions();
-      for (size_t i = 0; i < s.block->vertex_ids.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = V_.row(s.block->vertex_ids[i]);
+      if (by_file_) refresh_from_files(b, P);
+      else
+        for (size_t i = 0; i < s.block->vertex_ids.size(); ++i) P.row(static_cast<Eigen::Index>(i)) = V_.row(s.block->vertex_ids[i]);
       s.refreshed = true;
       s.moved = true;
     }
@@ -269,6 +359,11 @@ class BlockParts {
   int threads_;
   double l_;
   HeldRows V_;  // the positions of the held vertices as of the last published round
+  std::function<Positions(const std::vector<int>&)> read_held_;
+  bool by_file_ = false;  // on disk without every vertex's row (V_ holds the rows crossing ranks)
+  std::vector<std::vector<Neighbour>> from_;  // by_file_: per block, the blocks its halo rows come from
+  std::vector<std::vector<int>> to_;          // by_file_: per block, the blocks that take some of its rows
+  int vertices_;
   BlockedReport& report_;
   block::Communicator& comm_;
   std::optional<block::BlockStore> store_;
@@ -348,7 +443,7 @@ DenoiseResult denoise_in_blocks(const Mesh& mesh, const DenoiseOptions& o, const
   report.blocks = start.count;
   report.halo = halo;
   {
-    BlockParts parts(HeldRows::every(P.V), {}, start.count, [&](int b) { return block::extract_block(P, pvf, owner, b, halo, ex); },
+    BlockParts parts(n, HeldRows::every(P.V), {}, start.count, [&](int b) { return block::extract_block(P, pvf, owner, b, halo, ex); },
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
     r.normal_field = run_rounds(parts, nf, n, P.F.rows(), start.l);
     // Labels per edge of the caller's topology: its edges in key order.
@@ -458,12 +553,16 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   report.halo = halo;
   HeldRows result;
   {
-    HeldRows start_rows = HeldRows::some({}, {});  // on a rank of several: its blocks' rows, once they are cut
-    if (alone) {
+    // One process with its blocks in memory holds every vertex's row; on a rank of several, or
+    // with the blocks on disk, BlockParts holds only the rows that cross ranks and blocks
+    // leave each other their halos' rows in files.
+    const bool every = alone && bo.scratch.empty();
+    HeldRows start_rows = HeldRows::some({}, {});
+    if (every) {
       start_rows = HeldRows::every(io::read_ply_positions(in));
       outliers::apply(start.outliers, start_rows.rows);
     }
-    BlockParts parts(std::move(start_rows), input_rows, start.count,
+    BlockParts parts(n, std::move(start_rows), input_rows, start.count,
                      [&](int b) {
                        if (kept.empty() || !kept[b]) return cut(b, halo);
                        Block block = std::move(*kept[b]);  // cut while measuring, with step 0's rows
@@ -474,7 +573,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     report.face_passes = source->face_passes();
     // Over several processes each writes its own rows of the result.
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, !alone);
-    result = alone ? std::move(parts.positions()) : parts.take_own_rows();
+    result = every ? std::move(parts.positions()) : parts.take_own_rows();
     report.bytes_written = parts.bytes_written();
     report.bytes_read = parts.bytes_read();
   }

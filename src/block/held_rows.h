@@ -22,6 +22,7 @@ struct HeldRows {
   Eigen::Index index(int v) const {
     return all ? v : static_cast<Eigen::Index>(std::lower_bound(ids.begin(), ids.end(), v) - ids.begin());
   }
+  bool holds(int v) const { return all || std::binary_search(ids.begin(), ids.end(), v); }
   auto row(int v) { return rows.row(index(v)); }
   auto row(int v) const { return rows.row(index(v)); }
 };

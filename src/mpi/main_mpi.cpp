@@ -1,7 +1,7 @@
 // mrfmesh-mpi: the default denoiser (`mrfmesh smooth`) with its blocks spread over MPI ranks
 // (issue 16; docs/scale.md):
 //
-//   mpirun -np N mrfmesh-mpi smooth in.ply -o out.ply [--blocks B] [--labels labels.csv]
+//   mpirun -np N mrfmesh-mpi smooth in.ply -o out.ply [--blocks B] [--scratch DIR] [--labels labels.csv]
 //
 // Each rank runs the blocks it holds (block::rank_of_block) and the ranks combine the
 // statistics and exchange positions between rounds; the output is the bytes `mrfmesh smooth`
@@ -37,7 +37,7 @@ namespace {
 using namespace mrfmesh;
 
 struct Options {
-  std::string input, output, labels;
+  std::string input, output, labels, scratch;
   int blocks = 0, threads = 0;
   cli::Globals g;
 };
@@ -68,6 +68,7 @@ RankRun rank_run(const Options& o, const mpi::MpiCommunicator& comm) {
   RankRun run;
   run.denoise.threads = o.threads > 0 ? o.threads : std::max(1, std::min(bound, shared));
   run.blocks.blocks = o.blocks > 0 ? o.blocks : comm.size();
+  run.blocks.scratch = o.scratch;
   return run;
 }
 
@@ -170,6 +171,9 @@ int main(int argc, char** argv) {
     smooth->add_option("--blocks", o.blocks, "Blocks over all ranks (default: one per rank; ranks may hold none)")
         ->check(CLI::Range(1, 1 << 20));
     smooth->add_option("--labels", o.labels, "Write the final edge labels as CSV 'v0,v1,label' (0 = ridge)");
+    smooth->add_option("--scratch", o.scratch,
+                       "Directory for the blocks of a rank waiting on disk between the steps of a round (each rank "
+                       "makes its own directory in it; default: every rank keeps its blocks in memory)");
     smooth->add_option("--threads", o.threads, "Threads per rank (default: the machine's cores / its ranks)")
         ->check(CLI::Range(1, 1024));
     cli::add_quiet_flag(*smooth, o.g);

@@ -109,9 +109,14 @@ for m in fandisk two_bfs; do
       grep -q "cut from the file" $m.fmpi$np.log || fail "$m mpirun -np $np did not run from the file: $(cat $m.fmpi$np.log)"
       same $m.fcore.ply $m.fmpi$np.ply
     done
+    # Each rank's blocks on disk: the halo rows of a rank's own blocks go through files, the
+    # others' through the exchange.
+    mpirun_ -np 2 "$mpi" smooth $m.bin.ply -o $m.fmpid.ply --blocks 5 --scratch "$work" -q || fail "$m mpirun -np 2 --scratch"
+    same $m.fcore.ply $m.fmpid.ply
+    [ -z "$(ls -d "$work"/mrfmesh-blocks-* 2>/dev/null)" ] || fail "a rank's blocks' directory was left behind"
   fi
 done
-echo "ok: from the file: fandisk and two_bfs with --memory, --blocks 5${mpi:+ and mpirun -np 1/2/3}: identical to in core"
+echo "ok: from the file: fandisk and two_bfs with --memory, --blocks 5${mpi:+, mpirun -np 1/2/3 and -np 2 with --scratch}: identical to in core"
 
 # The smooth model in blocks (block/blocked_low_pass.h): a noisy bumpy torus of 50 000
 # vertices, which the default smooths with the low-pass. 8 blocks with their 82-ring halos
@@ -132,6 +137,8 @@ if [ -n "$mpi" ]; then
   done
   mpirun_ -np 3 "$mpi" smooth torus.ply -o torus.mpi1b.ply --blocks 1 -q || fail "torus: one block on three ranks"
   same torus.core.ply torus.mpi1b.ply
+  mpirun_ -np 2 "$mpi" smooth torus.ply -o torus.mpid.ply --blocks 6 --scratch "$work" -q || fail "torus mpirun -np 2 --scratch"
+  same torus.core.ply torus.mpid.ply
 fi
 echo "ok: the low-pass in blocks: torus --blocks 8 ($(grep -o '[0-9.]* vertices per vertex' torus.b8.log)), --blocks 4 on disk${mpi:+, mpirun -np 2/3 in 6 blocks, one block on 3 ranks}: identical to in core"
 # Impulsive noise (step 0 of the default, src/mesh/outliers.h): fandisk with noise 0.05 and
