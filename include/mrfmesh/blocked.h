@@ -10,9 +10,10 @@
 // Scales: the noise estimate, the reorder decision, the normal field, and the smooth
 // low-pass model for a mesh the normal field does not explain (in batches of iterations
 // between halo refreshes, block/blocked_low_pass.h). denoise_in_blocks takes the
-// mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead: one process
-// holds the positions of every vertex beside its blocks, a rank of several only its blocks'
-// rows (docs/scale.md).
+// mesh in memory; denoise_file_in_blocks reads a binary PLY by offsets instead: with its
+// blocks in memory one process holds the positions of every vertex beside them, a rank of
+// several only its blocks' rows; with the blocks on disk only the rows that cross ranks
+// (docs/scale.md).
 
 #include <cstdint>
 #include <string>
@@ -70,12 +71,13 @@ inline constexpr std::uint64_t kInCoreBytesPerVertex = 550;
 inline constexpr MemoryNeed kBlockedReaderNeed = kReaderNeed;
 
 /// A run from a file (denoise_file_in_blocks) in one process: bytes per vertex of the whole
-/// mesh beside its blocks (the positions between rounds, 24; the low-pass's own ids, 4; the
-/// candidate bits and the region being cut), counted from the arrays, with a margin; the
-/// codes of the partition (8) are freed before any block is cut. It measures the mesh on the
-/// same blocks, so that phase needs no more (until 2026-12-24, late, it held the whole
-/// mesh's faces and adjacency: 100 bytes per vertex). A rank of several holds less: the rows
-/// of its blocks' vertices (docs/scale.md).
+/// mesh beside its blocks, counted from the arrays, with a margin: the positions between
+/// rounds (24, until 2026-12-25 also with the blocks on disk, where the halos now go through
+/// files: 4 per halo vertex), the low-pass's own ids (4), the candidate bits and the region
+/// being cut; the codes of the partition (8) are freed before any block is cut. It measures
+/// the mesh on the same blocks, so that phase needs no more (until 2026-12-24, late, it held
+/// the whole mesh's faces and adjacency: 100 bytes per vertex). A rank of several holds
+/// less: the rows of its blocks' vertices (docs/scale.md).
 inline constexpr std::uint64_t kFileBlockedBytesPerVertex = 40;
 
 /// Bytes per vertex (with its halo) that one block of the normal field holds at its peak:
