@@ -297,6 +297,7 @@ class BlockParts {
       const std::vector<double> rows = store_->load_doubles(b, "from" + std::to_string(x.block));
       for (size_t j = 0; j < x.ids.size(); ++j) P.row(local(x.ids[j])) = Eigen::RowVector3d(rows[3 * j], rows[3 * j + 1], rows[3 * j + 2]);
     }
+    if (comm_.size() == 1) return;
     for (size_t i = 0; i < block.vertex_ids.size(); ++i)
       if (block::rank_of_block(block.vertex_blocks[i], static_cast<int>(slots_.size()), comm_.size()) != comm_.rank())
         P.row(static_cast<Eigen::Index>(i)) = V_.row(block.vertex_ids[i]);
@@ -509,9 +510,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   // those positions.
   const auto input_rows = [&](const std::vector<int>& ids) {
     Positions rows = io::read_ply_rows(in, ids);
-    for (const outliers::Replacement& x : start.outliers)
-      if (const auto it = std::lower_bound(ids.begin(), ids.end(), x.vertex); it != ids.end() && *it == x.vertex)
-        rows.row(it - ids.begin()) = x.position.transpose();
+    outliers::apply(block::replacements_among(ids, start.outliers), rows);
     return rows;
   };
   const auto cut = [&](int b, int rings) {

@@ -7,6 +7,8 @@
 // every step of the default computes the same bits on a block's own elements as on the whole
 // mesh, as long as the halo is wider than the steps reach (halo_rings).
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -76,5 +78,18 @@ Block extract_block(const Mesh& mesh, const Csr& vf, const std::vector<int>& own
 /// computes the block's own elements exactly: the number of steps of the round that read a
 /// neighbour (each reaches one ring further), plus one for the round's record.
 int halo_rings(const NormalMrfOptions& o);
+
+/// A Morton block of B vertices on a surface holds about B + c H sqrt(B) with its halo of H
+/// rings; measured on the 1M cube, c = 3.7 in 4 blocks (1.60 vertices held per vertex) and
+/// 5.6 in 5 (2.02): the blocks are not square, and the memory plans take the worst, c = 6.
+inline constexpr double kHaloSides = 6;
+
+/// The vertices a block of `own` vertices holds with a halo of `halo` rings, as the memory
+/// plans estimate it: own + kHaloSides H sqrt(own), plus 3 H^2 (the disc of H rings around a
+/// block too small to have a side), at most `vertices` (the whole mesh).
+inline double held_vertices(double own, int halo, double vertices) {
+  const double h = halo;
+  return std::min(own + kHaloSides * h * std::sqrt(own) + 3 * h * h, vertices);
+}
 
 }  // namespace mrfmesh::block

@@ -27,18 +27,17 @@ constexpr int kNoiseHalo = 3;
 // adjacency, which that run holds). The samples do not depend on the blocks.
 constexpr int kNoiseBlockVertices = 1 << 18;
 
-// Blocks for a budget of `memory` bytes per block with its halo: 1 without a budget. A
-// Morton block of B vertices on a surface holds about B + c H sqrt(B) with its halo of H
-// rings; measured on the 1M cube, c = 3.7 in 4 blocks (1.60 vertices held per vertex) and
-// 5.6 in 5 (2.02): the blocks are not square, and the worst case is taken, c = 6. B is the
-// root of B + c H sqrt(B) = memory / kBlockBytesPerVertex, but at least (c H)^2: below that
+// Blocks for a budget of `memory` bytes per block with its halo: 1 without a budget. A block
+// of B vertices holds about B + c H sqrt(B) with its halo of H rings (c = kHaloSides,
+// blocks.h). B is the root of B + c H sqrt(B) = memory / kBlockBytesPerVertex, but at least
+// (c H)^2: below that
 // the halo is larger than the block, and smaller blocks only hold more of their neighbours
 // (on fandisk, 6475 vertices, a 2 MB budget asked for 500 blocks, each the whole mesh).
 int block_count(const BlockedOptions& b, int num_vertices, int halo) {
   if (b.blocks > 0) return b.blocks;
   if (b.memory == 0) return 1;
   const double held = static_cast<double>(b.memory) / kBlockBytesPerVertex;
-  const double h = 3.0 * halo;  // sqrt(B) = -cH/2 + sqrt((cH/2)^2 + held), c = 6
+  const double h = kHaloSides / 2 * halo;  // sqrt(B) = -cH/2 + sqrt((cH/2)^2 + held)
   const double root = -h + std::sqrt(h * h + held);
   const double own = std::max(root * root, 4 * h * h);
   return std::max(1, static_cast<int>(std::min(std::ceil(num_vertices / own), static_cast<double>(kMaxBlocks))));
@@ -187,11 +186,13 @@ std::vector<outliers::Replacement> blocked_outliers(const Mesh& mesh, const Csr&
 
 }  // namespace
 
-void take_replacements(Block& block, const std::vector<outliers::Replacement>& all) {
-  for (const outliers::Replacement& r : all) {
-    const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
-    if (it != block.vertex_ids.end() && *it == r.vertex) block.mesh.V.row(it - block.vertex_ids.begin()) = r.position.transpose();
-  }
+std::vector<outliers::Replacement> replacements_among(const std::vector<int>& ids,
+                                                      const std::vector<outliers::Replacement>& all) {
+  std::vector<outliers::Replacement> out;
+  for (const outliers::Replacement& r : all)
+    if (const auto it = std::lower_bound(ids.begin(), ids.end(), r.vertex); it != ids.end() && *it == r.vertex)
+      out.push_back({static_cast<int>(it - ids.begin()), r.position});
+  return out;
 }
 
 int rounds_halo(const BlockedOptions& bo, const DenoiseOptions& o) {
@@ -339,13 +340,9 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
         if (later && !near[b]) continue;
         visit(b, false, [&](Block& block) {
           if (!later) return test_block(block, nullptr, all, pinned, s.noise.sigma * s.l, z, threads, finds);
-          std::vector<Replacement> here;  // the last pass's finds in the block, in local numbers
-          for (const Replacement& r : last) {
-            const auto it = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), r.vertex);
-            if (it != block.vertex_ids.end() && *it == r.vertex) here.push_back({static_cast<int>(it - block.vertex_ids.begin()), r.position});
-          }
+          // The last pass's finds in the block, in local numbers, and the own vertices near them.
           std::vector<int> candidates;  // global numbers, increasing (vertex_ids is)
-          for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, here))
+          for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, replacements_among(block.vertex_ids, last)))
             if (block.owned_vertices[u]) candidates.push_back(block.vertex_ids[u]);
           if (!candidates.empty()) test_block(block, &candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds);
         });

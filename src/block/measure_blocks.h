@@ -84,7 +84,14 @@ double cell_length(const io::PlyLayout& in, const CodeRanges& ranges);
 Start start_from_file_blocks(FileBlocks& source, int count, int halo, const DenoiseOptions& o, int threads, Communicator& comm,
                              std::vector<std::optional<Block>>* kept);
 
+/// The replacements of `all` (sorted by vertex) whose vertex is among `ids` (increasing),
+/// renumbered to its place there: a block's or a set of rows' local numbers.
+std::vector<outliers::Replacement> replacements_among(const std::vector<int>& ids,
+                                                      const std::vector<outliers::Replacement>& all);
+
 /// The replacements (sorted by vertex) into the rows of the block's vertices they move.
-void take_replacements(Block& block, const std::vector<outliers::Replacement>& all);
+inline void take_replacements(Block& block, const std::vector<outliers::Replacement>& all) {
+  outliers::apply(replacements_among(block.vertex_ids, all), block.mesh.V);
+}
 
 }  // namespace mrfmesh::block

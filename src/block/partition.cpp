@@ -26,30 +26,32 @@ std::uint64_t spread_bits(std::uint64_t x) {
   return x;
 }
 
-// The sorted codes of the rows of V.
+// The codes of the rows of V, appended.
 void add_codes(const CodeRanges& r, const Positions& V, std::vector<std::uint64_t>& codes) {
   for (Eigen::Index v = 0; v < V.rows(); ++v) codes.push_back(r.code(V.row(v).transpose()));
 }
 
-// The boundaries from every process's sorted codes (n in all): first[b - 1] is the code of
+// The boundaries from every process's codes (sorted here) (n in all): first[b - 1] is the code of
 // the element of rank ceil(b n / blocks) in code order, the smallest c with more than that
 // many codes <= c, found by bisection of all boundaries at once.
-std::vector<std::uint64_t> boundaries(const std::vector<std::uint64_t>& codes, long long n, int blocks, Communicator& comm) {
-  const int m = std::max(0, blocks - 1);
+std::vector<std::uint64_t> boundaries(std::vector<std::uint64_t>& codes, long long n, int blocks, Communicator& comm) {
+  std::sort(codes.begin(), codes.end());
+  blocks = std::max(1, blocks);
+  const int m = blocks - 1;
   std::vector<std::uint64_t> lo(m, 0), hi(m, kTopCode);
   std::vector<long long> want(m);
   for (int b = 1; b <= m; ++b) want[b - 1] = (b * n + blocks - 1) / blocks;
+  std::vector<std::uint64_t> mid(m);
+  std::vector<long long> at_most(m);
   for (int step = 0; step < 64; ++step) {
-    std::vector<long long> at_most(m);
     for (int i = 0; i < m; ++i) {
-      const std::uint64_t mid = lo[i] + (hi[i] - lo[i]) / 2;
-      at_most[i] = std::upper_bound(codes.begin(), codes.end(), mid) - codes.begin();
+      mid[i] = lo[i] + (hi[i] - lo[i]) / 2;
+      at_most[i] = std::upper_bound(codes.begin(), codes.end(), mid[i]) - codes.begin();
     }
     comm.sum(at_most);
     for (int i = 0; i < m; ++i) {
-      const std::uint64_t mid = lo[i] + (hi[i] - lo[i]) / 2;
-      if (at_most[i] > want[i]) hi[i] = mid;
-      else lo[i] = mid + 1;
+      if (at_most[i] > want[i]) hi[i] = mid[i];
+      else lo[i] = mid[i] + 1;
     }
   }
   for (int i = 0; i < m; ++i)
@@ -82,9 +84,8 @@ CodeRanges code_ranges(const Positions& V, int blocks) {
   std::vector<std::uint64_t> codes;
   codes.reserve(static_cast<size_t>(V.rows()));
   add_codes(r, V, codes);
-  std::sort(codes.begin(), codes.end());
   Communicator one_process;
-  r.first = boundaries(codes, V.rows(), std::max(1, blocks), one_process);
+  r.first = boundaries(codes, V.rows(), blocks, one_process);
   return r;
 }
 
@@ -115,8 +116,7 @@ CodeRanges code_ranges(const io::PlyLayout& layout, int blocks, Communicator& co
   std::vector<std::uint64_t> codes;
   codes.reserve(static_cast<size_t>(end - begin));
   io::for_each_ply_position_chunk(layout, [&](int, const Positions& rows) { add_codes(r, rows, codes); }, begin, end);
-  std::sort(codes.begin(), codes.end());
-  r.first = boundaries(codes, n, std::max(1, blocks), comm);
+  r.first = boundaries(codes, n, blocks, comm);
   return r;
 }
 

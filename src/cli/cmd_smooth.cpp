@@ -11,7 +11,6 @@
 // --preset thesis-11.N sets the parameters of the thesis's Fig. 11.N (mrfmesh/presets.h).
 #include <charconv>
 #include <chrono>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -137,10 +136,8 @@ void add_request_options(CLI::App& cmd, Opts& o) {
 // --blocks alone keeps them in memory.
 // --blocks N alone keeps all N blocks in memory, each with its halo: a request whose blocks
 // would not fit is refused instead of running out of memory (many blocks on a small mesh:
-// every block's halo is the whole mesh). A block of B own vertices holds about
-// B + 6 H sqrt(B) + 3 H^2 with its halo of H rings (block_count's estimate, and the 3 H^2 of
-// a disc of H rings around a block too small to have a side), at most the whole mesh,
-// kBlockBytesPerVertex each.
+// every block's halo is the whole mesh). Each holds block::held_vertices, kBlockBytesPerVertex
+// each.
 BlockedOptions blocked_options(const Opts& o, std::uint64_t budget, std::uint64_t available, std::uint64_t whole,
                                std::uint64_t least, const std::string& needs, std::uint64_t vertices) {
   if (budget > 0 && budget < least)
@@ -152,9 +149,9 @@ BlockedOptions blocked_options(const Opts& o, std::uint64_t budget, std::uint64_
     b.scratch = o.scratch.empty() ? std::filesystem::temp_directory_path().string() : o.scratch;
   if (b.scratch.empty() && o.blocks > 0) {
     const double own = static_cast<double>(vertices) / o.blocks;
-    const double rings = block::halo_rings(NormalMrfOptions{});
-    const double halo = 6.0 * rings * std::sqrt(own) + 3.0 * rings * rings;
-    const double held = o.blocks * std::min(own + halo, static_cast<double>(vertices)) * kBlockBytesPerVertex;
+    const double held = o.blocks *
+                        block::held_vertices(own, block::halo_rings(NormalMrfOptions{}), static_cast<double>(vertices)) *
+                        kBlockBytesPerVertex;
     if (whole + held > static_cast<double>(available))
       throw UsageError(fmt::format("--blocks {}: the blocks, all in memory with their halos, would need about {:.0f} MB "
                                    "of the {:.0f} MB available; give fewer blocks, or --scratch DIR to keep them on disk",
