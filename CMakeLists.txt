@@ -55,6 +55,7 @@ add_library(mrfmesh_lib
   src/block/blocks.cpp
   src/block/partition.cpp
   src/block/file_blocks.cpp
+  src/block/rank_share.cpp
   src/block/write_parts.cpp
   src/block/block_store.cpp
   src/block/blocked_denoise.cpp

@@ -65,9 +65,10 @@ def main():
             runs.append((f"mpirun -np {p}", ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(p), mpi,
                                              "smooth", noisy, "-o"]))
     print(f"bumpy torus: {nv} vertices, {nf} faces" if a.torus else f"cube n = {a.n}: {nv} vertices, {nf} faces")
-    # What a run from the file read from the input, as it counts it: the positions twice per
-    # cut of a block (its own cells, its candidates) and the region's rows, the faces once per
-    # cut and once to copy them to the output.
+    # What a run from the file read from the input, as it counts it. One process: the positions
+    # twice per cut of a block (its own cells, its candidates) and the region's rows, the faces
+    # once per cut and once to copy them to the output. Several ranks: each reads its share
+    # once (the most any rank read).
     print("| run | wall s | ratio to in core | peak RSS MB | blocks (halo rings) | vertices held per vertex | "
           "scratch MB written | scratch MB read | input MB read (passes over its faces: cuts + output) | same bytes as in core |")
     print("|---|---|---|---|---|---|---|---|---|---|")
@@ -85,6 +86,10 @@ def main():
         f = re.search(r"cut from the file in (\d+) passes", log)
         mb = re.search(r"passes over its faces \(([\d.]+) MB read from it\)", log)
         read = f"{float(mb.group(1)):.0f} ({f.group(1)} + 1)" if f and mb else "-"
+        # Several ranks: the most one rank read (each reads its share, src/block/rank_share.h).
+        ranked = re.search(r"at most ([\d.]+) MB read by a rank, ([\d.]+) of the file; (\d+) cuts", log)
+        if ranked:
+            read = f"{float(ranked.group(1)):.0f} per rank ({ranked.group(2)} of the file; {ranked.group(3)} cuts read it all)"
         if base is None:
             base = out
             ratio, same = "1", "-"

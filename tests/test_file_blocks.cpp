@@ -13,6 +13,7 @@
 #include "block/blocks.h"
 #include "block/file_blocks.h"
 #include "block/partition.h"
+#include "block/rank_share.h"
 #include "io/ply_stream.h"
 #include "mrfmesh/blocked.h"
 #include "mrfmesh/denoise.h"
@@ -21,6 +22,7 @@
 #include "mrfmesh/noise.h"
 #include "mrfmesh/shapes.h"
 #include "mrfmesh/topology.h"
+#include "thread_ranks.h"
 
 using namespace mrfmesh;
 
@@ -171,6 +173,53 @@ TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
     }
     if (cell < 1) EXPECT_GT(source.face_passes(), 12) << "the small cells never made a region grow";
     else EXPECT_EQ(source.face_passes(), 6);
+  }
+}
+
+// Each rank of several reads only its share of the file (1/P of the positions and of the
+// faces, byte for byte) and gets from the others what its blocks need: every block it cuts
+// equals extract_block's on the whole mesh. With cells too small for the halo the regions
+// must grow past what the share holds, and those cuts read the file (counted).
+TEST(RankShare, EachRankReadsItsShareAndCutsWhatTheWholeMeshGives) {
+  const std::string path = temp("cube_share.ply");
+  const Mesh m = noisy_cube(path);
+  const Csr vf = block::checked_vertex_faces(m.F, m.num_vertices());
+  constexpr int kBlocks = 7;
+  const std::vector<int> owner = block::morton_blocks(m.V, kBlocks);
+  for (const int ranks : {2, 3}) {
+    for (const double cell : {10.0, 0.5}) {
+      test_ranks::ThreadRanks all(ranks);
+      all.run([&](test_ranks::ThreadRanks::Rank& comm) {
+        const auto layout = io::streamable_ply(path);  // this rank's own count of bytes read
+        ASSERT_TRUE(layout);
+        const block::CodeRanges ranges = block::code_ranges(*layout, kBlocks, comm);
+        const std::uint64_t before = *layout->bytes_read;
+        block::FileBlocks source(*layout, ranges, cell, &comm);
+        const auto [vb, ve] = block::row_share(layout->num_vertices, comm.rank(), ranks);
+        const auto [fb, fe] = block::row_share(layout->num_faces, comm.rank(), ranks);
+        EXPECT_EQ(*layout->bytes_read - before, layout->vertex_stride * static_cast<std::uint64_t>(ve - vb) +
+                                                    layout->face_stride() * static_cast<std::uint64_t>(fe - fb))
+            << "rank " << comm.rank() << " of " << ranks << " read more than its share";
+        block::ExtractScratch ex;
+        for (int b = 0; b < kBlocks; ++b) {
+          if (block::rank_of_block(b, kBlocks, ranks) != comm.rank()) continue;
+          const block::Block want = block::extract_block(m, vf, owner, b, 8, ex);
+          const std::uint64_t cut_from = *layout->bytes_read;
+          const block::Block got = source.extract(b, 8, true);
+          EXPECT_EQ(want.vertex_ids, got.vertex_ids) << "block " << b << ", " << ranks << " ranks, cell " << cell;
+          EXPECT_EQ(want.face_ids, got.face_ids) << "block " << b;
+          EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << "block " << b;
+          EXPECT_EQ(want.mesh.F, got.mesh.F) << "block " << b;
+          EXPECT_EQ(want.owned_vertices, got.owned_vertices);
+          EXPECT_EQ(want.owned_faces, got.owned_faces);
+          EXPECT_EQ(want.vertex_blocks, got.vertex_blocks);
+          if (cell > 1) EXPECT_EQ(*layout->bytes_read, cut_from) << "a cut within the share read the file";
+          EXPECT_TRUE(same_bits(source.rows(got.vertex_ids), want.mesh.V)) << "the share's rows";
+        }
+        if (cell > 1) EXPECT_EQ(source.file_cuts(), 0);
+        else EXPECT_GT(source.file_cuts(), 0) << "the small cells never grew past the share";
+      });
+    }
   }
 }
 

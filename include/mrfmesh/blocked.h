@@ -41,6 +41,7 @@ struct BlockedReport {
   int low_pass_batches = 0;           ///< batches of the low-pass in blocks (0: the normal field was kept)
   bool from_file = false;             ///< the blocks were cut out of the input file (denoise_file_in_blocks)
   int face_passes = 0;                ///< passes over the file's faces to cut them out
+  int file_cuts = 0;                  ///< cuts of a rank of several that read the whole file (rank_share.h)
   std::uint64_t input_bytes_read = 0;  ///< read from the input file by this process (a run from the file)
 };
 

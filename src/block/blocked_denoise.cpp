@@ -500,7 +500,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   const int count = block::blocks_for(bo, o, n);
   const int halo = block::rounds_halo(bo, o);
   const CodeRanges ranges = block::code_ranges(in, count, comm);
-  std::optional<FileBlocks> source(std::in_place, in, ranges, halo * block::cell_length(in, ranges));
+  std::optional<FileBlocks> source(std::in_place, in, ranges, halo * block::cell_length(in, ranges), &comm);
   std::vector<std::optional<Block>> kept(bo.scratch.empty() ? count : 0);  // the blocks, when they stay in memory
   const Start start = block::start_from_file_blocks(*source, count, halo, o, threads, comm, kept.empty() ? nullptr : &kept);
   DenoiseResult r;
@@ -509,7 +509,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   // The input's rows of `ids` with step 0's replacements (the models' input), and a block at
   // those positions.
   const auto input_rows = [&](const std::vector<int>& ids) {
-    Positions rows = io::read_ply_rows(in, ids);
+    Positions rows = source->rows(ids);
     outliers::apply(block::replacements_among(ids, start.outliers), rows);
     return rows;
   };
@@ -531,9 +531,9 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     if (alone) {
       write(HeldRows::every(io::read_ply_positions(in)));
     } else {
-      std::vector<int> share(static_cast<size_t>(static_cast<long long>(n) * (comm.rank() + 1) / comm.size() -
-                                                 static_cast<long long>(n) * comm.rank() / comm.size()));
-      std::iota(share.begin(), share.end(), static_cast<int>(static_cast<long long>(n) * comm.rank() / comm.size()));
+      const auto [begin, end] = block::row_share(n, comm.rank(), comm.size());
+      std::vector<int> share(static_cast<size_t>(end - begin));
+      std::iota(share.begin(), share.end(), begin);
       Positions rows = io::read_ply_rows(in, share);
       write(HeldRows::some(std::move(share), std::move(rows)));
     }
@@ -570,6 +570,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
                      },
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
     report.face_passes = source->face_passes();
+    report.file_cuts = source->file_cuts();
     // Over several processes each writes its own rows of the result.
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, !alone);
     result = every ? std::move(parts.positions()) : parts.take_own_rows();
@@ -586,6 +587,7 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     const int lhalo = std::max(halo, kLowPassHalo);
     const LowPassBlocks lb{n, start.count, lhalo, [&](int b) { return cut(b, lhalo); }, pinned, start.l, bo.scratch, [&] {
                              report.face_passes = source->face_passes();
+                             report.file_cuts = source->file_cuts();
                              source.reset();
                            }};
     std::vector<int> own;

@@ -10,8 +10,6 @@
 namespace mrfmesh::block {
 namespace {
 
-// 21 bits per axis: a grid of 2^21 cells a side is finer than any cell this is used with.
-constexpr int kAxisBits = 21;
 // Cells of a quarter of the halo's length, the region reaching four of them each way: the
 // same reach (H l) as one whole cell, but the region follows the block's shape within a
 // quarter cell instead of a whole one. A region the rings escape is cut again with cells
@@ -19,36 +17,21 @@ constexpr int kAxisBits = 21;
 // bumpy torus (a tube 260 l across, cells of 82 l) took in much of the tube: 310 MB of the
 // run's 523 MB peak under --memory 250M.
 constexpr int kCellsPerHalo = 4;
-constexpr std::int64_t kAxisCells = std::int64_t{1} << kAxisBits;
-
-std::uint64_t pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return static_cast<std::uint64_t>(x) << (2 * kAxisBits) | static_cast<std::uint64_t>(y) << kAxisBits |
-         static_cast<std::uint64_t>(z);
-}
 
 }  // namespace
 
-FileBlocks::FileBlocks(const io::PlyLayout& layout, const CodeRanges& ranges, double cell)
-    : layout_(layout), ranges_(ranges), lo_(ranges.lo), cell_(cell) {
-  const double extent = (ranges.hi - ranges.lo).maxCoeff();
-  // A cell no smaller than the grid allows (the superset only grows with the cell).
-  cell_ = std::max({cell_ / kCellsPerHalo, extent / static_cast<double>(kAxisCells - 2), 1e-300});
-}
-
-std::uint64_t FileBlocks::cell_key(const Vec3& p, double cell) const {
-  std::int64_t c[3];
-  for (int k = 0; k < 3; ++k)
-    c[k] = std::clamp(static_cast<std::int64_t>(std::floor((p[k] - lo_[k]) / cell)), std::int64_t{0}, kAxisCells - 1);
-  return pack(c[0], c[1], c[2]);
+FileBlocks::FileBlocks(const io::PlyLayout& layout, const CodeRanges& ranges, double cell, Communicator* comm)
+    : layout_(layout), ranges_(ranges), grid_(ranges.lo, (ranges.hi - ranges.lo).maxCoeff(), cell / kCellsPerHalo) {
+  if (comm && comm->size() > 1) share_ = gather_rank_share(layout, ranges, grid_, kCellsPerHalo, *comm);
 }
 
 Block FileBlocks::extract(int b, int halo, bool check) {
-  for (double cell = cell_;; cell *= 2) {  // doubled: a region a few times too small costs a few passes
+  for (CellGrid grid = grid_;; grid = grid.scaled(2)) {  // doubled: a region a few times too small costs a few passes
     bool escaped = false;
     std::vector<std::uint64_t> near;
-    Block block = cut(b, halo, cell, check, escaped, near);
+    Block block = cut(b, halo, grid, check, escaped, near);
     if (escaped) continue;
-    regions_[b] = {cell, std::move(near)};
+    regions_.insert_or_assign(b, Region{grid, std::move(near)});
     return block;
   }
 }
@@ -57,54 +40,85 @@ bool FileBlocks::may_hold(int b, const Vec3& p) const {
   const auto it = regions_.find(b);
   if (it == regions_.end()) return true;
   const Region& r = it->second;
-  return std::binary_search(r.cells.begin(), r.cells.end(), cell_key(p, r.cell));
+  return std::binary_search(r.cells.begin(), r.cells.end(), r.grid.key(p));
 }
 
-Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped, std::vector<std::uint64_t>& near) {
+Positions FileBlocks::rows(const std::vector<int>& ids) const {
+  if (!share_) return io::read_ply_rows(layout_, ids);
+  Positions out(static_cast<Eigen::Index>(ids.size()), 3);
+  std::vector<int> missing;
+  std::vector<Eigen::Index> at;
+  for (size_t i = 0; i < ids.size(); ++i)
+    if (const Eigen::Index j = share_->find(ids[i]); j >= 0) {
+      out.row(static_cast<Eigen::Index>(i)) = share_->rows.row(j);
+    } else {
+      missing.push_back(ids[i]);
+      at.push_back(static_cast<Eigen::Index>(i));
+    }
+  if (missing.empty()) return out;
+  const Positions read = io::read_ply_rows(layout_, missing);
+  for (size_t i = 0; i < at.size(); ++i) out.row(at[i]) = read.row(static_cast<Eigen::Index>(i));
+  return out;
+}
+
+// visit(vertex, position) for every vertex of `from` (the share), or of the file, in order.
+template <class Visit>
+void FileBlocks::each_position(const RankShare* from, Visit&& visit) const {
+  if (from) {
+    for (size_t i = 0; i < from->vertex_ids.size(); ++i) visit(from->vertex_ids[i], from->rows.row(static_cast<Eigen::Index>(i)).transpose());
+    return;
+  }
+  io::for_each_ply_position_chunk(layout_, [&](int first, const Positions& rows) {
+    for (Eigen::Index i = 0; i < rows.rows(); ++i) visit(first + static_cast<int>(i), rows.row(i).transpose());
+  });
+}
+
+// visit(face, its 3 corners) for every face of `from`, or of the file, in order.
+template <class Visit>
+void FileBlocks::each_face(const RankShare* from, Visit&& visit) const {
+  if (from) {
+    for (size_t f = 0; f < from->face_ids.size(); ++f) visit(from->face_ids[f], from->faces.row(static_cast<Eigen::Index>(f)).data());
+    return;
+  }
+  io::for_each_ply_face_chunk(layout_, [&](int first, const int* c, int count) {
+    for (int i = 0; i < count; ++i) visit(first + i, c + 3 * i);
+  });
+}
+
+Block FileBlocks::cut(int b, int halo, const CellGrid& grid, bool check, bool& escaped, std::vector<std::uint64_t>& near) {
   const int n = layout_.num_vertices;
+  // The share holds every region cut with cells up to its limit; a wider one reads the file.
+  const RankShare* from = share_ && grid.cell() <= share_->cut_cell_limit() ? &*share_ : nullptr;
+  if (share_ && !from) ++file_cuts_;
   // The cells of b's own vertices, widened by kCellsPerHalo cells each way.
-  constexpr int reach = kCellsPerHalo;
   std::vector<std::uint64_t> own_cells;
   std::vector<int> own;  // b's vertices
-  io::for_each_ply_position_chunk(layout_, [&](int first, const Positions& rows) {
-    for (Eigen::Index i = 0; i < rows.rows(); ++i)
-      if (const Vec3 p = rows.row(i).transpose(); ranges_.block_of(p) == b) {
-        own_cells.push_back(cell_key(p, cell));
-        own.push_back(first + static_cast<int>(i));
-      }
+  each_position(from, [&](int v, const Vec3& p) {
+    if (ranges_.block_of(p) == b) {
+      own_cells.push_back(grid.key(p));
+      own.push_back(v);
+    }
   });
   std::sort(own_cells.begin(), own_cells.end());
   own_cells.erase(std::unique(own_cells.begin(), own_cells.end()), own_cells.end());
   near.clear();
-  const std::uint64_t mask = kAxisCells - 1;
-  for (std::uint64_t key : own_cells) {
-    const std::int64_t x = static_cast<std::int64_t>(key >> (2 * kAxisBits)), y = static_cast<std::int64_t>((key >> kAxisBits) & mask),
-                       z = static_cast<std::int64_t>(key & mask);
-    for (std::int64_t i = std::max<std::int64_t>(0, x - reach); i <= std::min(kAxisCells - 1, x + reach); ++i)
-      for (std::int64_t j = std::max<std::int64_t>(0, y - reach); j <= std::min(kAxisCells - 1, y + reach); ++j)
-        for (std::int64_t k = std::max<std::int64_t>(0, z - reach); k <= std::min(kAxisCells - 1, z + reach); ++k)
-          near.push_back(pack(i, j, k));
-  }
+  for (std::uint64_t key : own_cells) CellGrid::around(key, kCellsPerHalo, [&](std::uint64_t c) { near.push_back(c); });
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
   candidate_.assign((static_cast<size_t>(n) + 63) / 64, 0);
-  io::for_each_ply_position_chunk(layout_, [&](int first, const Positions& rows) {
-    for (Eigen::Index i = 0; i < rows.rows(); ++i)
-      if (std::binary_search(near.begin(), near.end(), cell_key(rows.row(i).transpose(), cell))) {
-        const size_t v = static_cast<size_t>(first) + static_cast<size_t>(i);
-        candidate_[v >> 6] |= std::uint64_t{1} << (v & 63);
-      }
+  each_position(from, [&](int v, const Vec3& p) {
+    if (std::binary_search(near.begin(), near.end(), grid.key(p)))
+      candidate_[static_cast<size_t>(v) >> 6] |= std::uint64_t{1} << (v & 63);
   });
 
   // Every face that touches a candidate, in file order, and the vertices they use.
   std::vector<int> face_ids, corners;
   ++passes_;
-  io::for_each_ply_face_chunk(layout_, [&](int first, const int* c, int count) {
-    for (int i = 0; i < count; ++i)
-      if (is_candidate(c[3 * i]) || is_candidate(c[3 * i + 1]) || is_candidate(c[3 * i + 2])) {
-        face_ids.push_back(first + i);
-        corners.insert(corners.end(), c + 3 * i, c + 3 * i + 3);
-      }
+  each_face(from, [&](int f, const int* c) {
+    if (is_candidate(c[0]) || is_candidate(c[1]) || is_candidate(c[2])) {
+      face_ids.push_back(f);
+      corners.insert(corners.end(), c, c + 3);
+    }
   });
   std::vector<int> ids = corners;
   std::sort(ids.begin(), ids.end());
@@ -113,7 +127,7 @@ Block FileBlocks::cut(int b, int halo, double cell, bool check, bool& escaped, s
   // The region as a mesh of its own, numbered in the global order, its vertices' blocks
   // from their positions in the file.
   Mesh region;
-  region.V = io::read_ply_rows(layout_, ids);
+  region.V = from ? rows(ids) : io::read_ply_rows(layout_, ids);
   std::vector<int> region_owner(ids.size());
   for (size_t i = 0; i < ids.size(); ++i) region_owner[i] = ranges_.block_of(region.V.row(static_cast<Eigen::Index>(i)).transpose());
   region.F.resize(static_cast<Eigen::Index>(face_ids.size()), 3);

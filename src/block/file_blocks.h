@@ -11,13 +11,20 @@
 // twice (b's own cells; the candidates) and reads the region's rows by their ids; the block
 // of a vertex is its code range's (partition.h). Over the whole mesh it holds one bit per
 // vertex (the candidates).
+// On a rank of several, the cuts read the rank's share (rank_share.h) instead of the file:
+// each rank reads 1/P of the file once, and a cut whose region needs cells wider than the
+// share's reads the file as one process does (counted, file_cuts).
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "block/blocks.h"
+#include "block/cell_grid.h"
+#include "block/communicator.h"
 #include "block/partition.h"
+#include "block/rank_share.h"
 #include "io/ply_stream.h"
 
 namespace mrfmesh::block {
@@ -26,7 +33,8 @@ class FileBlocks {
  public:
   /// `ranges`: the blocks (code_ranges of the file; their box sets the grid), `cell`: the
   /// grid's cell size (a block's halo in lengths, H l). Keeps references to both arguments.
-  FileBlocks(const io::PlyLayout& layout, const CodeRanges& ranges, double cell);
+  /// With `comm` of several ranks, gathers this rank's share (collective, rank_share.h).
+  FileBlocks(const io::PlyLayout& layout, const CodeRanges& ranges, double cell, Communicator* comm = nullptr);
 
   /// Block b with `halo` rings at the file's positions, as extract_block(whole mesh, vf,
   /// owner, b, halo) gives it. With `check`, the region is first checked as read_mesh would
@@ -41,29 +49,40 @@ class FileBlocks {
   /// block never cut.
   bool may_hold(int b, const Vec3& p) const;
 
+  /// The file's rows of `ids` (increasing): from the share where it holds them, else read.
+  Positions rows(const std::vector<int>& ids) const;
+
+  /// Cuts that read the whole file although a share was gathered (their regions' cells
+  /// were wider than the share's).
+  int file_cuts() const { return file_cuts_; }
+
   /// Passes over the file's faces so far (one per block, more when a region was widened).
   int face_passes() const { return passes_; }
   const io::PlyLayout& layout() const { return layout_; }
 
  private:
-  std::uint64_t cell_key(const Vec3& p, double cell) const;
-  Block cut(int b, int halo, double cell, bool check, bool& escaped, std::vector<std::uint64_t>& near);
+  Block cut(int b, int halo, const CellGrid& grid, bool check, bool& escaped, std::vector<std::uint64_t>& near);
+  template <class Visit>
+  void each_position(const RankShare* from, Visit&& visit) const;
+  template <class Visit>
+  void each_face(const RankShare* from, Visit&& visit) const;
   bool is_candidate(int v) const { return (candidate_[static_cast<size_t>(v) >> 6] >> (v & 63)) & 1; }
   void check_region(const Mesh& region, const std::vector<int>& ids, const std::vector<int>& face_ids,
                     const std::vector<int>& own) const;
 
   const io::PlyLayout& layout_;
   const CodeRanges& ranges_;
-  Vec3 lo_;
-  double cell_;
+  CellGrid grid_;
+  std::optional<RankShare> share_;
   std::vector<std::uint64_t> candidate_;  // one bit per vertex, reused
   struct Region {
-    double cell = 0;
+    CellGrid grid;
     std::vector<std::uint64_t> cells;  // sorted keys of the candidates' cells
   };
   std::map<int, Region> regions_;  // of the blocks cut so far, as last cut
   ExtractScratch scratch_;
   int passes_ = 0;
+  int file_cuts_ = 0;
 };
 
 }  // namespace mrfmesh::block

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "block/blocks.h"
@@ -320,34 +321,47 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
     // (an own vertex's two-ring lies in its block). They are found in the same visit that
     // tests them, on the blocks whose part may hold a moved vertex (FileBlocks::may_hold, from
     // the moved vertices' rows in the file): one visit per pass of the blocks near a find.
+    // The finders share each moved vertex's row in the file with its first find (the block
+    // holds it then), so no rank reads rows outside its share.
     std::vector<Replacement> last;  // the finds of the pass before
+    std::map<int, Vec3> original;   // the file's row of every vertex moved so far
     std::vector<char> near(count, 0);
     const auto next = [&](const std::vector<Replacement>& now) {
       last = now;
-      std::vector<int> ids;
-      for (const Replacement& r : now) ids.push_back(r.vertex);
-      const Positions rows = io::read_ply_rows(source.layout(), ids);
       for (int b : mine) {
         near[b] = 0;
-        for (Eigen::Index i = 0; i < rows.rows() && !near[b]; ++i) near[b] = source.may_hold(b, rows.row(i).transpose());
+        for (size_t i = 0; i < now.size() && !near[b]; ++i) near[b] = source.may_hold(b, original.at(now[i].vertex));
       }
       return std::vector<int>();  // each block finds its own candidates (below)
     };
     s.outliers = outliers::run_passes(next, [&](const std::vector<int>* later, const std::vector<Replacement>& all,
                                                 std::vector<Replacement>& found) {
-      std::vector<Replacement> finds;
+      std::vector<Replacement> finds, firsts;  // firsts: the file's rows of the first finds
       for (int b : mine) {
         if (later && !near[b]) continue;
         visit(b, false, [&](Block& block) {
-          if (!later) return test_block(block, nullptr, all, pinned, s.noise.sigma * s.l, z, threads, finds);
-          // The last pass's finds in the block, in local numbers, and the own vertices near them.
-          std::vector<int> candidates;  // global numbers, increasing (vertex_ids is)
-          for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, replacements_among(block.vertex_ids, last)))
-            if (block.owned_vertices[u]) candidates.push_back(block.vertex_ids[u]);
-          if (!candidates.empty()) test_block(block, &candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds);
+          const size_t before = finds.size();
+          if (!later) {
+            test_block(block, nullptr, all, pinned, s.noise.sigma * s.l, z, threads, finds);
+          } else {
+            // The last pass's finds in the block, in local numbers, and the own vertices near them.
+            std::vector<int> candidates;  // global numbers, increasing (vertex_ids is)
+            for (int u : outliers::two_rings_of(block.t.vertex_faces, block.mesh.F, replacements_among(block.vertex_ids, last)))
+              if (block.owned_vertices[u]) candidates.push_back(block.vertex_ids[u]);
+            if (!candidates.empty()) test_block(block, &candidates, all, pinned, s.noise.sigma * s.l, z, threads, finds);
+          }
+          // A vertex not moved before still has the file's row in the block.
+          for (size_t i = before; i < finds.size(); ++i)
+            if (const int v = finds[i].vertex; !original.count(v)) {
+              const auto at = std::lower_bound(block.vertex_ids.begin(), block.vertex_ids.end(), v) - block.vertex_ids.begin();
+              firsts.push_back({v, block.mesh.V.row(at).transpose()});
+            }
         });
       }
       share_finds(finds, comm, found);
+      std::vector<Replacement> rows;
+      share_finds(firsts, comm, rows);
+      for (const Replacement& r : rows) original.emplace(r.vertex, r.position);
     });
     // The models measure the mesh they are given, the replaced one (as in core): the own
     // edges at a replaced vertex leave the sum with their lengths before and enter it with
@@ -355,8 +369,9 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
     if (!s.outliers.empty()) {
       std::vector<int> moved;
       for (const Replacement& r : s.outliers) moved.push_back(r.vertex);
-      // Their rows in the file: the blocks may hold replaced rows already.
-      const Positions before = io::read_ply_rows(source.layout(), moved);
+      // Their rows in the file (the blocks may hold replaced rows already).
+      Positions before(static_cast<Eigen::Index>(moved.size()), 3);
+      for (size_t i = 0; i < moved.size(); ++i) before.row(static_cast<Eigen::Index>(i)) = original.at(moved[i]).transpose();
       Positions ends(2, 3);
       const auto is_moved = [&](int v) { return std::binary_search(moved.begin(), moved.end(), v); };
       util::ExactSum change;

@@ -89,9 +89,13 @@ CodeRanges code_ranges(const Positions& V, int blocks) {
   return r;
 }
 
+std::pair<int, int> row_share(long long n, int rank, int ranks) {
+  return {static_cast<int>(n * rank / ranks), static_cast<int>(n * (rank + 1) / ranks)};
+}
+
 CodeRanges code_ranges(const io::PlyLayout& layout, int blocks, Communicator& comm) {
   const long long n = layout.num_vertices;
-  const int begin = static_cast<int>(n * comm.rank() / comm.size()), end = static_cast<int>(n * (comm.rank() + 1) / comm.size());
+  const auto [begin, end] = row_share(n, comm.rank(), comm.size());
   CodeRanges r;
   std::vector<double> box(6, -std::numeric_limits<double>::infinity());  // max x y z, -min x y z
   std::string error;

@@ -9,6 +9,7 @@
 // step is exact on a block's own elements, blocks.h), so any partition gives the same bits.
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "block/communicator.h"
@@ -29,6 +30,10 @@ struct CodeRanges {
   /// The block whose range holds p's code.
   int block_of(const Vec3& p) const;
 };
+
+/// Rank r's rows [first, second) of n rows split over `ranks`: [r n / P, (r + 1) n / P)
+/// (what each rank reads of a file's positions and faces).
+std::pair<int, int> row_share(long long n, int rank, int ranks);
 
 /// The ranges of `blocks` >= 1 blocks for the positions V (all of them, one process): block
 /// b holds the vertices of rank [ceil(b n / blocks), ceil((b + 1) n / blocks)) in code order,

@@ -72,12 +72,12 @@ RankRun rank_run(const Options& o, const mpi::MpiCommunicator& comm) {
   return run;
 }
 
+// `from_file`: what a run from the file read (run_from_file), else empty.
 void report_run(const Options& o, const mpi::MpiCommunicator& comm, const DenoiseResult& r, const BlockedReport& report,
-                double seconds) {
+                double seconds, const std::string& from_file = "") {
   if (!o.g.quiet && comm.leader())
     std::cerr << fmt::format("{}: noise {:.3g} l; {}; {} ranks, {} blocks with {}-ring halos{} in {:.3f} s\n", o.output,
-                             r.noise.sigma, model_name(r.model), comm.size(), report.blocks, report.halo,
-                             report.from_file ? ", cut from the file" : "", seconds);
+                             r.noise.sigma, model_name(r.model), comm.size(), report.blocks, report.halo, from_file, seconds);
 }
 
 // A binary PLY to a binary PLY without labels runs from the file (denoise_file_in_blocks):
@@ -110,7 +110,14 @@ std::optional<int> run_from_file(const Options& o, mpi::MpiCommunicator& comm) {
     error = e.what();
   }
   if (!all_ranks_ok(comm, error)) return 1;
-  report_run(o, comm, r, report, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  // The most any rank read of the input (each reads its share, rank_share.h), and of its cuts
+  // the most that read the whole file.
+  std::vector<double> most{static_cast<double>(report.input_bytes_read), static_cast<double>(report.file_cuts)};
+  comm.max(most);
+  const double file_bytes = static_cast<double>(layout->face_offset) + static_cast<double>(layout->num_faces) * layout->face_stride();
+  report_run(o, comm, r, report, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
+             fmt::format(", cut from the file (at most {:.1f} MB read by a rank, {:.2f} of the file; {} cuts of a rank read all of it)",
+                         most[0] / 1e6, most[0] / file_bytes, static_cast<int>(most[1])));
   return 0;
 }
 
