@@ -87,9 +87,9 @@ def main():
         mb = re.search(r"passes over its faces \(([\d.]+) MB read from it\)", log)
         read = f"{float(mb.group(1)):.0f} ({f.group(1)} + 1)" if f and mb else "-"
         # Several ranks: the most one rank read (each reads its share, src/block/rank_share.h).
-        ranked = re.search(r"at most ([\d.]+) MB read by a rank, ([\d.]+) of the file; (\d+) cuts", log)
+        ranked = re.search(r"at most ([\d.]+) MB read by a rank, ([\d.]+) times its share of the file; (\d+) cuts", log)
         if ranked:
-            read = f"{float(ranked.group(1)):.0f} per rank ({ranked.group(2)} of the file; {ranked.group(3)} cuts read it all)"
+            read = f"{float(ranked.group(1)):.0f} per rank ({ranked.group(2)} x its share; {ranked.group(3)} cuts read it all)"
         if base is None:
             base = out
             ratio, same = "1", "-"

@@ -103,8 +103,10 @@ class BlockParts {
       }
     }
     if (!V_.all && !by_file_) hold(std::move(V_.ids));
+    setup_halo_exchange();  // the last read of the input: the caller may drop its source
   }
 
+ private:
   // Between rounds each rank receives the rows of its halo from their owners: the ids
   // once, here (a vertex in several of this rank's blocks once).
   void setup_halo_exchange() {
@@ -120,6 +122,8 @@ class BlockParts {
       for (const auto& part : list.get()) ids.insert(ids.end(), part.begin(), part.end());
     hold(std::move(ids));
   }
+
+ public:
 
   template <class Step>
   void each(Step&& step) {
@@ -380,7 +384,6 @@ class BlockParts {
 // with `own_rows_only` only the rows of its own vertices (they are written in parts).
 NormalMrfResult run_rounds(BlockParts& parts, const NormalMrfOptions& nf, int vertices, long long faces, double l,
                            bool own_rows_only = false) {
-  parts.setup_halo_exchange();
   NormalMrfResult r = solve::run_normal_rounds(parts, nf, {vertices, faces}, l);
   if (own_rows_only)
     parts.publish_own();
@@ -500,7 +503,8 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
   const int count = block::blocks_for(bo, o, n);
   const int halo = block::rounds_halo(bo, o);
   const CodeRanges ranges = block::code_ranges(in, count, comm);
-  std::optional<FileBlocks> source(std::in_place, in, ranges, halo * block::cell_length(in, ranges), &comm);
+  const double cell = halo * block::cell_length(in, ranges);
+  std::optional<FileBlocks> source(std::in_place, in, ranges, cell, &comm);
   std::vector<std::optional<Block>> kept(bo.scratch.empty() ? count : 0);  // the blocks, when they stay in memory
   const Start start = block::start_from_file_blocks(*source, count, halo, o, threads, comm, kept.empty() ? nullptr : &kept);
   DenoiseResult r;
@@ -512,6 +516,12 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     Positions rows = source->rows(ids);
     outliers::apply(block::replacements_among(ids, start.outliers), rows);
     return rows;
+  };
+  // The cuts' counts into the report, and the source (its share of the file) freed.
+  const auto drop_source = [&] {
+    report.face_passes += source->face_passes();
+    report.file_cuts += source->file_cuts();
+    source.reset();
   };
   const auto cut = [&](int b, int rings) {
     Block block = source->extract(b, rings);
@@ -569,8 +579,9 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
                        return block;
                      },
                      pinned, nf, threads, start.l, bo.scratch, report, comm);
-    report.face_passes = source->face_passes();
-    report.file_cuts = source->file_cuts();
+    // Every block is cut (and on disk stored): the rank's share of the file (rank_share.h)
+    // is not held beside them through the rounds (58 MB of -np 2's 422 on the 1M cube).
+    drop_source();
     // Over several processes each writes its own rows of the result.
     r.normal_field = run_rounds(parts, nf, n, in.num_faces, start.l, !alone);
     result = every ? std::move(parts.positions()) : parts.take_own_rows();
@@ -584,12 +595,9 @@ DenoiseResult denoise_file_in_blocks(const io::PlyLayout& in, const std::string&
     // the input's positions; the cutting's arrays are freed once every block is cut.
     result = {};
     const LowPassOptions lp = solve::default_low_pass(o, r, threads, n);
+    source.emplace(in, ranges, cell, &comm);  // on every rank: the normal field's verdict is shared
     const int lhalo = std::max(halo, kLowPassHalo);
-    const LowPassBlocks lb{n, start.count, lhalo, [&](int b) { return cut(b, lhalo); }, pinned, start.l, bo.scratch, [&] {
-                             report.face_passes = source->face_passes();
-                             report.file_cuts = source->file_cuts();
-                             source.reset();
-                           }};
+    const LowPassBlocks lb{n, start.count, lhalo, [&](int b) { return cut(b, lhalo); }, pinned, start.l, bo.scratch, drop_source};
     std::vector<int> own;
     LowPassResult low = low_pass_in_blocks(lb, lp, comm, false, &own, report);
     Positions rows = std::move(low.V);

@@ -10,22 +10,21 @@
 #include <cstdint>
 #include <exception>
 
+#include "block/partition.h"
 #include "io/atomic_file.h"
 #include "mrfmesh/errors.h"
 
 namespace mrfmesh::block {
 namespace {
 
-// Rank r's share of the faces: [F r / size, F (r + 1) / size).
-int first_face(std::int64_t faces, int rank, int size) { return static_cast<int>(faces * rank / size); }
-
 // This rank's rows and its share of the faces (copied from the input) into the open file.
 void write_part(const std::string& output, int fd, std::uint64_t header_bytes, const HeldRows& mine,
                 const io::PlyLayout& faces_from, const Communicator& comm) {
   io::write_ply_rows_at(output, fd, header_bytes, mine.rows, mine.ids);
+  // This rank's share of the faces, the one it read to cut its blocks (partition.h).
+  const auto [begin, end] = row_share(faces_from.num_faces, comm.rank(), comm.size());
   io::write_ply_faces_at(output, fd, header_bytes + io::kPlyVertexBytes * static_cast<std::uint64_t>(faces_from.num_vertices), faces_from,
-                         first_face(faces_from.num_faces, comm.rank(), comm.size()),
-                         first_face(faces_from.num_faces, comm.rank() + 1, comm.size()));
+                         begin, end);
 }
 
 // This rank's part into the temporary file `name`, synced (on a shared file system each

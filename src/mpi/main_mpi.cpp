@@ -116,8 +116,9 @@ std::optional<int> run_from_file(const Options& o, mpi::MpiCommunicator& comm) {
   comm.max(most);
   const double file_bytes = static_cast<double>(layout->face_offset) + static_cast<double>(layout->num_faces) * layout->face_stride();
   report_run(o, comm, r, report, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-             fmt::format(", cut from the file (at most {:.1f} MB read by a rank, {:.2f} of the file; {} cuts of a rank read all of it)",
-                         most[0] / 1e6, most[0] / file_bytes, static_cast<int>(most[1])));
+             fmt::format(", cut from the file (at most {:.1f} MB read by a rank, {:.2f} times its share of the file; {} cuts of a "
+                         "rank read all of it)",
+                         most[0] / 1e6, most[0] / (file_bytes / comm.size()), static_cast<int>(most[1])));
   return 0;
 }
 
