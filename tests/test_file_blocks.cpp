@@ -218,6 +218,15 @@ TEST(RankShare, EachRankReadsItsShareAndCutsWhatTheWholeMeshGives) {
         }
         if (cell > 1) EXPECT_EQ(source.file_cuts(), 0);
         else EXPECT_GT(source.file_cuts(), 0) << "the small cells never grew past the share";
+        // The exchanges in rounds of 50 rows and faces (instead of one) gather the same share.
+        const block::CellGrid grid(ranges.lo, (ranges.hi - ranges.lo).maxCoeff(), cell / 4);
+        const block::RankShare one = block::gather_rank_share(*layout, ranges, grid, 4, comm);
+        const block::RankShare many = block::gather_rank_share(*layout, ranges, grid, 4, comm, 50);
+        EXPECT_EQ(one.vertex_ids, many.vertex_ids);
+        EXPECT_TRUE(same_bits(one.rows, many.rows));
+        EXPECT_EQ(one.face_ids, many.face_ids);
+        EXPECT_EQ(one.faces, many.faces);
+        EXPECT_TRUE(std::is_sorted(many.face_ids.begin(), many.face_ids.end()));
       });
     }
   }

@@ -43,7 +43,12 @@ struct RankShare {
 /// `grid`'s cells finds its region in the share); `reach`: cells each way. A
 /// fault in the file (a NaN, a corner out of range, a polygon) found by any rank is thrown
 /// on every rank, as InputError or NotRunnableFromFile with the reader's message.
+/// The exchanges run in rounds of `round` rows (step 1) and faces (steps 2-4), so that what
+/// is in flight (the lists, their flat copies in MPI, the answers) is bounded by the round,
+/// not by the rank's share: in one go they took 254 MB of heap on a rank of the 1M cube under
+/// -np 2, five times the share they gathered. The share does not depend on `round`.
+constexpr int kShareRound = 1 << 17;
 RankShare gather_rank_share(const io::PlyLayout& layout, const CodeRanges& ranges, const CellGrid& grid, int reach,
-                            Communicator& comm);
+                            Communicator& comm, int round = kShareRound);
 
 }  // namespace mrfmesh::block
