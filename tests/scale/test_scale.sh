@@ -215,6 +215,11 @@ inv = [0] * len(v)
 for new, old in enumerate(perm): inv[old] = new
 ply("shuffled.ply", [v[old] for old in perm], [[inv[x] for x in g] for g in f])
 ply("nan.ply", [(float("nan"), 0.0, 0.0)] + v[1:], f)            # refused by both readers
+ply("range.ply", v, f[:-1] + [[f[-1][0], f[-1][1], len(v) + 5]])   # a corner out of range, in the last rank's faces
+a, b, c = f[-1]                                                  # a polygon: the last face and its neighbour
+g = next(i for i, t in enumerate(f[:-1]) if any((t[k], t[(k + 1) % 3]) == (b, a) for k in range(3)))  # across (a, b)
+d = next(x for x in f[g] if x not in (a, b))
+ply("quad.ply", v, [t for i, t in enumerate(f[:-1]) if i != g] + [[a, d, b, c]])  # as one quad: read_mesh triangulates it
 PY
 for m in unused flipped shuffled; do
   "$exe" smooth $m.ply -o $m.core.ply -q || fail "$m in core"
@@ -229,6 +234,27 @@ grep -q "give at least" <<<"$out" || fail "unclear error for a small --memory fr
 out=$("$exe" smooth nan.ply -o nan.out.ply --blocks 3 2>&1) && fail "a NaN coordinate accepted from the file"
 grep -q "vertex 0 has a NaN" <<<"$out" || fail "unclear error for a NaN coordinate: $out"
 [ ! -e nan.out.ply ] || fail "output written despite the error"
+# Under MPI each rank reads only its share of the file (src/block/rank_share.h): a fault one
+# rank reads stops all of them with the message one process gives, and a file the run from
+# the file cannot take is read into memory by every rank alike.
+if [ -n "$mpi" ]; then
+  for m in unused flipped shuffled; do
+    mpirun_ -np 2 "$mpi" smooth $m.ply -o $m.mpi2.ply 2> $m.mpi.log || fail "$m mpirun -np 2: $(cat $m.mpi.log)"
+    grep -q "note: .*reading the mesh into memory instead" $m.mpi.log || fail "$m mpirun -np 2: no note: $(cat $m.mpi.log)"
+    same $m.core.ply $m.mpi2.ply
+  done
+  for m in nan range; do
+    one=$("$exe" smooth $m.ply -o $m.one.ply --blocks 3 2>&1) && fail "$m.ply accepted from the file"
+    out=$(mpirun_ -np 3 "$mpi" smooth $m.ply -o $m.mpi.ply 2>&1) && fail "$m.ply accepted by mpirun -np 3"
+    grep -qF "$(grep -o 'error: .*' <<<"$one" | head -1)" <<<"$out" || fail "$m.ply: mpirun's error is not one process's: $out / $one"
+    [ ! -e $m.mpi.ply ] || fail "$m.ply: output written despite the error"
+  done
+  mpirun_ -np 3 "$mpi" smooth quad.ply -o quad.mpi.ply 2> quad.mpi.log || fail "quad.ply mpirun -np 3: $(cat quad.mpi.log)"
+  grep -q "note: .*has 4 corners.*reading the mesh into memory instead" quad.mpi.log || fail "quad.ply: no note: $(cat quad.mpi.log)"
+  mpirun_ -np 1 "$mpi" smooth quad.ply -o quad.mpi1.ply -q || fail "quad.ply mpirun -np 1"
+  same quad.mpi1.ply quad.mpi.ply
+  echo "ok: mpirun from the file: unused, flipped, shuffled read into memory alike; a NaN and a corner out of range refused as by one process; a polygon read into memory"
+fi
 
 # Sizes that are not sizes, and options the default does not take with blocks: usage errors.
 for bad in abc 2X 0 -1 1.5G 99999999999T "" 2GG; do
