@@ -51,6 +51,18 @@ Mesh noisy_cube(const std::string& path) {
   return m;
 }
 
+// A block cut out of the file against extract_block's on the whole mesh, element for element.
+void expect_same_block(const block::Block& want, const block::Block& got, const std::string& what) {
+  EXPECT_EQ(want.vertex_ids, got.vertex_ids) << what;
+  EXPECT_EQ(want.face_ids, got.face_ids) << what;
+  EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << what;
+  EXPECT_EQ(want.mesh.F, got.mesh.F) << what;
+  EXPECT_EQ(want.owned_vertices, got.owned_vertices) << what;
+  EXPECT_EQ(want.owned_faces, got.owned_faces) << what;
+  EXPECT_EQ(want.owned_edges, got.owned_edges) << what;
+  EXPECT_EQ(want.vertex_blocks, got.vertex_blocks) << what;
+}
+
 }  // namespace
 
 TEST(PlyStream, ReadsWhatReadMeshReads) {
@@ -159,14 +171,7 @@ TEST(FileBlocks, CutsWhatExtractBlockCutsAlsoWhenTheRegionMustGrow) {
     for (int b = 0; b < 6; ++b) {
       const block::Block want = block::extract_block(m, vf, owner, b, 8, ex);
       const block::Block got = source.extract(b, 8);
-      EXPECT_EQ(want.vertex_ids, got.vertex_ids) << "block " << b << ", cell " << cell;
-      EXPECT_EQ(want.face_ids, got.face_ids) << "block " << b;
-      EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << "block " << b;
-      EXPECT_EQ(want.mesh.F, got.mesh.F) << "block " << b;
-      EXPECT_EQ(want.owned_vertices, got.owned_vertices);
-      EXPECT_EQ(want.owned_faces, got.owned_faces);
-      EXPECT_EQ(want.owned_edges, got.owned_edges);
-      EXPECT_EQ(want.vertex_blocks, got.vertex_blocks);
+      expect_same_block(want, got, "block " + std::to_string(b) + ", cell " + std::to_string(cell));
       // Every vertex of the part lies in the region it was cut from (step 0 skips a block
       // whose region holds no moved vertex).
       for (int v : got.vertex_ids) EXPECT_TRUE(source.may_hold(b, m.V.row(v).transpose())) << "vertex " << v;
@@ -206,13 +211,7 @@ TEST(RankShare, EachRankReadsItsShareAndCutsWhatTheWholeMeshGives) {
           const block::Block want = block::extract_block(m, vf, owner, b, 8, ex);
           const std::uint64_t cut_from = *layout->bytes_read;
           const block::Block got = source.extract(b, 8, true);
-          EXPECT_EQ(want.vertex_ids, got.vertex_ids) << "block " << b << ", " << ranks << " ranks, cell " << cell;
-          EXPECT_EQ(want.face_ids, got.face_ids) << "block " << b;
-          EXPECT_TRUE(same_bits(want.mesh.V, got.mesh.V)) << "block " << b;
-          EXPECT_EQ(want.mesh.F, got.mesh.F) << "block " << b;
-          EXPECT_EQ(want.owned_vertices, got.owned_vertices);
-          EXPECT_EQ(want.owned_faces, got.owned_faces);
-          EXPECT_EQ(want.vertex_blocks, got.vertex_blocks);
+          expect_same_block(want, got, "block " + std::to_string(b) + ", " + std::to_string(ranks) + " ranks, cell " + std::to_string(cell));
           if (cell > 1) EXPECT_EQ(*layout->bytes_read, cut_from) << "a cut within the share read the file";
           EXPECT_TRUE(same_bits(source.rows(got.vertex_ids), want.mesh.V)) << "the share's rows";
         }

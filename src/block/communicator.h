@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mrfmesh/errors.h"
 #include "util/exact_sum.h"
 
 namespace mrfmesh::block {
@@ -43,6 +44,24 @@ class Communicator {
   /// Whether this process writes the output (rank 0).
   bool leader() const { return rank() == 0; }
 };
+
+/// step() on every process; a fault any of them meets (InputError, or NotRunnableFromFile:
+/// the file must be read into memory) is thrown on all of them, the lowest process's, with
+/// its type, so that none is left waiting in the next collective step.
+template <class Step>
+void agreed(Communicator& comm, Step&& step) {
+  std::string error;
+  try {
+    step();
+  } catch (const NotRunnableFromFile& e) {
+    error = std::string("N") + e.what();
+  } catch (const InputError& e) {
+    error = std::string("I") + e.what();
+  }
+  comm.agree(error);
+  if (!error.empty() && error[0] == 'N') throw NotRunnableFromFile(error.substr(1));
+  if (!error.empty()) throw InputError(error.substr(1));
+}
 
 /// The rank that holds block b of `count`: contiguous runs of the Morton order, so each
 /// rank's blocks are next to each other (less halo exchanged).

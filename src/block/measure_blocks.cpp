@@ -279,8 +279,7 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
   util::ExactSum lengths;
   std::vector<long long> counts{0, 0};  // own edges, and those spanning at most scattered_span
   const double within = reorder::scattered_span(n);
-  std::string error;
-  try {
+  agreed(comm, [&] {
     for (int b : mine)
       visit(b, true, [&](const Block& block) {
         for (int e = 0; e < block.t.num_edges; ++e) {
@@ -291,14 +290,7 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
           counts[1] += std::abs(block.vertex_ids[a] - block.vertex_ids[c]) <= within;
         }
       });
-  } catch (const NotRunnableFromFile& e) {
-    error = std::string("N") + e.what();
-  } catch (const InputError& e) {
-    error = std::string("I") + e.what();
-  }
-  comm.agree(error);
-  if (!error.empty() && error[0] == 'N') throw NotRunnableFromFile(error.substr(1));
-  if (!error.empty()) throw InputError(error.substr(1));
+  });
   comm.sum(lengths);
   comm.sum(counts);
   s.l = lengths.value() / static_cast<double>(std::max(1LL, counts[0]));

@@ -98,19 +98,14 @@ CodeRanges code_ranges(const io::PlyLayout& layout, int blocks, Communicator& co
   const auto [begin, end] = row_share(n, comm.rank(), comm.size());
   CodeRanges r;
   std::vector<double> box(6, -std::numeric_limits<double>::infinity());  // max x y z, -min x y z
-  std::string error;
-  try {
+  agreed(comm, [&] {
     io::for_each_ply_position_chunk(layout, [&](int, const Positions& rows) {
       for (int k = 0; k < 3; ++k) {
         box[k] = std::max(box[k], rows.col(k).maxCoeff());
         box[3 + k] = std::max(box[3 + k], -rows.col(k).minCoeff());
       }
     }, begin, end);
-  } catch (const InputError& e) {
-    error = e.what();
-  }
-  comm.agree(error);
-  if (!error.empty()) throw InputError(error);
+  });
   comm.max(box);
   if (n > 0)
     for (int k = 0; k < 3; ++k) {

@@ -24,22 +24,6 @@ int reader_of(int v, long long n, int ranks) {
   return q;
 }
 
-// A fault one rank met while reading, on every rank (comm.agree), with its type.
-template <class Read>
-void read_agreed(Communicator& comm, Read&& read) {
-  std::string error;
-  try {
-    read();
-  } catch (const NotRunnableFromFile& e) {
-    error = std::string("N") + e.what();
-  } catch (const InputError& e) {
-    error = std::string("I") + e.what();
-  }
-  comm.agree(error);
-  if (!error.empty() && error[0] == 'N') throw NotRunnableFromFile(error.substr(1));
-  if (!error.empty()) throw InputError(error.substr(1));
-}
-
 void append_row(std::vector<double>& out, const Eigen::Ref<const Eigen::RowVector3d>& row) {
   out.insert(out.end(), {row(0), row(1), row(2)});
 }
@@ -94,7 +78,7 @@ RankShare gather_rank_share(const io::PlyLayout& layout, const CodeRanges& range
   Positions read(ve - vb, 3);
   std::vector<int> corners;
   corners.reserve(3 * static_cast<size_t>(fe - fb));
-  read_agreed(comm, [&] {
+  agreed(comm, [&] {
     io::for_each_ply_position_chunk(layout, [&](int first, const Positions& rows) { read.middleRows(first - vb, rows.rows()) = rows; },
                                     vb, ve);
     io::for_each_ply_face_chunk(layout, [&](int, const int* c, int count) { corners.insert(corners.end(), c, c + 3 * count); }, 1 << 18,
