@@ -85,18 +85,26 @@ void report_run(const Options& o, const mpi::MpiCommunicator& comm, const Denois
 // run from (the same on every rank): then it is read into memory.
 std::optional<int> run_from_file(const Options& o, mpi::MpiCommunicator& comm) {
   using io::MeshFormat;
-  if (!o.labels.empty() || io::mesh_format_of(o.input) != MeshFormat::Ply || io::mesh_format_of(o.output) != MeshFormat::Ply)
+  // Why every rank reads the whole mesh instead of its share (said once, by rank 0).
+  const auto whole = [&](const std::string& why) -> std::optional<int> {
+    if (comm.leader() && !o.g.quiet)
+      std::cerr << "note: " << why << ": every rank reads the whole mesh (a binary PLY of x y z written as binary PLY, "
+                << "without --labels, is read by each rank in its share; `mrfmesh convert` makes one)\n";
     return std::nullopt;
-  std::string error;
+  };
+  if (!o.labels.empty()) return whole("--labels needs every edge");
+  if (io::mesh_format_of(o.input) != MeshFormat::Ply) return whole(o.input + " is not a PLY");
+  if (io::mesh_format_of(o.output) != MeshFormat::Ply) return whole(o.output + " is not a PLY");
+  std::string error, why;
   std::optional<io::PlyLayout> layout;
   try {
     cli::check_outputs({o.input}, {{"-o", o.output}});
-    layout = io::streamable_ply(o.input);
+    layout = io::streamable_ply(o.input, &why);
   } catch (const std::exception& e) {
     error = e.what();
   }
   if (!all_ranks_ok(comm, error)) return 1;
-  if (!layout) return std::nullopt;
+  if (!layout) return whole(o.input + " cannot be read by offsets (" + why + ")");
   const auto start = std::chrono::steady_clock::now();
   const RankRun run = rank_run(o, comm);
   BlockedReport report;

@@ -252,6 +252,8 @@ if [ -n "$mpi" ]; then
   mpirun_ -np 3 "$mpi" smooth quad.ply -o quad.mpi.ply 2> quad.mpi.log || fail "quad.ply mpirun -np 3: $(cat quad.mpi.log)"
   grep -q "note: .*has 4 corners.*reading the mesh into memory instead" quad.mpi.log || fail "quad.ply: no note: $(cat quad.mpi.log)"
   mpirun_ -np 1 "$mpi" smooth quad.ply -o quad.mpi1.ply -q || fail "quad.ply mpirun -np 1"
+  mpirun_ -np 2 "$mpi" smooth fandisk.off -o off.mpi2.ply 2> off.mpi.log || fail "fandisk.off mpirun -np 2"
+  grep -q "note: fandisk.off is not a PLY: every rank reads the whole mesh" off.mpi.log || fail "no note that every rank reads an OFF whole: $(cat off.mpi.log)"
   same quad.mpi1.ply quad.mpi.ply
   echo "ok: mpirun from the file: unused, flipped, shuffled read into memory alike; a NaN and a corner out of range refused as by one process; a polygon read into memory"
 fi
