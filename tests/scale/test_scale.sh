@@ -294,7 +294,7 @@ if [ -n "$mpi" ]; then
   "$exe" generate cube --n 200 -o big.ply -q && "$exe" noise big.ply --sigma 0.2 -o big_n.ply -q || fail "big input"
   mpirun_ -np 2 "$mpi" smooth big_n.ply -o killed.ply -q > kill.log 2>&1 &
   launcher=$!
-  for _ in $(seq 100); do
+  for _ in $(seq 600); do  # up to a minute: a loaded machine starts the ranks slowly
     pids=$(pgrep -f "mrfmesh-mpi smooth big_n.ply" | grep -v "^$launcher$")
     [ "$(wc -w <<<"$pids")" -ge 2 ] && break
     sleep 0.1
