@@ -34,20 +34,27 @@ flags=(-std=c++20 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undef
 io_sources=(polygon_soup attributes read_obj read_off read_ply ply_stream read_stl validate)
 # The io sources once, as objects for every harness (-fsanitize=fuzzer-no-link: no main).
 objs=()
+builds=()  # the compilers run in the background; a failed one stops the script (wait alone returns 0)
+wait_builds() {
+  for pid in "${builds[@]}"; do wait "$pid" || { echo "fuzz.sh: a build failed (above)" >&2; exit 1; }; done
+  builds=()
+}
 for s in "${io_sources[@]}"; do
   o="$out/obj/$s.o"
   if [ ! -f "$o" ] || [ "src/io/$s.cpp" -nt "$o" ] || [ src/io/io_common.h -nt "$o" ] || [ src/io/polygon_soup.h -nt "$o" ] || [ src/io/ply_stream.h -nt "$o" ]; then
     clang++-14 "${flags[@]/-fsanitize=fuzzer,address,undefined/-fsanitize=fuzzer-no-link,address,undefined}" -c "src/io/$s.cpp" -o "$o" &
+    builds+=($!)
   fi
   objs+=("$o")
 done
-wait
+wait_builds
 for f in "${formats[@]}"; do
   extra=()
   [ "$f" = plystream ] && extra=(src/block/partition.cpp)  # the blocks' code ranges, read from the file
   clang++-14 "${flags[@]}" "fuzz/fuzz_$f.cpp" "${extra[@]}" "${objs[@]}" -lfmt -o "$out/fuzz_$f" &
+  builds+=($!)
 done
-wait
+wait_builds
 
 # No release of freed memory to the OS: on a loaded machine its madvise calls stalled for
 # over 10 s and were reported as timeouts (tests/data/robust/fuzz/README.md).

@@ -95,7 +95,8 @@ std::pair<int, int> row_share(long long n, int rank, int ranks) {
 
 CodeRanges code_ranges(const io::PlyLayout& layout, int blocks, Communicator& comm) {
   const long long n = layout.num_vertices;
-  const auto [begin, end] = row_share(n, comm.rank(), comm.size());
+  const std::pair<int, int> share = row_share(n, comm.rank(), comm.size());
+  const int begin = share.first, end = share.second;  // captured below (clang 14 cannot capture a structured binding)
   CodeRanges r;
   std::vector<double> box(6, -std::numeric_limits<double>::infinity());  // max x y z, -min x y z
   agreed(comm, [&] {
