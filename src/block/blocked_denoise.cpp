@@ -27,6 +27,7 @@
 #include "solve/normal_rounds.h"
 #include "solve/ordered.h"
 #include "util/exact_sum.h"
+#include "util/sorted.h"
 #include "util/threads.h"
 
 namespace mrfmesh {
@@ -310,8 +311,7 @@ class BlockParts {
 
   // V_ becomes the rows of `ids` (any order, repeats allowed) at the input's positions.
   void hold(std::vector<int> ids) {
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    util::sort_unique(ids);
     ids.shrink_to_fit();
     Positions rows = read_held_(ids);
     V_ = HeldRows::some(std::move(ids), std::move(rows));

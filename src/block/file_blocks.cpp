@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mrfmesh/errors.h"
+#include "util/sorted.h"
 
 namespace mrfmesh::block {
 namespace {
@@ -99,12 +100,10 @@ Block FileBlocks::cut(int b, int halo, const CellGrid& grid, bool check, bool& e
       own.push_back(v);
     }
   });
-  std::sort(own_cells.begin(), own_cells.end());
-  own_cells.erase(std::unique(own_cells.begin(), own_cells.end()), own_cells.end());
+  util::sort_unique(own_cells);
   near.clear();
   for (std::uint64_t key : own_cells) CellGrid::around(key, kCellsPerHalo, [&](std::uint64_t c) { near.push_back(c); });
-  std::sort(near.begin(), near.end());
-  near.erase(std::unique(near.begin(), near.end()), near.end());
+  util::sort_unique(near);
   candidate_.assign((static_cast<size_t>(n) + 63) / 64, 0);
   each_position(from, [&](int v, const Vec3& p) {
     if (std::binary_search(near.begin(), near.end(), grid.key(p)))
@@ -121,13 +120,12 @@ Block FileBlocks::cut(int b, int halo, const CellGrid& grid, bool check, bool& e
     }
   });
   std::vector<int> ids = corners;
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  util::sort_unique(ids);
 
   // The region as a mesh of its own, numbered in the global order, its vertices' blocks
   // from their positions in the file.
   Mesh region;
-  region.V = from ? rows(ids) : io::read_ply_rows(layout_, ids);
+  region.V = rows(ids);  // from the share where it holds them
   std::vector<int> region_owner(ids.size());
   for (size_t i = 0; i < ids.size(); ++i) region_owner[i] = ranges_.block_of(region.V.row(static_cast<Eigen::Index>(i)).transpose());
   region.F.resize(static_cast<Eigen::Index>(face_ids.size()), 3);

@@ -320,9 +320,11 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
     std::vector<char> near(count, 0);
     const auto next = [&](const std::vector<Replacement>& now) {
       last = now;
+      std::vector<Vec3> rows;
+      for (const Replacement& r : now) rows.push_back(original.at(r.vertex));
       for (int b : mine) {
         near[b] = 0;
-        for (size_t i = 0; i < now.size() && !near[b]; ++i) near[b] = source.may_hold(b, original.at(now[i].vertex));
+        for (size_t i = 0; i < rows.size() && !near[b]; ++i) near[b] = source.may_hold(b, rows[i]);
       }
       return std::vector<int>();  // each block finds its own candidates (below)
     };
@@ -359,13 +361,9 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
     // edges at a replaced vertex leave the sum with their lengths before and enter it with
     // their lengths after (mean_edge_length_after); the kept blocks take every replacement.
     if (!s.outliers.empty()) {
-      std::vector<int> moved;
-      for (const Replacement& r : s.outliers) moved.push_back(r.vertex);
-      // Their rows in the file (the blocks may hold replaced rows already).
-      Positions before(static_cast<Eigen::Index>(moved.size()), 3);
-      for (size_t i = 0; i < moved.size(); ++i) before.row(static_cast<Eigen::Index>(i)) = original.at(moved[i]).transpose();
+      // `original`: the moved vertices' rows in the file (the blocks may hold replaced rows already).
       Positions ends(2, 3);
-      const auto is_moved = [&](int v) { return std::binary_search(moved.begin(), moved.end(), v); };
+      const auto is_moved = [&](int v) { return original.count(v) > 0; };
       util::ExactSum change;
       for (int b : mine)
         visit(b, false, [&](Block& block) {
@@ -376,8 +374,7 @@ Start start_from_file_blocks(FileBlocks& source, int count, int halo, const Deno
             if (!block.owned_edges[e] || (!is_moved(ga) && !is_moved(gc))) continue;
             // The length as the first visit summed it: the difference of two position rows.
             for (const auto [row, local, v] : {std::array{0, a, ga}, std::array{1, c, gc}}) {
-              const auto it = std::lower_bound(moved.begin(), moved.end(), v);
-              if (it != moved.end() && *it == v) ends.row(row) = before.row(it - moved.begin());
+              if (const auto it = original.find(v); it != original.end()) ends.row(row) = it->second.transpose();
               else ends.row(row) = block.mesh.V.row(local);
             }
             change.add(-(ends.row(0) - ends.row(1)).norm());

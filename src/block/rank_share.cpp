@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "mrfmesh/errors.h"
+#include "util/sorted.h"
 
 namespace mrfmesh::block {
 
@@ -27,12 +28,6 @@ int reader_of(int v, long long n, int ranks) {
 
 void append_row(std::vector<double>& out, const Eigen::Ref<const Eigen::RowVector3d>& row) {
   out.insert(out.end(), {row(0), row(1), row(2)});
-}
-
-template <class List>
-void sort_unique(List& v) {
-  std::sort(v.begin(), v.end());
-  v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 
 // The rounds every rank takes part in: the most any rank needs for `count` items.
@@ -84,7 +79,7 @@ class Gathering {
         append_row(rows_out_[d], read_.row(i));
         own_cells.push_back({cells_.key(p), d});
       }
-      sort_unique(own_cells);
+      util::sort_unique(own_cells);
       comm_.exchange(ids_out_, ids_in_);
       comm_.exchange(rows_out_, rows_in_);
       for (int q = 0; q < P_; ++q)
@@ -123,7 +118,7 @@ class Gathering {
         const auto a = index_of(c[i]);
         to_ranks.insert(to_ranks.end(), ranks.begin() + first[a], ranks.begin() + first[a + 1]);
       }
-      sort_unique(to_ranks);
+      util::sort_unique(to_ranks);
       for (int d : to_ranks) {
         ++faces_out[d][0];
         faces_out[d].insert(faces_out[d].end(), {fb_ + f, c[0], c[1], c[2]});
@@ -131,7 +126,7 @@ class Gathering {
       }
     }
     for (int d = 0; d < P_; ++d) {
-      sort_unique(corners_out[d]);
+      util::sort_unique(corners_out[d]);
       rows_out_[d].clear();
       for (int v : corners_out[d]) {
         const double* p = &asked_rows[3 * static_cast<size_t>(index_of(v))];
@@ -227,7 +222,7 @@ class Gathering {
       for (size_t i = 0; i < list.size(); i += 3)
         all.push_back({static_cast<std::uint64_t>(static_cast<std::uint32_t>(list[i])) << 32 | static_cast<std::uint32_t>(list[i + 1]),
                        list[i + 2]});
-    sort_unique(all);
+    util::sort_unique(all);
     return all;
   }
 
@@ -236,7 +231,7 @@ class Gathering {
   void find_near(const std::vector<std::pair<std::uint64_t, int>>& own_cells) {
     std::vector<std::uint64_t> keys;
     for (Eigen::Index i = 0; i < read_.rows(); ++i) keys.push_back(cells_.key(read_.row(i).transpose()));
-    sort_unique(keys);
+    util::sort_unique(keys);
     for (std::uint64_t key : keys) {
       std::vector<int> ranks;
       CellGrid::around(key, reach_, [&](std::uint64_t c) {
@@ -244,7 +239,7 @@ class Gathering {
              it != own_cells.end() && it->first == c; ++it)
           ranks.push_back(it->second);
       });
-      sort_unique(ranks);
+      util::sort_unique(ranks);
       near_.push_back({key, std::move(ranks)});
     }
   }
@@ -253,7 +248,7 @@ class Gathering {
   // (ids_out_[q]: the questions to rank q, increasing).
   std::vector<int> ask(int from, int to) {
     std::vector<int> asked(corners_.begin() + 3 * static_cast<std::ptrdiff_t>(from), corners_.begin() + 3 * static_cast<std::ptrdiff_t>(to));
-    sort_unique(asked);
+    util::sort_unique(asked);
     clear(ids_out_);
     for (int v : asked) ids_out_[reader_of(v, n_, P_)].push_back(v);
     comm_.exchange(ids_out_, ids_in_);
