@@ -40,9 +40,9 @@ template <class FaceNormals>
   Vec3 n = Vec3::Zero();
   for (int f : t.vertex_faces.row(v)) n += Vec3(face.row(f));
   const Vec3 d = Vec3(X.row(v)) - Vec3(X0.row(v));
-  const double len = n.norm();
-  const double along = len > 0 ? d.dot(n / len) : 0;
-  return len > 0 ? along * along : d.squaredNorm();
+  const double n2 = n.squaredNorm();
+  const double along = d.dot(n);
+  return n2 > 0 ? along * along / n2 : d.squaredNorm();
 }
 
 }  // namespace mrfmesh::model
