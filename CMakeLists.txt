@@ -28,6 +28,7 @@ add_library(mrfmesh_lib
   src/mesh/outliers.cpp
   src/mesh/reorder.cpp
   src/model/discrepancy.cpp
+  src/model/ridge_curves.cpp
   src/io/atomic_file.cpp
   src/io/polygon_soup.cpp
   src/io/attributes.cpp

@@ -11,8 +11,8 @@ target_link_libraries(mrfmesh_tests PRIVATE mrfmesh_lib GTest::gtest_main fmt::f
 set(MRFMESH_FANDISK "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/fandisk.off")
 # The default's tests also read a few other meshes of the same data (test_denoise.cpp,
 # test_blocked.cpp); a mesh added here needs the check below to name it.
-set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown turbine cube hedra beam corner fandisk-box tetrahedron)
-if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/turbine.off" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
+set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown turbine blade cube hedra beam corner fandisk-box tetrahedron)
+if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/blade.off" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
   set(members)
   foreach(m ${MRFMESH_CGAL_MESHES})
     list(APPEND members data/meshes/${m}.off)

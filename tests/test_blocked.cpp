@@ -50,7 +50,10 @@ void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
     EXPECT_EQ(a.ridge_edges, b.ridge_edges) << "round " << a.round;
     EXPECT_EQ(a.normal_move, b.normal_move) << "round " << a.round;
     EXPECT_EQ(a.mean_displacement, b.mean_displacement) << "round " << a.round;
+    EXPECT_EQ(a.ridge_vertices, b.ridge_vertices) << "round " << a.round;
+    EXPECT_EQ(a.curve_vertices, b.curve_vertices) << "round " << a.round;
   }
+  EXPECT_EQ(in_core.normal_field_verdict, blocked.normal_field_verdict);
 }
 
 DenoiseResult in_core(const Mesh& m, const DenoiseOptions& o = {}) { return denoise(m, build_topology(m.F, m.num_vertices()), o); }
@@ -99,15 +102,18 @@ TEST(Blocked, NoisyFandiskInMemoryAndOnDiskIsBitIdentical) {
 
 // With fewer, shorter rounds the halo is narrow enough that the blocks really cut the mesh:
 // each holds a part of the cube, and the cut runs through the faces, edges and ridges.
+// (Three rounds of one vertex iteration left the field labelling noise, a web of ridges
+// that the default now rejects, step 3a: five rounds of three make its ridges curves.)
 TEST(Blocked, CutsThroughTheMeshAndTheHaloMatters) {
   const Mesh m = noisy(make_cube(60).mesh, 0.2, 1);
   DenoiseOptions o;
-  o.normal_field.rounds = 3;
+  o.normal_field.rounds = 5;
   o.normal_field.label_updates = 2;
   o.normal_field.normal_iterations = 1;
-  o.normal_field.vertex_iterations = 1;
+  o.normal_field.vertex_iterations = 3;
   const DenoiseResult want = in_core(m, o);
-  ASSERT_EQ(want.model, DenoiseModel::NormalField);
+  ASSERT_EQ(want.model, DenoiseModel::NormalField) << want.normal_field.trace.back().curve_vertices << " of "
+                                                   << want.normal_field.trace.back().ridge_vertices << " ridge vertices on curves";
   BlockedReport report;
   expect_same(want, denoise_in_blocks(m, o, {.blocks = 8}, &report));
   EXPECT_LT(report.largest_part, m.num_vertices() / 2) << "the blocks should not each hold most of the mesh";

@@ -85,6 +85,21 @@ TEST(Denoise, CouplingdownNoHarm) {
   expect_no_harm(run(read_mesh(cgal_mesh("couplingdown")), 0.2, 11));
 }
 
+// The open turbine blade (8231 vertices, long thin triangles), a smooth curved surface: the
+// normal field stays within the noise (0.93 sigma) but labels a web of ridges and facets it
+// (12.37 deg). Step 3a rejects it, its ridges not being curves, and the low-pass smooths it.
+TEST(Denoise, SmoothBladeIsNotFaceted) {
+  REQUIRE_CGAL_MESH("blade");
+  const Trial x = run(read_mesh(cgal_mesh("blade")), 0.1, 11);
+  const NormalMrfRound& last = x.r.normal_field.trace.back();
+  EXPECT_LE(x.r.normal_field_move, 1.0) << "within the noise: the move alone would accept it";
+  EXPECT_LT(2 * last.curve_vertices, last.ridge_vertices);
+  EXPECT_EQ(x.r.normal_field_verdict, NormalFieldVerdict::RidgesNotCurves);
+  EXPECT_EQ(x.r.model, DenoiseModel::LowPass);
+  expect_no_harm(x);
+  EXPECT_LT(*x.result.normal_error_deg, 8.0) << "the normal field's facets gave 12-13 deg, the low-pass 5.4";
+}
+
 // A noisy sphere (generated): smooth everywhere, no ridge is reported.
 TEST(Denoise, SphereNoHarmNoRidges) {
   const Shape sphere = make_sphere(4);

@@ -11,6 +11,10 @@
 //    of a curved surface has to move further than the noise to flatten it: on the 27 cases of
 //    the development set every harmful normal-field result moved 1.04-2.88 sigma, every good
 //    one 0.84-0.97 sigma (docs/defaults.md). The rounds stop once the bound is crossed.
+//    3a. And only if its ridges are creases, which are curves: at least half of its ridge
+//    vertices lie inside a ridge curve (model/ridge_curves.h). A field that facets a smooth
+//    surface of long thin triangles labels a web of ridges instead, and can stay within the
+//    noise while doing so (the blade of the development set).
 // 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
 //    neighbour weights, pass band and iterations chosen by SURE with the measured noise
 //    (low_pass.h). SURE stops it; no move bound (docs/defaults.md).
@@ -28,6 +32,14 @@
 namespace mrfmesh {
 
 enum class DenoiseModel { Unchanged, NormalField, LowPass };
+
+/// What the default made of the normal field (steps 2-3).
+enum class NormalFieldVerdict {
+  NotRun,          ///< no measurable noise, or a pinned-only mesh
+  Accepted,        ///< the model
+  MovedTooFar,     ///< its move along the normals exceeds the noise (step 3)
+  RidgesNotCurves  ///< within the noise, but its ridges do not form curves (step 3a)
+};
 
 struct DenoiseOptions {
   NormalMrfOptions normal_field{};  ///< the piecewise-flat model (its pinned and threads are overridden)
@@ -50,6 +62,7 @@ struct DenoiseResult {
   NoiseEstimate noise;              ///< the measured noise (mean edge lengths)
   int outliers = 0;                 ///< vertices step 0 moved onto their two-ring's surface
   double normal_field_move = 0;     ///< the normal-field result's RMS move along the normals / sigma (0 if not run)
+  NormalFieldVerdict normal_field_verdict = NormalFieldVerdict::NotRun;
   NormalMrfResult normal_field;     ///< the normal-field run: its trace (positions and labels moved to V, labels)
   LowPassResult low_pass;           ///< the low-pass run (iterations 0 when not run; positions moved to V)
 };

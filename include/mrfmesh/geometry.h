@@ -52,6 +52,9 @@ Positions vertex_normals(const Positions& V, const Triangles& F);
 /// next to a zero-area face), thesis 6.3.1.
 std::vector<double> dihedral_angles(const Topology& topo, const Positions& V);
 
+/// The same for edge e alone.
+double edge_dihedral_angle(const Topology& topo, const Positions& V, int e);
+
 /// Length of every edge.
 std::vector<double> edge_lengths(const Topology& topo, const Positions& V);
 

@@ -111,6 +111,9 @@ struct NormalMrfRound {
   int ridge_edges = 0;           ///< edges with label < 0.5
   double mean_displacement = 0;  ///< mean vertex move of the round, in mean edge lengths
   double normal_move = 0;        ///< RMS move from the input along the normals after the round, mean edge lengths
+  /// Vertices on the round's result ridges (labelled, and bent by more than phi0), and of
+  /// those the ones inside a ridge curve (exactly two ridge edges; model/ridge_curves.h).
+  long long ridge_vertices = 0, curve_vertices = 0;
 };
 
 /// One row of the trace (Figs. 11.6, 11.7): the state after sweep `sweep` (0 = input with the

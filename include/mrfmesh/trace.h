@@ -20,7 +20,7 @@ struct TraceColumn {
 const std::vector<TraceColumn<SweepRecord>>& vertex_trace_columns();
 /// sweep,likelihood,smoothness,sharpness,support,total,updated_vertices,changed_edges,detected,t_v,t_e.
 const std::vector<TraceColumn<CoupledSweepRecord>>& coupled_trace_columns();
-/// round,phi0,normal_energy,ridge_edges,mean_displacement,normal_move (the normal field,
+/// round,phi0,normal_energy,ridge_edges,mean_displacement,normal_move,ridge_vertices,curve_vertices (the normal field,
 /// the default's piecewise-flat model; normal_move: RMS move along the normals, l).
 const std::vector<TraceColumn<NormalMrfRound>>& normal_field_trace_columns();
 /// sweep,temperature,sharpness,support,total,changed,flipped,detected (edge process).

@@ -37,7 +37,8 @@ def test_smooth_returns_labels_and_trace(cube):
     assert np.array_equal(te, edges)
     found, truth = labels < 0.5, tl < 0.5
     assert (found & truth).sum() >= 0.75 * truth.sum() and found.sum() <= 1.25 * truth.sum()
-    assert list(trace) == ["round", "phi0", "normal_energy", "ridge_edges", "mean_displacement", "normal_move"]
+    assert list(trace) == ["round", "phi0", "normal_energy", "ridge_edges", "mean_displacement", "normal_move",
+                           "ridge_vertices", "curve_vertices"]
     S, trace = mrfmesh.smooth(W, F, method="metropolis", iterations=5, return_trace=True)
     assert list(trace) == ["sweep", "temperature", "likelihood", "smoothness", "total", "accepted",
                            "accepted_fraction"]

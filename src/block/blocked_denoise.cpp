@@ -139,9 +139,10 @@ class BlockParts {
   void combine(normal_field::MedianHistogram& h) { comm_.sum(h.counts); }
   void combine(solve::RoundSums& s) {
     for (util::ExactSum* x : {&s.energy, &s.move, &s.residual, &s.area}) comm_.sum(*x);
-    std::vector<long long> ridges{s.ridge_edges};
+    std::vector<long long> ridges{s.ridge_edges, s.ridge_vertices.ridge, s.ridge_vertices.curve};
     comm_.sum(ridges);
     s.ridge_edges = ridges[0];
+    s.ridge_vertices = {ridges[1], ridges[2]};
   }
 
   void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) {

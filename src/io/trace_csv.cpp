@@ -45,6 +45,8 @@ const std::vector<TraceColumn<NormalMrfRound>>& normal_field_trace_columns() {
       {"ridge_edges", [](const R& x) { return double(x.ridge_edges); }},
       {"mean_displacement", [](const R& x) { return x.mean_displacement; }},
       {"normal_move", [](const R& x) { return x.normal_move; }},
+      {"ridge_vertices", [](const R& x) { return double(x.ridge_vertices); }},
+      {"curve_vertices", [](const R& x) { return double(x.curve_vertices); }},
   };
   return columns;
 }

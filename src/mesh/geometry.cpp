@@ -36,14 +36,16 @@ Positions vertex_normals(const Positions& V, const Triangles& F) {
   return N;
 }
 
+double edge_dihedral_angle(const Topology& topo, const Positions& V, int e) {
+  if (topo.is_boundary_edge(e)) return 0.0;  // phi_e = 0 on the border (6.3)
+  const auto [v2, v3] = topo.edge_vertices[e];
+  const auto [v1, v4] = topo.opposite_corners(e);
+  return dihedral_angle(V.row(v1), V.row(v2), V.row(v3), V.row(v4));
+}
+
 std::vector<double> dihedral_angles(const Topology& topo, const Positions& V) {
-  std::vector<double> phi(topo.num_edges, 0.0);
-  for (int e = 0; e < topo.num_edges; ++e) {
-    if (topo.is_boundary_edge(e)) continue;  // phi_e = 0 on the border (6.3)
-    const auto [v2, v3] = topo.edge_vertices[e];
-    const auto [v1, v4] = topo.opposite_corners(e);
-    phi[e] = dihedral_angle(V.row(v1), V.row(v2), V.row(v3), V.row(v4));
-  }
+  std::vector<double> phi(topo.num_edges);
+  for (int e = 0; e < topo.num_edges; ++e) phi[e] = edge_dihedral_angle(topo, V, e);
   return phi;
 }
 

@@ -13,6 +13,7 @@
 #include "mrfmesh/geometry.h"
 #include "model/discrepancy.h"
 #include "model/edge_potentials.h"
+#include "model/ridge_curves.h"
 #include "util/threads.h"
 #include "mesh/outliers.h"
 #include "mesh/reorder.h"
@@ -63,9 +64,16 @@ NormalMrfOptions default_normal_field(const DenoiseOptions& o, const DenoiseResu
 }
 
 bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
-  const double move = r.normal_field.trace.back().normal_move;
-  r.normal_field_move = move / r.noise.sigma;
-  if (move > o.max_discrepancy * r.noise.sigma) return false;
+  const NormalMrfRound& last = r.normal_field.trace.back();
+  r.normal_field_move = last.normal_move / r.noise.sigma;
+  r.normal_field_verdict = NormalFieldVerdict::MovedTooFar;
+  if (last.normal_move > o.max_discrepancy * r.noise.sigma) return false;
+  // Within the noise, but a piecewise-flat model only where its ridges are creases, which
+  // are curves (docs/defaults.md, step 3a): a field that facets a smooth surface of long
+  // thin triangles can explain the data as well as a smooth one (blade: 0.93-0.97 sigma).
+  r.normal_field_verdict = NormalFieldVerdict::RidgesNotCurves;
+  if (!model::ridges_form_curves({last.ridge_vertices, last.curve_vertices})) return false;
+  r.normal_field_verdict = NormalFieldVerdict::Accepted;
   // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
   r.model = DenoiseModel::NormalField;
   r.V = std::move(r.normal_field.V);
@@ -205,7 +213,7 @@ DefaultRidges detect_default_ridges(const Mesh& mesh, const Topology& t, const D
   out.phi0 = out.denoised.normal_field.trace.back().phi0;
   const std::vector<double> bend = dihedral_angles(t, out.denoised.V);
   for (int e = 0; e < t.num_edges; ++e)
-    if (model::is_detected(out.denoised.labels[e]) && bend[e] > out.phi0) out.labels[e] = 0.0;
+    if (model::is_result_ridge(out.denoised.labels[e], bend[e], out.phi0)) out.labels[e] = 0.0;
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "mesh/ownership.h"
+#include "model/ridge_curves.h"
 #include "mrfmesh/normal_mrf.h"
 #include "solve/median.h"
 #include "solve/normal_field.h"
@@ -30,12 +31,14 @@ struct MeshTotals {
 struct RoundSums {
   util::ExactSum energy, move, residual, area;
   long long ridge_edges = 0;
+  model::RidgeVertexCounts ridge_vertices;
   void add(const RoundSums& o) {
     energy.add(o.energy);
     move.add(o.move);
     residual.add(o.residual);
     area.add(o.area);
     ridge_edges += o.ridge_edges;
+    ridge_vertices.add(o.ridge_vertices);
   }
 };
 
@@ -60,8 +63,9 @@ class NormalRoundsPart {
   /// The label step with threshold phi0 and the normal sweeps; then the angles or the bias
   /// correction's smoothed residual, counted into `hist`, as `then` says.
   void label_and_smooth(double phi0, bool fixed, Counted then, normal_field::MedianHistogram* hist);
-  /// The bias correction above `bias_floor` (when `correct`), the vertex step, the record.
-  RoundSums correct_and_fit(double bias_floor, bool correct);
+  /// The bias correction above `bias_floor` (when `correct`), the vertex step, the record
+  /// (its ridges those of the label step's threshold phi0).
+  RoundSums correct_and_fit(double bias_floor, bool correct, double phi0);
   /// Counts the values of the last step's count that `where` holds, one level below it.
   void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) const;
   /// Appends the values of the last step's count that `where` holds.
@@ -191,7 +195,7 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
     }
     const double floor = bias ? o.bias_gate * median_over_parts(parts, *hist) : 0.0;
     RoundSums sums;
-    parts.each([&, floor](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias)); });
+    parts.each([&, floor, phi0](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias, phi0)); });
     parts.combine(sums);
     mean_area = sums.area.value() / faces;
     const double vertices = static_cast<double>(std::max(1LL, totals.vertices));
@@ -200,7 +204,9 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
                              sums.energy.value(),
                              static_cast<int>(sums.ridge_edges),
                              totals.vertices > 0 ? sums.move.value() / vertices / l : 0.0,
-                             totals.vertices > 0 ? std::sqrt(sums.residual.value() / vertices) / l : 0.0};
+                             totals.vertices > 0 ? std::sqrt(sums.residual.value() / vertices) / l : 0.0,
+                             sums.ridge_vertices.ridge,
+                             sums.ridge_vertices.curve};
     r.trace.push_back(rec);
     if (rec.normal_move > o.stop_above_move) {
       r.stopped_above_move = true;

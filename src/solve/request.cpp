@@ -29,9 +29,15 @@ void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
   out.summary = r.noise.too_small ? std::string("unchanged: the mesh is too small to tell noise from shape")
                                   : fmt::format("noise {:.3g} l; {}", r.noise.sigma, model_name(r.model));
   if (r.outliers > 0) out.summary += fmt::format(" ({} outliers moved onto their two-rings' surface first)", r.outliers);
-  if (!r.normal_field.trace.empty())
-    out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move,
-                               r.model == DenoiseModel::NormalField ? "" : ": more than the noise, rejected");
+  if (!r.normal_field.trace.empty()) {
+    const NormalMrfRound& last = r.normal_field.trace.back();
+    std::string verdict;
+    if (r.normal_field_verdict == NormalFieldVerdict::MovedTooFar) verdict = ": more than the noise, rejected";
+    if (r.normal_field_verdict == NormalFieldVerdict::RidgesNotCurves)
+      verdict = fmt::format("; {} of its {} ridge vertices inside a ridge curve: not creases, rejected", last.curve_vertices,
+                            last.ridge_vertices);
+    out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move, verdict);
+  }
   if (r.model == DenoiseModel::LowPass)
     out.summary += ", low-pass " + low_pass_steps(r.low_pass);
   out.V = std::move(r.V);

@@ -1,0 +1,45 @@
+#pragma once
+// The ridges of a normal-field result (normal_mrf.h) and whether they form curves: the rule
+// by which the default accepts the piecewise-flat model only where its ridges look like
+// creases (denoise.h, step 3; docs/defaults.md, step 3a).
+
+#include <vector>
+
+#include "mesh/ownership.h"
+#include "model/edge_potentials.h"
+#include "mrfmesh/mesh.h"
+#include "mrfmesh/topology.h"
+
+namespace mrfmesh::model {
+
+/// Whether an edge is a ridge of a normal-field result: labelled a ridge (thesis 9: label
+/// < 0.5) and the fitted surface bends there by more than the field's final feature
+/// threshold phi0 (radians). The labels come from the smoothed normals, the bend from the
+/// fitted vertices (detect_default_ridges).
+inline bool is_result_ridge(double label, double bend, double phi0) { return is_detected(label) && bend > phi0; }
+
+/// The vertices on a part's result ridges, among those `owned` reports: `ridge` have at least
+/// one ridge edge, `curve` exactly two (a point inside a ridge curve).
+struct RidgeVertexCounts {
+  long long ridge = 0, curve = 0;
+  void add(const RidgeVertexCounts& o) {
+    ridge += o.ridge;
+    curve += o.curve;
+  }
+};
+
+/// RidgeVertexCounts of positions V with edge labels `labels` (t's edges) and threshold phi0.
+/// Every edge of an owned vertex must be in t (a block's halo holds them). Only labelled edges
+/// are measured: the cost is their number, a few percent of the edges.
+RidgeVertexCounts ridge_vertex_counts(const Topology& t, const Positions& V, const std::vector<double>& labels, double phi0,
+                                      const Ownership& owned);
+
+/// Whether the ridges form curves: at least half of the ridge vertices lie inside a ridge
+/// curve (exactly two ridge edges), or there is no ridge. Creases are curves, and the edge
+/// process itself favours a ridge edge that continues another (thesis 8.4, the support
+/// term). A field that labels noise or curvature ridges makes a web whose vertices branch:
+/// on the open, curved blade of the development set 31-35% of the ridge vertices lie inside
+/// a curve (51-59% have three ridge edges or more), on its CAD parts 77-95%.
+inline bool ridges_form_curves(const RidgeVertexCounts& c) { return 2 * c.curve >= c.ridge; }
+
+}  // namespace mrfmesh::model
