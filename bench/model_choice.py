@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """The default's choice of model against the two models forced (issue 13, point 9).
 
-Every mesh of Debian's libcgal-demo data with at least --min-vertices vertices, with isotropic
-Gaussian noise of each --levels sigma (mean edge lengths; `mrfmesh noise`, seed 5), is smoothed
+Every mesh of Debian's libcgal-demo data with at least --min-vertices vertices, with noise of
+each --levels sigma (mean edge lengths; --kind iso: isotropic Gaussian, `mrfmesh noise`, seed 5;
+--kind normal: Gaussian along the vertex normals, made as bench/generalize.py makes it), is smoothed
 three times: by the default, by `--method normal-field` and by `--method low-pass`. Prints the
 cases where the model the default did not take is better on both metrics (MAD and mean, as
 `mrfmesh compare`) than the default's result: a wrong choice. Then per level how many cases
@@ -12,9 +13,13 @@ the two differ by a little; that is not counted.)
 
   /usr/bin/python3 bench/model_choice.py [--mrfmesh build/mrfmesh] [--levels 0.1,0.2,0.3]
 """
-import argparse, json, os, subprocess, tarfile, tempfile
+import argparse, json, os, subprocess, sys, tarfile, tempfile
+
+import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import generalize  # noqa: E402  (its OFF reader and writer, normals and mean edge length)
 CGAL_TAR = "/usr/share/doc/libcgal-dev/data.tar.gz"
 
 
@@ -32,6 +37,7 @@ def main():
     ap.add_argument("--mrfmesh", default=os.path.join(os.path.dirname(HERE), "build", "mrfmesh"))
     ap.add_argument("--levels", default="0.1,0.2,0.3")
     ap.add_argument("--min-vertices", type=int, default=200)
+    ap.add_argument("--kind", choices=["iso", "normal"], default="iso")
     a = ap.parse_args()
     exe = a.mrfmesh
     work = tempfile.mkdtemp()
@@ -52,7 +58,13 @@ def main():
             continue
         for level in a.levels.split(","):
             inp = os.path.join(work, f"{name}.{level}.in.off")
-            run([exe, "noise", gt, "-o", inp, "--sigma", level, "--seed", "5", "-q"])
+            if a.kind == "iso":
+                run([exe, "noise", gt, "-o", inp, "--sigma", level, "--seed", "5", "-q"])
+            else:
+                V, F = generalize.read_off(gt)
+                rng = np.random.default_rng(5)
+                N = generalize.vertex_normals(V, F)
+                generalize.write_off(inp, V + rng.normal(0, float(level) * generalize.mean_edge(V, F), len(V))[:, None] * N, F)
             res = {}
             model = "?"
             for method in ("auto", "normal-field", "low-pass"):

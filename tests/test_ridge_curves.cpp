@@ -49,3 +49,14 @@ TEST(RidgeCurves, AWebOfRidgesIsNotCurves) {
   const model::RidgeVertexCounts part = model::ridge_vertex_counts(t, sphere.mesh.V, all_ridges(t), 0.0, Ownership{own, {}, {}});
   EXPECT_EQ(part.ridge, 2);
 }
+
+// A few short ridge fragments are no evidence of a web: one cube edge's unit segment is two
+// ridge vertices, neither inside a curve, and the ridges still pass. Thousands of ridge
+// vertices a third of which lie inside a curve (the blade's field) do not.
+TEST(RidgeCurves, AFewFragmentsAreNoEvidenceOfAWeb) {
+  EXPECT_TRUE(model::ridges_form_curves({2, 0}));
+  EXPECT_TRUE(model::ridges_form_curves({8, 2}));
+  EXPECT_FALSE(model::ridges_form_curves({2007, 623}));
+  EXPECT_FALSE(model::ridges_form_curves({100, 39}));  // 2 x 39 = 78 < 100 - 2 x 10
+  EXPECT_TRUE(model::ridges_form_curves({100, 40}));
+}

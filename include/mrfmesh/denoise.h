@@ -11,10 +11,11 @@
 //    of a curved surface has to move further than the noise to flatten it: on the 27 cases of
 //    the development set every harmful normal-field result moved 1.04-2.88 sigma, every good
 //    one 0.84-0.97 sigma (docs/defaults.md). The rounds stop once the bound is crossed.
-//    3a. And only if its ridges are creases, which are curves: at least half of its ridge
-//    vertices lie inside a ridge curve (model/ridge_curves.h). A field that facets a smooth
-//    surface of long thin triangles labels a web of ridges instead, and can stay within the
-//    noise while doing so (the blade of the development set).
+//    3a. And only if its ridges are creases, which are curves: the share of its ridge
+//    vertices inside a ridge curve is not below one half by more than two binomial standard
+//    deviations (model/ridge_curves.h). A field that facets a smooth surface of long thin
+//    triangles labels a web of ridges instead, and can stay within the noise while doing so
+//    (the blade of the development set).
 // 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
 //    neighbour weights, pass band and iterations chosen by SURE with the measured noise
 //    (low_pass.h). SURE stops it; no move bound (docs/defaults.md).

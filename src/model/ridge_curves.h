@@ -3,6 +3,7 @@
 // by which the default accepts the piecewise-flat model only where its ridges look like
 // creases (denoise.h, step 3; docs/defaults.md, step 3a).
 
+#include <cmath>
 #include <vector>
 
 #include "mesh/ownership.h"
@@ -34,12 +35,18 @@ struct RidgeVertexCounts {
 RidgeVertexCounts ridge_vertex_counts(const Topology& t, const Positions& V, const std::vector<double>& labels, double phi0,
                                       const Ownership& owned);
 
-/// Whether the ridges form curves: at least half of the ridge vertices lie inside a ridge
-/// curve (exactly two ridge edges), or there is no ridge. Creases are curves, and the edge
-/// process itself favours a ridge edge that continues another (thesis 8.4, the support
-/// term). A field that labels noise or curvature ridges makes a web whose vertices branch:
-/// on the open, curved blade of the development set 31-35% of the ridge vertices lie inside
-/// a curve (51-59% have three ridge edges or more), on its CAD parts 77-95%.
-inline bool ridges_form_curves(const RidgeVertexCounts& c) { return 2 * c.curve >= c.ridge; }
+/// Whether the ridges form curves. Creases are curves, and the edge process itself favours a
+/// ridge edge that continues another (thesis 8.4, the support term): most ridge vertices of
+/// a crease network lie inside a ridge curve (exactly two ridge edges). A field that labels
+/// noise or curvature ridges makes a web whose vertices branch: on the open, curved blade of
+/// the development set 31-35% of the ridge vertices lie inside a curve (51-59% have three
+/// ridge edges or more), on its CAD parts 77-95%. The ridges fail only when the share inside
+/// a curve is below one half by more than two binomial standard deviations (sqrt(n) / 2 of
+/// n ridge vertices): a few short fragments are no evidence of a web (8 ridge vertices, 2
+/// inside a curve, on a locally refined cylinder of 8285 vertices whose field is right).
+inline bool ridges_form_curves(const RidgeVertexCounts& c) {
+  const double n = static_cast<double>(c.ridge);
+  return 2.0 * static_cast<double>(c.curve) >= n - 2.0 * std::sqrt(n);
+}
 
 }  // namespace mrfmesh::model
