@@ -13,7 +13,7 @@ the two differ by a little; that is not counted.)
 
   /usr/bin/python3 bench/model_choice.py [--mrfmesh build/mrfmesh] [--levels 0.1,0.2,0.3]
 """
-import argparse, json, os, subprocess, sys, tarfile, tempfile
+import argparse, os, subprocess, sys, tarfile, tempfile
 
 import numpy as np
 
@@ -25,11 +25,6 @@ CGAL_TAR = "/usr/share/doc/libcgal-dev/data.tar.gz"
 
 def run(cmd):
     return subprocess.run(cmd, capture_output=True, text=True)
-
-
-def measure(exe, gt, mesh):
-    d = json.loads(run([exe, "compare", gt, mesh, "--json"]).stdout)
-    return d["normal_error_deg"], d["mean_l"]
 
 
 def main():
@@ -72,7 +67,7 @@ def main():
                 p = run([exe, "smooth", inp, "-o", out, "--method", method])
                 if p.returncode != 0:
                     break
-                res[method] = measure(exe, gt, out)
+                res[method] = generalize.measure(exe, gt, out)
                 if method == "auto":
                     model = "normal-field" if "; normal-field" in p.stderr + p.stdout else "low-pass" if "low-pass" in p.stderr + p.stdout else "unchanged"
             if len(res) < 3:
@@ -85,7 +80,7 @@ def main():
             beaten = [other] if other and res[other][0] < d[0] and res[other][1] < d[1] else []
             if beaten:
                 c["beaten"] += 1
-                i = measure(exe, gt, inp)
+                i = generalize.measure(exe, gt, inp)
                 cell = lambda m: f"{res[m][0]:.2f} / {res[m][1]:.4f}"
                 print(f"| {name} {level} | {nv} | {i[0]:.2f} / {i[1]:.4f} | {cell('auto')} ({model}) | {cell('normal-field')} | "
                       f"{cell('low-pass')} | {', '.join(beaten)} |", flush=True)

@@ -36,7 +36,7 @@ enum class DenoiseModel { Unchanged, NormalField, LowPass };
 
 /// What the default made of the normal field (steps 2-3).
 enum class NormalFieldVerdict {
-  NotRun,          ///< no measurable noise, or a pinned-only mesh
+  NotRun,          ///< the normal field did not run (no measurable noise)
   Accepted,        ///< the model
   MovedTooFar,     ///< its move along the normals exceeds the noise (step 3)
   RidgesNotCurves  ///< within the noise, but its ridges do not form curves (step 3a)

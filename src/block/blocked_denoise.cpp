@@ -55,8 +55,8 @@ class BlockParts {
   BlockParts(int vertices, HeldRows V, const std::function<Positions(const std::vector<int>&)>& read_held, int count,
              const std::function<Block(int)>& extract, const std::vector<int>& pinned, const NormalMrfOptions& o, int threads,
              double l, const std::string& scratch, BlockedReport& report, block::Communicator& comm)
-      : o_(o), threads_(threads), l_(l), V_(std::move(V)), read_held_(read_held), report_(report), comm_(comm),
-        vertices_(vertices) {
+      : o_(o), threads_(threads), l_(l), V_(std::move(V)), read_held_(read_held), vertices_(vertices), report_(report),
+        comm_(comm) {
     if (!scratch.empty()) store_.emplace(scratch);
     // On disk and without every vertex's row: a block's halo rows of this process's other
     // blocks come from the files they leave for it (Neighbour), and V_ holds only the rows

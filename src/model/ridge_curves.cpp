@@ -14,8 +14,10 @@ RidgeVertexCounts ridge_vertex_counts(const Topology& t, const Positions& V, con
   for (int v = 0; v < t.num_vertices; ++v) {
     if (!owned.vertex(v)) continue;
     int degree = 0;
-    for (int e : t.vertex_edges.row(v))
-      if (is_detected(labels[e]) && /* the bend only where it can matter */ is_result_ridge(labels[e], edge_dihedral_angle(t, V, e), phi0)) ++degree;
+    for (int e : t.vertex_edges.row(v)) {
+      if (!is_detected(labels[e])) continue;  // no ridge whatever its bend: not measured
+      degree += is_result_ridge(labels[e], edge_dihedral_angle(t, V, e), phi0);
+    }
     c.ridge += degree > 0;
     c.curve += degree == 2;
   }

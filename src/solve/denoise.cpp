@@ -66,13 +66,17 @@ NormalMrfOptions default_normal_field(const DenoiseOptions& o, const DenoiseResu
 bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
   const NormalMrfRound& last = r.normal_field.trace.back();
   r.normal_field_move = last.normal_move / r.noise.sigma;
-  r.normal_field_verdict = NormalFieldVerdict::MovedTooFar;
-  if (last.normal_move > o.max_discrepancy * r.noise.sigma) return false;
+  if (last.normal_move > o.max_discrepancy * r.noise.sigma) {
+    r.normal_field_verdict = NormalFieldVerdict::MovedTooFar;
+    return false;
+  }
   // Within the noise, but a piecewise-flat model only where its ridges are creases, which
   // are curves (docs/defaults.md, step 3a): a field that facets a smooth surface of long
   // thin triangles can explain the data as well as a smooth one (blade: 0.93-0.97 sigma).
-  r.normal_field_verdict = NormalFieldVerdict::RidgesNotCurves;
-  if (!model::ridges_form_curves({last.ridge_vertices, last.curve_vertices})) return false;
+  if (!model::ridges_form_curves({last.ridge_vertices, last.curve_vertices})) {
+    r.normal_field_verdict = NormalFieldVerdict::RidgesNotCurves;
+    return false;
+  }
   r.normal_field_verdict = NormalFieldVerdict::Accepted;
   // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
   r.model = DenoiseModel::NormalField;
