@@ -161,51 +161,54 @@ TEST(NoiseEstimate, MeasuresTheNoise) {
   EXPECT_EQ(estimate_noise(cube.mesh, build_topology(cube.mesh.F, cube.mesh.num_vertices())).sigma, 0.0);
 }
 
-// The noise floor (NoiseEstimate::floor): on pure noise over a smooth surface the lower tail
-// of the patch estimates is the noise's, so the floor is within a few percent of sigma; on a
-// coarse clean mesh the residuals are shape, flat patches have almost none, and the floor
-// falls far below the estimate. It never exceeds the estimate.
-TEST(NoiseEstimate, FloorIsTheNoiseOnNoiseAndBelowItOnShape) {
+// The noise is the lowest of the lower tail's bounds (NoiseEstimate::sigma): on pure noise
+// over a smooth surface the lower tail of the patch estimates is the noise's, so every bound
+// is within a few percent of the 10% quantile's; on a coarse clean mesh the residuals are
+// shape, flat patches have almost none, and the lowest bound falls far below the 10%
+// quantile's. It never exceeds it.
+TEST(NoiseEstimate, LowerTailIsTheNoiseOnNoiseAndBelowItOnShape) {
   const Shape sphere = make_sphere(5);
   const Topology ts = build_topology(sphere.mesh.F, sphere.mesh.num_vertices());
   for (double sigma : {0.05, 0.2}) {
     Mesh noisy = sphere.mesh;
     noisy.V = add_gaussian_noise(sphere.mesh, sigma, 5);
     const NoiseEstimate e = estimate_noise(noisy, ts);
-    std::printf("sphere sigma %.2f: estimate %.4f, floor %.4f\n", sigma, e.sigma, e.floor);
-    EXPECT_LE(e.floor, e.sigma);
-    EXPECT_GT(e.floor, 0.9 * e.sigma);
+    std::printf("sphere sigma %.2f: estimate %.4f, 10%% quantile's %.4f\n", sigma, e.sigma, e.upper);
+    EXPECT_LE(e.sigma, e.upper);
+    EXPECT_GT(e.sigma, 0.9 * e.upper);
   }
   REQUIRE_CGAL_MESH("elephant");
   const Mesh elephant = read_mesh(cgal_mesh("elephant"));
   const NoiseEstimate e = estimate_noise(elephant, build_topology(elephant.F, elephant.num_vertices()));
-  std::printf("clean elephant: estimate %.4f, floor %.4f\n", e.sigma, e.floor);
+  std::printf("clean elephant: estimate %.4f, 10%% quantile's %.4f\n", e.sigma, e.upper);
   EXPECT_GT(e.sigma, 0.0);
-  EXPECT_LT(e.floor, 0.7 * e.sigma);
+  EXPECT_LT(e.sigma, 0.7 * e.upper);
 }
 
 // The discrepancy bound (LowPassOptions::max_normal_move; docs/defaults.md, step 4b): the
 // kept iterate moves the surface no further than the bound, a first iterate beyond it is
-// shortened to it, and the default sets it to the noise floor. On the clean elephant the
-// bound holds its move down (less than without it), and no bound gives the unbounded bits.
+// shortened to it, and the default sets it to the measured noise. On the clean elephant the
+// default stays within it; a bound below the free filter's move holds the move down, and no
+// bound gives the unbounded bits.
 TEST(LowPass, MovesNoFurtherThanTheDiscrepancyBound) {
   REQUIRE_CGAL_MESH("elephant");
   const Mesh elephant = read_mesh(cgal_mesh("elephant"));
   const Topology t = build_topology(elephant.F, elephant.num_vertices());
   const DenoiseResult r = denoise(elephant, t);
   ASSERT_EQ(r.model, DenoiseModel::LowPass);
-  std::printf("clean elephant: noise %.4f, floor %.4f, moved %.4f in %d pairs (first step %.3f)\n", r.noise.sigma,
-              r.noise.floor, r.low_pass.normal_move, r.low_pass.iterations, r.low_pass.first_step);
-  EXPECT_LE(r.low_pass.normal_move, r.noise.floor * (1 + 1e-12));
+  std::printf("clean elephant: noise %.4f (10%% quantile's %.4f), moved %.4f in %d pairs (first step %.3f)\n",
+              r.noise.sigma, r.noise.upper, r.low_pass.normal_move, r.low_pass.iterations, r.low_pass.first_step);
+  EXPECT_LE(r.low_pass.normal_move, r.noise.sigma * (1 + 1e-12));
   LowPassOptions free;
   free.sigma = r.noise.sigma;
   const LowPassResult unbounded = low_pass(elephant, t, free);
-  EXPECT_GT(unbounded.normal_move, r.noise.floor) << "the bound did not bind";
   LowPassOptions bounded = free;
-  bounded.max_normal_move = r.noise.floor;
+  bounded.max_normal_move = r.noise.sigma;
+  EXPECT_TRUE(low_pass(elephant, t, bounded).V == r.V) << "the default's bound is the noise";
+  bounded.max_normal_move = unbounded.normal_move / 2;
   const LowPassResult held = low_pass(elephant, t, bounded);
-  EXPECT_TRUE(held.V == r.V);
-  EXPECT_LE(held.normal_move, r.noise.floor * (1 + 1e-12));
+  EXPECT_LE(held.normal_move, bounded.max_normal_move * (1 + 1e-12));
+  EXPECT_LT(held.normal_move, unbounded.normal_move) << "the bound did not bind";
   // A bound far above every move changes nothing.
   bounded.max_normal_move = 100;
   EXPECT_TRUE(low_pass(elephant, t, bounded).V == unbounded.V);

@@ -54,8 +54,8 @@ struct LowPassOptions {
   int max_iterations = 300;  ///< lambda|mu pairs at most
   int patience = 5;          ///< a filter stops after this many iterations without a lower risk
   /// The most an iterate may move the surface: its RMS move along its own normals, in mean
-  /// edge lengths (the discrepancy principle; the default sets the noise floor,
-  /// NoiseEstimate::floor). A first iterate beyond it is shortened to it, a later one is not
+  /// edge lengths (the discrepancy principle; the default sets the measured noise,
+  /// NoiseEstimate::sigma). A first iterate beyond it is shortened to it, a later one is not
   /// taken. Infinity: no bound.
   double max_normal_move = std::numeric_limits<double>::infinity();
   std::vector<int> pinned;  ///< vertices that never move

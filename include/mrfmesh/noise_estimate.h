@@ -11,19 +11,22 @@
 namespace mrfmesh {
 
 struct NoiseEstimate {
-  double sigma = 0;   ///< standard deviation of the noise along the normal, in mean edge lengths
+  /// Standard deviation of the noise along the normal, in mean edge lengths: the tightest
+  /// upper bound on it that the lower tail of the patch estimates gives. Shape only adds to a
+  /// patch's residual, so the q-quantile of the s_v over the same quantile of
+  /// sqrt(chi2_nu / nu) bounds the noise for every q; the bound is taken at each q from 1% to
+  /// 10% (steps of 0.5%), each at the upper 97.7% confidence limit of its quantile (the order
+  /// statistic 2 binomial standard deviations above q), and the lowest is sigma, at most
+  /// `upper`. On noisy meshes it is close to `upper` (the 27 development inputs: 0.90-1.00 of
+  /// it); on a coarse clean mesh, whose residuals are shape, it is far below (the clean
+  /// elephant 0.52, ChineseDragon 0.57, cheese 0.26; docs/defaults.md, step 1).
+  double sigma = 0;
+  /// The bound at the 10% quantile itself (its point estimate, not its confidence limit):
+  /// sigma's upper end, and the noise as the default measured it before 2026-12-25.
+  double upper = 0;
   int fits = 0;       ///< fitted patches (vertices whose two rings held enough points)
   int dof = 0;        ///< median residual degrees of freedom of a fit (points - 10)
   bool too_small = false;  ///< sigma is 0 because the mesh holds too few disjoint patches (or none)
-  /// The noise floor, <= sigma: the tightest upper bound on the noise the lower tail of the
-  /// patch estimates gives. Shape only adds to a patch's residual, so the q-quantile of the
-  /// s_v over the same quantile of sqrt(chi2_nu / nu) bounds sigma for every q; the bound is
-  /// taken at each q from 1% to 10% (steps of 0.5%), each at the upper 97.7% confidence limit
-  /// of its quantile (the order statistic 2 binomial standard deviations above q), and the
-  /// lowest is the floor. On noisy meshes it is close to sigma (the 27 development inputs:
-  /// 0.90-1.00 of it); on a coarse clean mesh, whose residuals are shape, it is far below (the
-  /// clean elephant 0.52, ChineseDragon 0.57, cheese 0.26; docs/defaults.md, step 4b).
-  double floor = 0;
 };
 
 /// \brief Estimates the noise of mesh.V (#V by 3) on its connectivity t (built from mesh.F).
@@ -34,9 +37,10 @@ struct NoiseEstimate {
 /// left 0.09 l of shape in the residuals of the clean, coarse elephant, the cubic 0.05 l; on
 /// the noisy inputs both are within a few percent of each other.)
 /// Patches that cross a feature or a detail finer than the fit only make s_v larger, so the
-/// estimate is a low quantile of s_v (the 10% quantile), scaled by the same quantile of
-/// sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would give: unbiased
-/// on a noisy plane, 0 on a clean piecewise-flat mesh. sigma = 0 when the mesh holds fewer than
+/// estimate is read from the lower tail of s_v (quantiles of 1% to 10%), each scaled by the
+/// same quantile of sqrt(chi2_nu / nu) (Wilson-Hilferty) that an exact fit of pure noise would
+/// give (NoiseEstimate::sigma): close to the noise on a noisy plane, 0 on a clean
+/// piecewise-flat mesh. sigma = 0 when the mesh holds fewer than
 /// 10 disjoint patches (#V < 10 x the median points per patch, about 200 vertices): too few to
 /// tell noise from shape (the 8-vertex cube, the 16-vertex corner.off, the 90-vertex mpi.off). On meshes above 50 000 vertices every k-th vertex is fitted (at most
 /// 50 000 patches): the quantile's standard error is then far below a percent. Deterministic, parallel over vertices.

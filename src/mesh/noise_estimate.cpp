@@ -18,7 +18,7 @@ constexpr int kFitsPerChunk = 256;
 
 namespace {
 
-constexpr double kQuantile = 0.10;   // low quantile of the patch estimates (features only raise them)
+constexpr double kQuantile = 0.10;   // the highest quantile of the patch estimates read (features only raise them)
 // The patches overlap: a mesh of #V vertices holds #V / (points per patch) disjoint ones. With
 // fewer than 10 the 10% quantile is not set by the data (it would be below the smallest of
 // them), and every patch spans a large part of the mesh, so misfit of the shape reads as noise:
@@ -32,27 +32,27 @@ constexpr int kMinDisjointPatches = 10;
 constexpr int kMaxFits = 50000;
 constexpr double kNormalQuantile10 = -1.2815515655446004;  // z of the 10% quantile of N(0, 1)
 
-// The floor's quantiles: from 1% to the estimate's 10%, in steps of 0.5%; each read at the
-// order statistic this many binomial standard deviations above it (its upper confidence
-// limit, 97.7%): on a small mesh a low quantile is a few patches, and the lowest of several
-// noisy bounds would read below the noise.
-constexpr double kFloorLowest = 0.01, kFloorStep = 0.005, kFloorConfidence = 2.0;
+// The quantiles read: from 1% to 10%, in steps of 0.5%; each at the order statistic this
+// many binomial standard deviations above it (its upper confidence limit, 97.7%): on a small
+// mesh a low quantile is a few patches, and the lowest of several noisy bounds would read
+// below the noise.
+constexpr double kLowestQuantile = 0.01, kQuantileStep = 0.005, kBoundConfidence = 2.0;
 
-// NoiseEstimate::floor from the patch estimates s, whose first q + 1 are the lowest (after
-// nth_element at q, the 10% quantile's rank), dof the median degrees of freedom, sigma the
-// estimate (the floor's upper end).
-double noise_floor(std::vector<double>& s, std::ptrdiff_t q, int dof, double sigma) {
+// NoiseEstimate::sigma from the patch estimates s, whose first q + 1 are the lowest (after
+// nth_element at q, the 10% quantile's rank), dof the median degrees of freedom, upper the
+// 10% quantile's bound (sigma's upper end).
+double lowest_bound(std::vector<double>& s, std::ptrdiff_t q, int dof, double upper) {
   std::sort(s.begin(), s.begin() + q + 1);
   const double n = static_cast<double>(s.size());
-  double floor = sigma;
+  double lowest = upper;
   for (int i = 0;; ++i) {
-    const double p = kFloorLowest + kFloorStep * i;
+    const double p = kLowestQuantile + kQuantileStep * i;
     if (p > kQuantile - 1e-12) break;
-    const double rank = p * (n - 1) + kFloorConfidence * std::sqrt(n * p * (1 - p));
+    const double rank = p * (n - 1) + kBoundConfidence * std::sqrt(n * p * (1 - p));
     const auto k = std::min(q, static_cast<std::ptrdiff_t>(std::ceil(rank)));
-    floor = std::min(floor, s[k] / local_fit::chi_ratio_quantile(dof, local_fit::normal_quantile(p)));
+    lowest = std::min(lowest, s[k] / local_fit::chi_ratio_quantile(dof, local_fit::normal_quantile(p)));
   }
-  return floor;
+  return lowest;
 }
 
 }  // namespace
@@ -77,8 +77,8 @@ NoiseEstimate noise_from_samples(const std::vector<double>& rms, const std::vect
   out.too_small = false;
   const auto q = static_cast<std::ptrdiff_t>(kQuantile * static_cast<double>(s.size() - 1));
   std::nth_element(s.begin(), s.begin() + q, s.end());
-  out.sigma = s[q] / local_fit::chi_ratio_quantile(out.dof, kNormalQuantile10);  // the same quantile for pure noise
-  out.floor = noise_floor(s, q, out.dof, out.sigma);
+  out.upper = s[q] / local_fit::chi_ratio_quantile(out.dof, kNormalQuantile10);  // the same quantile for pure noise
+  out.sigma = lowest_bound(s, q, out.dof, out.upper);
   return out;
 }
 

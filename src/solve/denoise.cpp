@@ -88,11 +88,9 @@ bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
 LowPassOptions default_low_pass(const DenoiseOptions& o, DenoiseResult& r, int threads, int num_vertices) {
   LowPassOptions lp = o.low_pass;
   lp.sigma = r.noise.sigma;
-  // The discrepancy bound at the noise floor (docs/defaults.md, step 4b): the filter may not
-  // move the surface further than the lower tail of the residuals says the noise is. (A
-  // bound of sigma itself never bound with SURE; before step 0 it stopped the filter after
-  // one step on impulsive noise, whose good results moved far more than sigma.)
-  lp.max_normal_move = std::min(lp.max_normal_move, r.noise.floor);
+  // The discrepancy bound (docs/defaults.md, step 4b): the filter may not move the surface
+  // further than the noise, the lowest bound the residuals give on it (step 1).
+  lp.max_normal_move = std::min(lp.max_normal_move, r.noise.sigma);
   lp.pinned = o.pinned;
   lp.threads = threads;
   validate_low_pass(lp, num_vertices);

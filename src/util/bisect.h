@@ -1,6 +1,6 @@
 #pragma once
 // Bisection to the last bit of a double, for the quantiles the default computes from a
-// monotone function (the normal quantile of the noise floor, the family-wise z of step 0).
+// monotone function (the normal quantile of the noise estimate's quantiles, the family-wise z of step 0).
 
 namespace mrfmesh::util {
 
