@@ -10,14 +10,17 @@ target_link_libraries(mrfmesh_tests PRIVATE mrfmesh_lib GTest::gtest_main fmt::f
 # installs; tests that need it skip with a message when it is missing.
 set(MRFMESH_FANDISK "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/fandisk.off")
 # The default's tests also read a few other meshes of the same data (test_denoise.cpp,
-# test_blocked.cpp); a mesh added here needs the check below to name it.
-set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown turbine blade cube hedra beam corner fandisk-box tetrahedron)
-if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/blade.off" AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
-  set(members)
-  foreach(m ${MRFMESH_CGAL_MESHES})
-    list(APPEND members data/meshes/${m}.off)
-  endforeach()
-  execute_process(COMMAND tar xzf /usr/share/doc/libcgal-dev/data.tar.gz ${members}
+# test_blocked.cpp); the missing ones are extracted at configure time.
+set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown turbine blade cube hedra beam corner fandisk-box tetrahedron
+    knot2 rotor_small elk)
+set(missing)
+foreach(m ${MRFMESH_CGAL_MESHES})
+  if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/${m}.off")
+    list(APPEND missing data/meshes/${m}.off)
+  endif()
+endforeach()
+if(missing AND EXISTS /usr/share/doc/libcgal-dev/data.tar.gz)
+  execute_process(COMMAND tar xzf /usr/share/doc/libcgal-dev/data.tar.gz ${missing}
                   WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}" RESULT_VARIABLE untar)
 endif()
 target_compile_definitions(mrfmesh_tests PRIVATE

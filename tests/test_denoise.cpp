@@ -143,6 +143,24 @@ TEST(Denoise, CleanSolidsUnchanged) {
   }
 }
 
+// Clean input is left alone (issue 13, point 8) on curved meshes whose shape the fits do not
+// wholly absorb: the noise is the lower tail's lowest bound (step 1), which falls towards the
+// flat patches on a clean mesh, so the filter moves them within the issue's limits (0.02 l,
+// 1 deg). With the 10% quantile as the noise they moved 0.008 l / 1.14 deg (knot2), 0.002 l /
+// 1.02 deg (rotor_small) and 0.008 l / 2.26 deg (elk).
+TEST(Denoise, CleanCurvedMeshesBarelyMove) {
+  for (const char* name : {"knot2", "rotor_small", "elk"}) {
+    if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
+    const Mesh clean = read_mesh(cgal_mesh(name));
+    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
+    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    std::printf("%s: %s, noise %.4f (10%% quantile's %.4f), moved %.5f l, normals %.4f deg\n", name, model_name(r.model),
+                r.noise.sigma, r.noise.upper, mean_l(c), *c.normal_error_deg);
+    EXPECT_LE(*c.normal_error_deg, 1.0) << name;
+    EXPECT_LE(mean_l(c), 0.02) << name;
+  }
+}
+
 // The noise estimate: close to the truth on a noisy plane-like surface (the cube's sides) and
 // a sphere, 0 on a clean piecewise-flat mesh, and proportional under scaling (scale-free).
 TEST(NoiseEstimate, MeasuresTheNoise) {
