@@ -127,14 +127,24 @@ TEST(Denoise, CubeAndFandiskKeepTheNormalField) {
   }
 }
 
+// The default on a clean CGAL mesh, and how far its result is from it.
+struct CleanRun {
+  DenoiseResult r;
+  Comparison c;
+};
+CleanRun denoise_clean(const char* name) {
+  const Mesh clean = read_mesh(cgal_mesh(name));
+  CleanRun out{denoise(clean, build_topology(clean.F, clean.num_vertices())), {}};
+  out.c = compare_meshes(clean, Mesh{out.r.V, clean.F});
+  return out;
+}
+
 // Clean input is left alone (issue 13, point 8): the small CAD solids keep their shape (the
 // old default turned cube.off inside out: 111 degrees), and clean fandisk barely moves.
 TEST(Denoise, CleanSolidsUnchanged) {
   for (const char* name : {"cube", "hedra", "beam", "corner", "fandisk-box", "tetrahedron", "fandisk"}) {
     if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
-    const Mesh clean = read_mesh(cgal_mesh(name));
-    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
-    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    const auto [r, c] = denoise_clean(name);
     std::printf("%s: %s, noise %.4f, moved %.5f l, normals %.4f deg\n", name, model_name(r.model), r.noise.sigma,
                 mean_l(c), *c.normal_error_deg);
     EXPECT_LT(*c.normal_error_deg, 0.5) << name;
@@ -151,9 +161,7 @@ TEST(Denoise, CleanSolidsUnchanged) {
 TEST(Denoise, CleanCurvedMeshesBarelyMove) {
   for (const char* name : {"knot2", "rotor_small", "elk"}) {
     if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
-    const Mesh clean = read_mesh(cgal_mesh(name));
-    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
-    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    const auto [r, c] = denoise_clean(name);
     std::printf("%s: %s, noise %.4f (10%% quantile's %.4f), moved %.5f l, normals %.4f deg\n", name, model_name(r.model),
                 r.noise.sigma, r.noise.upper, mean_l(c), *c.normal_error_deg);
     EXPECT_LE(*c.normal_error_deg, 1.0) << name;
@@ -508,9 +516,7 @@ TEST(LowPass, OneStandardErrorRuleKeepsTheFewestPairsWithinTheError) {
 TEST(Denoise, CleanIrregularCadLeftAlone) {
   for (const char* name : {"couplingdown", "turbine"}) {
     if (!std::filesystem::exists(cgal_mesh(name))) GTEST_SKIP() << cgal_mesh(name) << " missing (libcgal-demo)";
-    const Mesh clean = read_mesh(cgal_mesh(name));
-    const DenoiseResult r = denoise(clean, build_topology(clean.F, clean.num_vertices()));
-    const Comparison c = compare_meshes(clean, Mesh{r.V, clean.F});
+    const auto [r, c] = denoise_clean(name);
     std::printf("%s: %s, noise %.5f, first step %.3g, moved %.5f l, normals %.4f deg\n", name, model_name(r.model),
                 r.noise.sigma, r.low_pass.first_step, mean_l(c), *c.normal_error_deg);
     EXPECT_EQ(r.model, DenoiseModel::LowPass) << name;
