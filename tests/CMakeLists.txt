@@ -12,7 +12,7 @@ set(MRFMESH_FANDISK "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/fandisk.off")
 # The default's tests also read a few other meshes of the same data (test_denoise.cpp,
 # test_blocked.cpp); the missing ones are extracted at configure time.
 set(MRFMESH_CGAL_MESHES fandisk elephant couplingdown turbine blade cube hedra beam corner fandisk-box tetrahedron
-    knot2 rotor_small elk)
+    knot2 rotor_small elk mushroom)
 set(missing)
 foreach(m ${MRFMESH_CGAL_MESHES})
   if(NOT EXISTS "${CMAKE_CURRENT_BINARY_DIR}/data/meshes/${m}.off")

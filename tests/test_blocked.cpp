@@ -53,6 +53,9 @@ void expect_same(const DenoiseResult& in_core, const DenoiseResult& blocked) {
     EXPECT_EQ(a.ridge_vertices, b.ridge_vertices) << "round " << a.round;
     EXPECT_EQ(a.curve_vertices, b.curve_vertices) << "round " << a.round;
   }
+  EXPECT_EQ(in_core.normal_field.ridge_creases.vertices, blocked.normal_field.ridge_creases.vertices);
+  EXPECT_EQ(in_core.normal_field.ridge_creases.mean_gain, blocked.normal_field.ridge_creases.mean_gain);
+  EXPECT_EQ(in_core.normal_field.ridge_creases.gain_error, blocked.normal_field.ridge_creases.gain_error);
   EXPECT_EQ(in_core.normal_field_verdict, blocked.normal_field_verdict);
 }
 

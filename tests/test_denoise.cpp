@@ -100,6 +100,35 @@ TEST(Denoise, SmoothBladeIsNotFaceted) {
   EXPECT_LT(*x.result.normal_error_deg, 8.0) << "the normal field's facets gave 12-13 deg, the low-pass 5.4";
 }
 
+// The normal field only where the data show its ridges as creases (step 3b): on the smooth
+// mushroom at noise 0.3 it flattens facets joined by ridge curves (57-80% of ridge vertices
+// inside a curve, so step 3a passes it) and moves within the noise, but a crease term at its
+// ridges explains the input no better than noise would. The low-pass is far better there.
+TEST(Denoise, SmoothMushroomIsNotFaceted) {
+  REQUIRE_CGAL_MESH("mushroom");
+  const Mesh clean = read_mesh(cgal_mesh("mushroom"));
+  const Trial x = run(clean, 0.3, 5);
+  const RidgeCreases& c = x.r.normal_field.ridge_creases;
+  const double s2 = x.r.noise.sigma * x.r.noise.sigma;
+  std::printf("mushroom 0.3: normal field moved %.2f sigma, %lld ridge vertices, crease gain %.2f +- %.2f sigma^2\n",
+              x.r.normal_field_move, c.vertices, c.mean_gain / s2, c.gain_error / s2);
+  EXPECT_LE(x.r.normal_field_move, 1.0) << "within the noise: the move alone would accept it";
+  EXPECT_GT(c.vertices, 100);
+  EXPECT_LT(c.mean_gain, 2 * s2);
+  EXPECT_EQ(x.r.normal_field_verdict, NormalFieldVerdict::RidgesNotCreases);
+  EXPECT_EQ(x.r.model, DenoiseModel::LowPass);
+  expect_no_harm(x);
+  // The field itself (forced, as `--method normal-field`) is worse on both metrics.
+  Mesh noisy = clean;
+  noisy.V = add_gaussian_noise(clean, 0.3, 5);
+  const NormalMrfResult field = smooth_normal_mrf(noisy, build_topology(noisy.F, noisy.num_vertices()), NormalMrfOptions{});
+  const Comparison f = compare_meshes(clean, Mesh{field.V, clean.F});
+  std::printf("mushroom 0.3: default %.2f deg / %.4f l, normal field %.2f / %.4f\n", *x.result.normal_error_deg,
+              mean_l(x.result), *f.normal_error_deg, mean_l(f));
+  EXPECT_LT(*x.result.normal_error_deg, *f.normal_error_deg);
+  EXPECT_LT(mean_l(x.result), mean_l(f));
+}
+
 // A noisy sphere (generated): smooth everywhere, no ridge is reported.
 TEST(Denoise, SphereNoHarmNoRidges) {
   const Shape sphere = make_sphere(4);

@@ -39,7 +39,8 @@ enum class NormalFieldVerdict {
   NotRun,          ///< the normal field did not run (no measurable noise)
   Accepted,        ///< the model
   MovedTooFar,     ///< its move along the normals exceeds the noise (step 3)
-  RidgesNotCurves  ///< within the noise, but its ridges do not form curves (step 3a)
+  RidgesNotCurves,  ///< within the noise, but its ridges do not form curves (step 3a)
+  RidgesNotCreases  ///< within the noise, but the data do not show its ridges as creases (step 3b)
 };
 
 struct DenoiseOptions {

@@ -87,11 +87,21 @@ struct NormalMrfOptions {
   int threads = 0;              ///< 0 = all cores; the result does not depend on it
 };
 
+/// The data's evidence for the result's ridges, after the last round (docs/defaults.md, step
+/// 3b): over the ridge vertices, how much a crease term along the ridge lowers the residual
+/// sum of squares of a cubic fitted to the input's two-ring, in squared mean edge lengths.
+struct RidgeCreases {
+  long long vertices = 0;  ///< ridge vertices measured (0: no ridge, or the rounds stopped early)
+  double mean_gain = 0;    ///< their mean gain
+  double gain_error = 0;   ///< its standard error (the gains' standard deviation / sqrt(vertices))
+};
+
 struct NormalMrfResult {
   Positions V;                       ///< smoothed positions, same vertex order as the input
   std::vector<double> labels;        ///< edge labels eps_e in [0, 1] per topology edge (0 = ridge)
   std::vector<NormalMrfRound> trace;
   bool stopped_above_move = false;   ///< the rounds stopped at NormalMrfOptions::stop_above_move
+  RidgeCreases ridge_creases;        ///< measured on the last round (none when the rounds stopped early)
 };
 
 /// \brief Feature-preserving denoising by the coupled MRF on face normals (see above).

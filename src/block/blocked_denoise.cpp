@@ -138,11 +138,12 @@ class BlockParts {
   void combine(util::ExactSum& x) { comm_.sum(x); }
   void combine(normal_field::MedianHistogram& h) { comm_.sum(h.counts); }
   void combine(solve::RoundSums& s) {
-    for (util::ExactSum* x : {&s.energy, &s.move, &s.residual, &s.area}) comm_.sum(*x);
-    std::vector<long long> ridges{s.ridge_edges, s.ridge_vertices.ridge, s.ridge_vertices.curve};
+    for (util::ExactSum* x : {&s.energy, &s.move, &s.residual, &s.area, &s.creases.gain, &s.creases.square}) comm_.sum(*x);
+    std::vector<long long> ridges{s.ridge_edges, s.ridge_vertices.ridge, s.ridge_vertices.curve, s.creases.vertices};
     comm_.sum(ridges);
     s.ridge_edges = ridges[0];
     s.ridge_vertices = {ridges[1], ridges[2]};
+    s.creases.vertices = ridges[3];
   }
 
   void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Dense>
 
@@ -23,6 +24,38 @@ void closed_two_ring(const Topology& t, int v, std::vector<int>& ring) {
   ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
 }
 
+namespace {
+
+// The fit's frame at v: the unit area-weighted normal of v's faces in X and two tangents.
+// False when the faces have no area.
+bool frame_at(const Topology& t, const Positions& X, const Triangles& F, int v, Vec3& n, Vec3& u, Vec3& w) {
+  n = Vec3::Zero();
+  for (int f : t.vertex_faces.row(v)) n += triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
+  if (!(n.norm() > 0)) return false;
+  n.normalize();
+  const Vec3 helper = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
+  u = n.cross(helper).normalized();
+  w = n.cross(u);
+  return true;
+}
+
+// The cubic's terms at (x, y), in the order of the coefficients (the constant last).
+Eigen::Matrix<double, kParams, 1> cubic_terms(double x, double y) {
+  Eigen::Matrix<double, kParams, 1> m;
+  m << x * x * x, x * x * y, x * y * y, y * y * y, x * x, x * y, y * y, x, y, 1.0;
+  return m;
+}
+
+// An LDLT of normal equations and whether it has a surface to fit: a pivot that vanishes
+// against the largest means points on a line or a curve.
+template <class Mat>
+bool solvable(const Eigen::LDLT<Mat, Eigen::Lower>& ldlt) {
+  const auto d = ldlt.vectorD().cwiseAbs();
+  return ldlt.info() == Eigen::Success && d.minCoeff() > 1e-12 * d.maxCoeff();
+}
+
+}  // namespace
+
 PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
                       std::vector<int>& ring) {
   PatchFit out;
@@ -30,12 +63,8 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   if (leave_out) ring.erase(std::find(ring.begin(), ring.end(), v));
   const int k = static_cast<int>(ring.size());
   if (k < kMinPoints) return out;
-  Vec3 n = Vec3::Zero();  // area-weighted normal of v's faces
-  for (int f : t.vertex_faces.row(v)) n += triangle_area_normal(X.row(F(f, 0)), X.row(F(f, 1)), X.row(F(f, 2)));
-  if (!(n.norm() > 0)) return out;
-  n.normalize();
-  const Vec3 helper = std::abs(n.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
-  const Vec3 u = n.cross(helper).normalized(), w = n.cross(u);
+  Vec3 n, u, w;
+  if (!frame_at(t, X, F, v, n, u, w)) return out;
   // Normal equations of the fit: fixed-size, no allocation per vertex.
   using VecP = Eigen::Matrix<double, kParams, 1>;
   using MatP = Eigen::Matrix<double, kParams, kParams>;
@@ -43,26 +72,16 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   VecP rhs = VecP::Zero();
   double hh = 0;  // sum of the squared heights: RSS = h.h - c.rhs at the least-squares c
   const Vec3 p = X.row(v);
-  const auto row = [&](int i, double& height) {
-    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
-    const double x = d.dot(u), y = d.dot(w);
-    height = d.dot(n);
-    VecP m;
-    m << x * x * x, x * x * y, x * y * y, y * y * y, x * x, x * y, y * y, x, y, 1.0;
-    return m;
-  };
   for (int i = 0; i < k; ++i) {
-    double height;
-    const VecP m = row(i, height);
+    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
+    const double height = d.dot(n);
+    const VecP m = cubic_terms(d.dot(u), d.dot(w));
     A.selfadjointView<Eigen::Lower>().rankUpdate(m);
     rhs += height * m;
     hh += height * height;
   }
-  // LDLT of the normal equations (symmetric positive semi-definite); a pivot that vanishes
-  // against the largest means points on a line or a curve: no surface to fit.
   const Eigen::LDLT<MatP, Eigen::Lower> ldlt(A);
-  const auto d = ldlt.vectorD().cwiseAbs();
-  if (ldlt.info() != Eigen::Success || !(d.minCoeff() > 1e-12 * d.maxCoeff())) return out;
+  if (!solvable(ldlt)) return out;
   const VecP c = ldlt.solve(rhs);
   const double rss = std::max(0.0, hh - c.dot(rhs));
   VecP e = VecP::Zero();
@@ -74,6 +93,44 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   out.height = c[kParams - 1];
   out.height_scale = std::sqrt(1.0 + e.dot(ldlt.solve(e)));
   return out;
+}
+
+std::optional<double> crease_gain(const Topology& t, const Positions& X, const Triangles& F, int v, double scale,
+                                  const Vec3& along, std::vector<int>& ring) {
+  closed_two_ring(t, v, ring);
+  const int k = static_cast<int>(ring.size());
+  if (k < kMinPoints + 1) return std::nullopt;
+  Vec3 n, u, w;
+  if (!frame_at(t, X, F, v, n, u, w)) return std::nullopt;
+  // The crease's line through v in the fit's plane, and the unit direction across it.
+  const Vec3 in_plane = along - along.dot(n) * n;
+  if (!(in_plane.norm() > 0)) return std::nullopt;
+  const Vec3 across = n.cross(in_plane).normalized();
+  constexpr int kP = kParams + 1;  // the cubic and the crease term |d . across|
+  using VecQ = Eigen::Matrix<double, kP, 1>;
+  using MatQ = Eigen::Matrix<double, kP, kP>;
+  MatQ A = MatQ::Zero();
+  VecQ rhs = VecQ::Zero();
+  double hh = 0;
+  const Vec3 p = X.row(v);
+  for (int i = 0; i < k; ++i) {
+    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
+    const double height = d.dot(n);
+    VecQ m;
+    m << cubic_terms(d.dot(u), d.dot(w)), std::abs(d.dot(across));
+    A.selfadjointView<Eigen::Lower>().rankUpdate(m);
+    rhs += height * m;
+    hh += height * height;
+  }
+  // The smooth fit is the leading block of the same normal equations.
+  using MatP = Eigen::Matrix<double, kParams, kParams>;
+  const Eigen::LDLT<MatP, Eigen::Lower> smooth(MatP(A.topLeftCorner<kParams, kParams>()));
+  const Eigen::LDLT<MatQ, Eigen::Lower> crease(A);
+  if (!solvable(smooth) || !solvable(crease)) return std::nullopt;
+  const Eigen::Matrix<double, kParams, 1> rhs_smooth = rhs.head<kParams>();
+  const double rss_smooth = hh - smooth.solve(rhs_smooth).dot(rhs_smooth);
+  const double rss_crease = hh - crease.solve(rhs).dot(rhs);
+  return std::max(0.0, rss_smooth - rss_crease);
 }
 
 }  // namespace mrfmesh::local_fit

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "mrfmesh/mesh.h"
@@ -48,5 +49,15 @@ void closed_two_ring(const Topology& t, int v, std::vector<int>& ring);
 /// not a fitted point (then `height` predicts it from its neighbours). `ring` is scratch.
 PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
                       std::vector<int>& ring);
+
+/// \brief How much better a crease explains v's closed two-ring in X than the smooth surface
+/// does: the fall of the residual sum of squares (in squared units of X times `scale`) when
+/// the term |d . a| joins the cubic height field, d a point's offset from v and a the unit
+/// direction across the line through v along `along` in the fit's plane (a crease along
+/// that line adds a kink of the height there). The frame is fit_two_ring's. Under pure
+/// noise of sigma on a smooth surface it is sigma^2 chi^2_1 (the term is one more parameter);
+/// across a crease it grows with the crease's angle. nullopt when there is no fit.
+std::optional<double> crease_gain(const Topology& t, const Positions& X, const Triangles& F, int v, double scale,
+                                  const Vec3& along, std::vector<int>& ring);
 
 }  // namespace mrfmesh::local_fit

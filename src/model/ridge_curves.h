@@ -10,6 +10,7 @@
 #include "model/edge_potentials.h"
 #include "mrfmesh/mesh.h"
 #include "mrfmesh/topology.h"
+#include "util/exact_sum.h"
 
 namespace mrfmesh::model {
 
@@ -47,6 +48,37 @@ RidgeVertexCounts ridge_vertex_counts(const Topology& t, const Positions& V, con
 inline bool ridges_form_curves(const RidgeVertexCounts& c) {
   const double n = static_cast<double>(c.ridge);
   return 2.0 * static_cast<double>(c.curve) >= n - 2.0 * std::sqrt(n);
+}
+
+/// The data's evidence for a part's result ridges: at every owned ridge vertex, the gain of
+/// a crease term along its ridge in the fit of the data's two-ring (local_fit::crease_gain),
+/// summed exactly (and its square, for the standard error), in squared mean edge lengths.
+struct RidgeCreaseSums {
+  long long vertices = 0;  ///< ridge vertices with a fit
+  util::ExactSum gain, square;
+  void add(const RidgeCreaseSums& o) {
+    vertices += o.vertices;
+    gain.add(o.gain);
+    square.add(o.square);
+  }
+};
+
+/// RidgeCreaseSums of the result V (edge labels `labels`, threshold phi0) against the data
+/// positions `data` (the faces F, t's), the mesh scaled by `scale` (1 / mean edge length).
+/// A ridge vertex's line is the mean direction of its ridge edges in V. Every vertex within
+/// two rings of an owned one must be in t with all its edges.
+RidgeCreaseSums ridge_crease_sums(const Topology& t, const Triangles& F, const Positions& data, const Positions& V,
+                                  const std::vector<double>& labels, double phi0, const Ownership& owned, double scale);
+
+/// Whether the data support the ridges as creases (docs/defaults.md, step 3b). A crease term
+/// at a ridge vertex is one more parameter of its fit; it pays when it lowers the residual
+/// sum of squares by more than 2 sigma^2 (Akaike's criterion, Mallows' C_p: the same
+/// trade as SURE's 2 sigma^2 tr S in the low-pass), and noise alone lowers it by sigma^2 on
+/// average. The ridges fail when their mean gain is below 2 sigma^2 by more than two
+/// standard errors (a few ridge vertices are no evidence either way); no ridges: nothing to
+/// test. `mean` and `error` in squared mean edge lengths, sigma in mean edge lengths.
+inline bool ridges_are_creases(long long vertices, double mean, double error, double sigma) {
+  return vertices == 0 || mean >= 2.0 * sigma * sigma - 2.0 * error;
 }
 
 }  // namespace mrfmesh::model

@@ -77,6 +77,14 @@ bool accept_normal_field(const DenoiseOptions& o, DenoiseResult& r) {
     r.normal_field_verdict = NormalFieldVerdict::RidgesNotCurves;
     return false;
   }
+  // And only where the data show its ridges as creases (step 3b): on a smooth surface at
+  // high noise a field can flatten facets joined by ridge curves, all within the noise, and
+  // a crease term at those ridges explains no more of the input than noise would.
+  const RidgeCreases& c = r.normal_field.ridge_creases;
+  if (!model::ridges_are_creases(c.vertices, c.mean_gain, c.gain_error, r.noise.sigma)) {
+    r.normal_field_verdict = NormalFieldVerdict::RidgesNotCreases;
+    return false;
+  }
   r.normal_field_verdict = NormalFieldVerdict::Accepted;
   // Moved, not copied: on the 1M-vertex cube the copies were 46 MB of the peak.
   r.model = DenoiseModel::NormalField;

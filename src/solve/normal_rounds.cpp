@@ -113,7 +113,7 @@ void NormalRoundsPart::label_and_smooth(double phi0, bool fixed, Counted then, M
     refine(MedianBucket{}, *hist);
 }
 
-RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct, double phi0) {
+RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct, double phi0, bool last) {
   counted_ = Counted::Nothing;
   after_fit_ = true;
   if (correct) field_.correct_bias(bias_floor, o_.bias_gain);
@@ -137,6 +137,7 @@ RoundSums NormalRoundsPart::correct_and_fit(double bias_floor, bool correct, dou
   s.residual = model::normal_residual_sum(t_, mesh_.F, V_, mesh_.V, threads_, field_.next, owned_);
   for (int e = 0; e < t_.num_edges; ++e) s.ridge_edges += owned_.edge(e) && model::is_detected(field_.eps[e]);
   s.ridge_vertices = model::ridge_vertex_counts(t_, V_, field_.eps, phi0, owned_);
+  if (last) s.creases = model::ridge_crease_sums(t_, mesh_.F, mesh_.V, V_, field_.eps, phi0, owned_, 1.0 / l_);
   s.area = area();
   return s;
 }

@@ -8,6 +8,8 @@
 // MPI it is a set of blocks with halos (block/), which therefore give the same bits.
 // Internal to src/.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -32,6 +34,7 @@ struct RoundSums {
   util::ExactSum energy, move, residual, area;
   long long ridge_edges = 0;
   model::RidgeVertexCounts ridge_vertices;
+  model::RidgeCreaseSums creases;  ///< the last round's only (correct_and_fit's `last`)
   void add(const RoundSums& o) {
     energy.add(o.energy);
     move.add(o.move);
@@ -39,6 +42,7 @@ struct RoundSums {
     area.add(o.area);
     ridge_edges += o.ridge_edges;
     ridge_vertices.add(o.ridge_vertices);
+    creases.add(o.creases);
   }
 };
 
@@ -64,8 +68,9 @@ class NormalRoundsPart {
   /// correction's smoothed residual, counted into `hist`, as `then` says.
   void label_and_smooth(double phi0, bool fixed, Counted then, normal_field::MedianHistogram* hist);
   /// The bias correction above `bias_floor` (when `correct`), the vertex step, the record
-  /// (its ridges those of the label step's threshold phi0).
-  RoundSums correct_and_fit(double bias_floor, bool correct, double phi0);
+  /// (its ridges those of the label step's threshold phi0; on the `last` round also the data's
+  /// evidence for them, model::ridge_crease_sums).
+  RoundSums correct_and_fit(double bias_floor, bool correct, double phi0, bool last);
   /// Counts the values of the last step's count that `where` holds, one level below it.
   void refine(const normal_field::MedianBucket& where, normal_field::MedianHistogram& hist) const;
   /// Appends the values of the last step's count that `where` holds.
@@ -156,6 +161,18 @@ double median_over_parts(Parts& parts, const normal_field::MedianHistogram& hist
   return normal_field::select_median(where, values);
 }
 
+/// The record of the data's evidence for the ridges (NormalMrfResult::ridge_creases) from the
+/// sums of every part.
+inline RidgeCreases crease_support(const model::RidgeCreaseSums& s) {
+  RidgeCreases c;
+  c.vertices = s.vertices;
+  if (s.vertices == 0) return c;
+  const double n = static_cast<double>(s.vertices);
+  c.mean_gain = s.gain.value() / n;
+  c.gain_error = std::sqrt(std::max(0.0, s.square.value() / n - c.mean_gain * c.mean_gain) / n);
+  return c;
+}
+
 /// \brief The rounds of smooth_normal_mrf on `parts`, options validated: the trace and
 /// whether it stopped above the move bound (positions and labels stay in the parts).
 /// `Parts` has each(f), calling f(NormalRoundsPart&) on every part (of this process);
@@ -195,7 +212,8 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
     }
     const double floor = bias ? o.bias_gate * median_over_parts(parts, *hist) : 0.0;
     RoundSums sums;
-    parts.each([&, floor, phi0](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias, phi0)); });
+    const bool last = round == o.rounds;
+    parts.each([&, floor, phi0, last](NormalRoundsPart& p) { sums.add(p.correct_and_fit(floor, bias, phi0, last)); });
     parts.combine(sums);
     mean_area = sums.area.value() / faces;
     const double vertices = static_cast<double>(std::max(1LL, totals.vertices));
@@ -208,6 +226,7 @@ NormalMrfResult run_normal_rounds(Parts& parts, const NormalMrfOptions& o, const
                              sums.ridge_vertices.ridge,
                              sums.ridge_vertices.curve};
     r.trace.push_back(rec);
+    if (last) r.ridge_creases = crease_support(sums.creases);
     if (rec.normal_move > o.stop_above_move) {
       r.stopped_above_move = true;
       break;

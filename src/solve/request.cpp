@@ -36,6 +36,12 @@ void finish_default(DenoiseResult&& r, SmoothOutcome& out) {
     if (r.normal_field_verdict == NormalFieldVerdict::RidgesNotCurves)
       verdict = fmt::format("; {} of its {} ridge vertices inside a ridge curve: not creases, rejected", last.curve_vertices,
                             last.ridge_vertices);
+    if (r.normal_field_verdict == NormalFieldVerdict::RidgesNotCreases) {
+      const RidgeCreases& c = r.normal_field.ridge_creases;
+      verdict = fmt::format("; a crease at its {} ridge vertices explains {:.2f} sigma^2 of the input each, less than the 2 it costs: "
+                            "not creases, rejected",
+                            c.vertices, c.mean_gain / (r.noise.sigma * r.noise.sigma));
+    }
     out.summary += fmt::format(" (normal field moved {:.2f} sigma{})", r.normal_field_move, verdict);
   }
   if (r.model == DenoiseModel::LowPass)
