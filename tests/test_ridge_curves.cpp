@@ -115,10 +115,13 @@ TEST(RidgeCreases, CreasesPayForTheirTermAndNoiseDoesNot) {
   EXPECT_NEAR(scaled.mean, noise.mean, 1e-9 * noise.mean);
 }
 
-// The rule's margin: a few ridge vertices are no evidence either way, many are.
+// The rule's margin: a few ridge vertices are no evidence either way, even when their gains
+// agree (the standard error is at least noise's, sqrt(6) sigma^2 / sqrt(n)); many are.
 TEST(RidgeCreases, AFewRidgeVerticesAreNoEvidence) {
   EXPECT_TRUE(model::ridges_are_creases(0, 0.0, 0.0, 0.2)) << "no ridge: nothing to test";
   EXPECT_TRUE(model::ridges_are_creases(7, 1.2 * 0.04, 0.5 * 0.04, 0.2));    // 1.2 sigma^2 +- 0.5
+  EXPECT_TRUE(model::ridges_are_creases(4, 0.5 * 0.04, 0.01 * 0.04, 0.2));   // agreeing, but four
+  EXPECT_FALSE(model::ridges_are_creases(100, 0.5 * 0.04, 0.01 * 0.04, 0.2));
   EXPECT_FALSE(model::ridges_are_creases(400, 1.25 * 0.04, 0.08 * 0.04, 0.2));
   EXPECT_TRUE(model::ridges_are_creases(1000, 2.35 * 0.04, 0.1 * 0.04, 0.2));
 }

@@ -16,9 +16,15 @@
 //    deviations (model/ridge_curves.h). A field that facets a smooth surface of long thin
 //    triangles labels a web of ridges instead, and can stay within the noise while doing so
 //    (the blade of the development set).
+//    3b. And only if the data show its ridges as creases: at each ridge vertex a crease term
+//    along the ridge, added to the cubic fit of the input's two-ring, must pay for itself
+//    (lower the residual by 2 sigma^2 on average, Akaike's criterion), not by less by more
+//    than two standard errors (model/ridge_curves.h). On a smooth surface at high noise a
+//    field can flatten facets joined by ridge curves within the noise (the mushroom, the
+//    refined elephant at 0.3); there the crease terms explain no more than noise.
 // 4. Otherwise the surface is smooth rather than piecewise flat: Taubin's low-pass, its
 //    neighbour weights, pass band and iterations chosen by SURE with the measured noise
-//    (low_pass.h). SURE stops it; no move bound (docs/defaults.md).
+//    (low_pass.h), no iterate moving further than the noise (docs/defaults.md).
 // Steps 2 and 4 run on the mesh in breadth-first vertex order when the file's order is
 // scattered (src/solve/ordered.h); results come back in the caller's numbering.
 

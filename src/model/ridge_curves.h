@@ -3,6 +3,7 @@
 // by which the default accepts the piecewise-flat model only where its ridges look like
 // creases (denoise.h, step 3; docs/defaults.md, step 3a).
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -72,13 +73,20 @@ RidgeCreaseSums ridge_crease_sums(const Topology& t, const Triangles& F, const P
 
 /// Whether the data support the ridges as creases (docs/defaults.md, step 3b). A crease term
 /// at a ridge vertex is one more parameter of its fit; it pays when it lowers the residual
-/// sum of squares by more than 2 sigma^2 (Akaike's criterion, Mallows' C_p: the same
-/// trade as SURE's 2 sigma^2 tr S in the low-pass), and noise alone lowers it by sigma^2 on
-/// average. The ridges fail when their mean gain is below 2 sigma^2 by more than two
-/// standard errors (a few ridge vertices are no evidence either way); no ridges: nothing to
-/// test. `mean` and `error` in squared mean edge lengths, sigma in mean edge lengths.
+/// sum of squares by more than 2 sigma^2 (Akaike's criterion, Mallows' C_p: the same trade as
+/// SURE's 2 sigma^2 tr S in the low-pass), and noise alone lowers it by sigma^2 on average.
+/// The ridges fail when their mean gain is below 2 sigma^2 by more than two standard errors.
+/// The standard error is the gains' own (`error`), but at least what noise gives a crease
+/// that pays exactly 2 sigma^2: its gain is sigma^2 times a noncentral chi^2_1 of
+/// noncentrality 1, whose variance is 6, so sqrt(6) sigma^2 / sqrt(n). A few ridge vertices
+/// are then no evidence either way (a field of 3 or 4 ridge vertices on a locally refined
+/// cylinder, whose gains happened to agree, is right); no ridges: nothing to test. `mean`
+/// and `error` in squared mean edge lengths, sigma in mean edge lengths.
 inline bool ridges_are_creases(long long vertices, double mean, double error, double sigma) {
-  return vertices == 0 || mean >= 2.0 * sigma * sigma - 2.0 * error;
+  if (vertices == 0) return true;
+  const double s2 = sigma * sigma;
+  const double se = std::max(error, std::sqrt(6.0) * s2 / std::sqrt(static_cast<double>(vertices)));
+  return mean >= 2.0 * s2 - 2.0 * se;
 }
 
 }  // namespace mrfmesh::model
