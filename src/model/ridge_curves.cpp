@@ -1,4 +1,5 @@
-// The ridges of a normal-field result and whether they form curves (ridge_curves.h).
+// The ridges of a normal-field result: whether they form curves and whether the data show
+// them as creases (ridge_curves.h).
 #include "model/ridge_curves.h"
 
 #include "mesh/local_fit.h"

@@ -1,7 +1,8 @@
 #pragma once
-// The ridges of a normal-field result (normal_mrf.h) and whether they form curves: the rule
-// by which the default accepts the piecewise-flat model only where its ridges look like
-// creases (denoise.h, step 3; docs/defaults.md, step 3a).
+// The ridges of a normal-field result (normal_mrf.h), whether they form curves and whether
+// the data show them as creases: the rules by which the default accepts the piecewise-flat
+// model only where its ridges are creases (denoise.h, step 3; docs/defaults.md, steps 3a
+// and 3b).
 
 #include <algorithm>
 #include <cmath>
