@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 
 #include "mrfmesh/denoise.h"
 #include "mrfmesh/errors.h"
 #include "mrfmesh/geometry.h"
+#include "mrfmesh/io.h"
 #include "mrfmesh/noise.h"
 #include "mrfmesh/normal_mrf.h"
 #include "mrfmesh/request.h"
@@ -62,6 +65,28 @@ TEST(Request, RunsWhatTheSolversRun) {
   EXPECT_TRUE(mo.labels.empty());
   m.edges = "linear";
   EXPECT_EQ(run_smooth(mesh, t, m).labels.size(), static_cast<size_t>(t.num_edges));
+}
+
+// The default's summary says why it rejected the normal field: moved further than the noise
+// (the coarse elephant at 0.1, step 3), or the data do not show its ridges as creases (the
+// smooth mushroom at 0.3, step 3b), with the numbers behind the verdict.
+TEST(Request, SummarySaysWhyTheNormalFieldWasRejected) {
+  const auto noisy = [](const char* name, double sigma) {
+    Mesh m = read_mesh(std::string(MRFMESH_CGAL_MESHES_DIR) + "/" + name + ".off");
+    m.V = add_gaussian_noise(m, sigma, 5);
+    return m;
+  };
+  for (const char* name : {"elephant", "mushroom"})
+    if (!std::filesystem::exists(std::string(MRFMESH_CGAL_MESHES_DIR) + "/" + name + ".off"))
+      GTEST_SKIP() << name << " missing (libcgal-demo)";
+  const Mesh elephant = noisy("elephant", 0.1);
+  const SmoothOutcome moved = run_smooth(elephant, build_topology(elephant.F, elephant.num_vertices()), SmoothRequest{});
+  EXPECT_NE(moved.summary.find("more than the noise, rejected"), std::string::npos) << moved.summary;
+  const Mesh mushroom = noisy("mushroom", 0.3);
+  const SmoothOutcome o = run_smooth(mushroom, build_topology(mushroom.F, mushroom.num_vertices()), SmoothRequest{});
+  EXPECT_NE(o.summary.find("ridge vertices explains"), std::string::npos) << o.summary;
+  EXPECT_NE(o.summary.find("not creases, rejected"), std::string::npos) << o.summary;
+  EXPECT_NE(o.summary.find("low-pass"), std::string::npos) << o.summary;
 }
 
 TEST(Request, RefusesBadRequestsByName) {
