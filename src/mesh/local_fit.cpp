@@ -54,6 +54,37 @@ bool solvable(const Eigen::LDLT<Mat, Eigen::Lower>& ldlt) {
   return ldlt.info() == Eigen::Success && d.minCoeff() > 1e-12 * d.maxCoeff();
 }
 
+// The least-squares normal equations of a height field over the points ring of X, offsets
+// from v scaled by `scale`, heights along n, the field's terms terms(d) at offset d:
+// fixed-size, no allocation per vertex.
+template <int P>
+struct NormalEquations {
+  Eigen::Matrix<double, P, P> A = Eigen::Matrix<double, P, P>::Zero();  // lower triangle
+  Eigen::Matrix<double, P, 1> rhs = Eigen::Matrix<double, P, 1>::Zero();
+  double hh = 0;  // sum of the squared heights: RSS = h.h - c.rhs at the least-squares c
+};
+template <int P, class Terms>
+NormalEquations<P> normal_equations(const Positions& X, const std::vector<int>& ring, int v, double scale, const Vec3& n,
+                                    Terms terms) {
+  NormalEquations<P> q;
+  const Vec3 p = X.row(v);
+  for (int i : ring) {
+    const Vec3 d = (Vec3(X.row(i)) - p) * scale;
+    const double height = d.dot(n);
+    const Eigen::Matrix<double, P, 1> m = terms(d);
+    q.A.template selfadjointView<Eigen::Lower>().rankUpdate(m);
+    q.rhs += height * m;
+    q.hh += height * height;
+  }
+  return q;
+}
+
+// The residual sum of squares of the least-squares fit whose normal equations ldlt solves.
+template <class Ldlt, class Vec>
+double residual_sum(const Ldlt& ldlt, const Vec& rhs, double hh) {
+  return hh - ldlt.solve(rhs).dot(rhs);
+}
+
 }  // namespace
 
 PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F, int v, double scale, bool leave_out,
@@ -65,25 +96,14 @@ PatchFit fit_two_ring(const Topology& t, const Positions& X, const Triangles& F,
   if (k < kMinPoints) return out;
   Vec3 n, u, w;
   if (!frame_at(t, X, F, v, n, u, w)) return out;
-  // Normal equations of the fit: fixed-size, no allocation per vertex.
   using VecP = Eigen::Matrix<double, kParams, 1>;
   using MatP = Eigen::Matrix<double, kParams, kParams>;
-  MatP A = MatP::Zero();
-  VecP rhs = VecP::Zero();
-  double hh = 0;  // sum of the squared heights: RSS = h.h - c.rhs at the least-squares c
-  const Vec3 p = X.row(v);
-  for (int i = 0; i < k; ++i) {
-    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
-    const double height = d.dot(n);
-    const VecP m = cubic_terms(d.dot(u), d.dot(w));
-    A.selfadjointView<Eigen::Lower>().rankUpdate(m);
-    rhs += height * m;
-    hh += height * height;
-  }
-  const Eigen::LDLT<MatP, Eigen::Lower> ldlt(A);
+  const NormalEquations<kParams> q =
+      normal_equations<kParams>(X, ring, v, scale, n, [&](const Vec3& d) { return cubic_terms(d.dot(u), d.dot(w)); });
+  const Eigen::LDLT<MatP, Eigen::Lower> ldlt(q.A);
   if (!solvable(ldlt)) return out;
-  const VecP c = ldlt.solve(rhs);
-  const double rss = std::max(0.0, hh - c.dot(rhs));
+  const VecP c = ldlt.solve(q.rhs);
+  const double rss = std::max(0.0, q.hh - c.dot(q.rhs));
   VecP e = VecP::Zero();
   e[kParams - 1] = 1.0;
   out.ok = true;
@@ -107,29 +127,19 @@ std::optional<double> crease_gain(const Topology& t, const Positions& X, const T
   if (!(in_plane.norm() > 0)) return std::nullopt;
   const Vec3 across = n.cross(in_plane).normalized();
   constexpr int kP = kParams + 1;  // the cubic and the crease term |d . across|
-  using VecQ = Eigen::Matrix<double, kP, 1>;
-  using MatQ = Eigen::Matrix<double, kP, kP>;
-  MatQ A = MatQ::Zero();
-  VecQ rhs = VecQ::Zero();
-  double hh = 0;
-  const Vec3 p = X.row(v);
-  for (int i = 0; i < k; ++i) {
-    const Vec3 d = (Vec3(X.row(ring[i])) - p) * scale;
-    const double height = d.dot(n);
-    VecQ m;
+  const NormalEquations<kP> q = normal_equations<kP>(X, ring, v, scale, n, [&](const Vec3& d) {
+    Eigen::Matrix<double, kP, 1> m;
     m << cubic_terms(d.dot(u), d.dot(w)), std::abs(d.dot(across));
-    A.selfadjointView<Eigen::Lower>().rankUpdate(m);
-    rhs += height * m;
-    hh += height * height;
-  }
+    return m;
+  });
   // The smooth fit is the leading block of the same normal equations.
   using MatP = Eigen::Matrix<double, kParams, kParams>;
-  const Eigen::LDLT<MatP, Eigen::Lower> smooth(MatP(A.topLeftCorner<kParams, kParams>()));
-  const Eigen::LDLT<MatQ, Eigen::Lower> crease(A);
+  const Eigen::LDLT<MatP, Eigen::Lower> smooth(MatP(q.A.topLeftCorner<kParams, kParams>()));
+  const Eigen::LDLT<Eigen::Matrix<double, kP, kP>, Eigen::Lower> crease(q.A);
   if (!solvable(smooth) || !solvable(crease)) return std::nullopt;
-  const Eigen::Matrix<double, kParams, 1> rhs_smooth = rhs.head<kParams>();
-  const double rss_smooth = hh - smooth.solve(rhs_smooth).dot(rhs_smooth);
-  const double rss_crease = hh - crease.solve(rhs).dot(rhs);
+  const Eigen::Matrix<double, kParams, 1> rhs_smooth = q.rhs.head<kParams>();
+  const double rss_smooth = residual_sum(smooth, rhs_smooth, q.hh);
+  const double rss_crease = residual_sum(crease, q.rhs, q.hh);
   return std::max(0.0, rss_smooth - rss_crease);
 }
 
